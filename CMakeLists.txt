@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(seer VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: every figure seer prints assumes an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SEER_BUILD_TESTS "Build the test suite" ON)
+option(SEER_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+
+find_package(Torch REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+if(SEER_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+endif()
+if(SEER_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Where the program finds configs/ when --config-dir is not given.
+set(SEER_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/configs")
+configure_file(src/seer/version.h.in ${PROJECT_BINARY_DIR}/generated/seer/version.h @ONLY)
+
+# -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+
+# seer_test(NAME SOURCES... LIBS ...): a gtest binary registered with ctest.
+function(seer_test name)
+  if(NOT SEER_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# One target carries the torch precompiled header; torch-using targets reuse it.
+add_library(seer_torch_pch STATIC src/seer/nn/pch.cc)
+target_link_libraries(seer_torch_pch PUBLIC torch OpenMP::OpenMP_CXX)
+target_precompile_headers(seer_torch_pch PUBLIC <torch/torch.h>)
+
+add_subdirectory(src/seer/core)
+add_subdirectory(src/seer/envs)
+add_subdirectory(src/seer/nn)
+add_subdirectory(src/seer/train)
+add_subdirectory(src/seer/cli)
+if(SEER_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(SEER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

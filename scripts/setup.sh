@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs what seer needs from Debian bookworm's archive; does nothing when all is present.
+# Also selects the OpenMP build of OpenBLAS as the system BLAS (DESIGN §4): torch and OpenBLAS
+# then share one OpenMP pool, and threads=2 is never slower than threads=1.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libtorch-dev libopenblas0-openmp
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libxxhash-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "setup: run as root (or install sudo)" >&2; exit 1; }
+  sudo="sudo"
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# The OpenMP OpenBLAS as libblas.so.3 / liblapack.so.3 (never the 27x slower reference BLAS).
+arch_dir=/usr/lib/$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || echo x86_64-linux-gnu)
+for lib in libblas.so.3 liblapack.so.3; do
+  target="$arch_dir/openblas-openmp/$lib"
+  name="$lib-$(basename "$arch_dir")"
+  if [ -e "$target" ] && [ "$(readlink -f "$arch_dir/$lib")" != "$(readlink -f "$target")" ]; then
+    $sudo update-alternatives --set "$name" "$target"
+  fi
+done

@@ -1,0 +1,202 @@
+// seer — preference-based reinforcement learning from the command line.
+//
+// Convention: configuration is always `key=value` (seer train task=… method=… seed=…); options
+// that are not configuration are --flags (--resume RUN_DIR, --task, --seed, --png).
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "seer/core/error.h"
+#include "seer/core/run_dir.h"
+#include "seer/envs/registry.h"
+#include "seer/envs/sokoban/sokoban.h"
+#include "seer/nn/runtime.h"
+#include "seer/train/run_config.h"
+#include "seer/train/trainer.h"
+#include "seer/version.h"
+
+namespace seer {
+namespace {
+
+constexpr int kExitError = 2;
+constexpr int kExitInterrupted = 130;
+
+void OnSignal(int sig) { StopSignal().store(sig); }
+
+std::string ConfigDir(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (const char* env = std::getenv("SEER_CONFIG_DIR")) return env;
+  return kSeerConfigDir;
+}
+
+int Train(const std::vector<std::string>& overrides, const std::string& resume,
+          const std::string& config_dir, bool print_config) {
+  std::unique_ptr<Trainer> trainer;
+  if (!resume.empty()) {
+    // A resumed run keeps its resolved config; only the step budget may be extended.
+    std::optional<int64_t> steps;
+    for (const auto& arg : overrides) {
+      auto [k, v] = SplitOverride(arg);
+      if (k != "train.steps") {
+        throw Error("--resume keeps the run's config; only train.steps may be given, not '" + k +
+                    "'");
+      }
+      RunConfig probe;
+      ConfigBinder b;
+      Bind(b, probe);
+      b.Set(k, v, "command line");
+      steps = probe.train.steps;
+    }
+    RunDir dir = RunDir::Open(resume);
+    const RunConfig saved = LoadResolvedConfig(dir.File("config.yaml"));
+    SetThreads(saved.threads);
+    std::printf("%s\n", RuntimeBanner().c_str());
+    trainer = Trainer::Resume(std::move(dir), steps);
+  } else {
+    std::string yaml, described;
+    RunConfig config = ComposeRunConfig(config_dir, overrides, &yaml, &described);
+    if (print_config) {
+      std::printf("%s", yaml.c_str());
+      return 0;
+    }
+    SetThreads(config.threads);
+    std::printf("%s\n", RuntimeBanner().c_str());
+    std::printf("config:\n%s", described.c_str());
+    if (config.name.empty()) config.name = DefaultRunName(config.seed);
+    RunDir dir = RunDir::Create(config.runs_dir, config.task, config.method, config.name);
+    dir.Log(RuntimeBanner());
+    dir.Log("config:\n" + described);
+    trainer = std::make_unique<Trainer>(config, std::move(dir), yaml);
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  return trainer->Run() == Trainer::Outcome::kFinished ? 0 : kExitInterrupted;
+}
+
+int EnvList() {
+  for (const auto& t : Tasks()) std::printf("%-22s %s\n", t.name.c_str(), t.description.c_str());
+  return 0;
+}
+
+void PrintEnv(const Env& env) {
+  if (const auto* s = dynamic_cast<const SokobanEnv*>(&env)) {
+    std::printf("%s", s->ToText().c_str());
+  } else {
+    std::printf("observation %s, action %s\n", env.spec().observation.ToString().c_str(),
+                SpaceToString(env.spec().action).c_str());
+  }
+}
+
+void MaybePng(const Env& env, const std::string& png, int size) {
+  if (png.empty()) return;
+  const auto& shape = env.spec().observation.shape();
+  // Keep the room's aspect ratio: `size` pixels on the longer side.
+  int w = size, h = size;
+  if (shape.size() == 3 && shape[0] != shape[1]) {
+    if (shape[0] > shape[1]) w = static_cast<int>(size * shape[1] / shape[0]);
+    else h = static_cast<int>(size * shape[0] / shape[1]);
+  }
+  WritePng(env.Render(w, h), png);
+  std::printf("wrote %s (%dx%d)\n", png.c_str(), w, h);
+}
+
+int EnvShow(const std::string& task, uint64_t seed, const std::string& png, int size) {
+  auto env = MakeEnv(task);
+  env->Reset(seed);
+  std::printf("%s seed %lu (episode seed %lu)\n", task.c_str(), seed, env->episode_seed());
+  PrintEnv(*env);
+  MaybePng(*env, png, size);
+  return 0;
+}
+
+int EnvPlay(const std::string& task, uint64_t seed, const std::string& actions,
+            const std::string& png, int size) {
+  auto env = MakeEnv(task);
+  if (dynamic_cast<SokobanEnv*>(env.get()) == nullptr) {
+    throw Error("--actions: LURD action strings apply to Sokoban tasks only");
+  }
+  const std::vector<int64_t> moves = SokobanEnv::ParseLurd(actions);
+  TimeStep ts = env->Reset(seed);
+  double ret = 0;
+  size_t applied = 0;
+  for (int64_t a : moves) {
+    if (ts.done()) break;
+    ts = env->Step(Action::Discrete(a));
+    ret += ts.reward;
+    ++applied;
+  }
+  PrintEnv(*env);
+  std::printf("steps %zu", applied);
+  if (applied < moves.size()) std::printf(" (episode ended; %zu actions ignored)", moves.size() - applied);
+  std::printf(" | return %.1f | solved %s | terminated %s | truncated %s\n", ret,
+              ts.info.success ? "yes" : "no", ts.terminated ? "yes" : "no",
+              ts.truncated ? "yes" : "no");
+  MaybePng(*env, png, size);
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"seer: preference-based reinforcement learning (SEER, PEBBLE and baselines)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("seer ") + kSeerVersion);
+
+  std::vector<std::string> overrides;
+  std::string resume, config_dir;
+  bool print_config = false;
+  auto* train = app.add_subcommand("train", "train an agent: seer train key=value ...");
+  train->add_option("overrides", overrides, "configuration as key=value (e.g. task=... seed=1)");
+  train->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint");
+  train->add_option("--config-dir", config_dir, "folder of YAML presets (default: the source's configs/)");
+  train->add_flag("--print-config", print_config, "print the resolved config and exit");
+
+  auto* env = app.add_subcommand("env", "environments: list, show, play");
+  env->require_subcommand(1);
+  env->add_subcommand("list", "list the registered tasks");
+  std::string task;
+  uint64_t seed = 0;
+  std::string png, actions;
+  int size = 256;
+  auto* show = env->add_subcommand("show", "print a task's first state (and a picture)");
+  auto* play = env->add_subcommand("play", "apply LURD actions to a Sokoban room");
+  for (auto* c : {show, play}) {
+    c->add_option("--task", task, "task name (seer env list)")->required();
+    c->add_option("--seed", seed, "seed of the env's episode stream")->default_val(0);
+    c->add_option("--png", png, "write a rendered picture to this PNG file");
+    c->add_option("--size", size, "picture size in pixels")->default_val(256)->check(CLI::Range(8, 4096));
+  }
+  play->add_option("--actions", actions,
+                   "LURD string: l/u/r/d move, L/U/R/D push (e.g. \"rrU\")")->required();
+  auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
+
+  CLI11_PARSE(app, argc, argv);
+  if (train->parsed()) return Train(overrides, resume, ConfigDir(config_dir), print_config);
+  if (version->parsed()) {
+    SetThreads(1);
+    std::printf("%s\n", RuntimeBanner().c_str());
+    return 0;
+  }
+  if (env->parsed()) {
+    if (env->get_subcommand("list")->parsed()) return EnvList();
+    if (show->parsed()) return EnvShow(task, seed, png, size);
+    if (play->parsed()) return EnvPlay(task, seed, actions, png, size);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace seer
+
+int main(int argc, char** argv) {
+  try {
+    return seer::Main(argc, argv);
+  } catch (const seer::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return seer::kExitError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,84 @@
+#include "seer/core/archive.h"
+
+#include <xxhash.h>
+
+#include <cstring>
+
+#include "seer/core/bytes.h"
+#include "seer/core/error.h"
+#include "seer/core/fs.h"
+
+namespace seer {
+
+namespace {
+constexpr char kMagic[8] = {'S', 'E', 'E', 'R', 'A', 'R', 'C', '1'};
+constexpr uint32_t kVersion = 1;
+}  // namespace
+
+void ArchiveWriter::Put(const std::string& name, std::vector<uint8_t> data) {
+  entries_[name] = std::move(data);
+}
+
+void ArchiveWriter::PutText(const std::string& name, const std::string& text) {
+  Put(name, std::vector<uint8_t>(text.begin(), text.end()));
+}
+
+void ArchiveWriter::Save(const std::string& path) const {
+  ByteWriter w;
+  for (char c : kMagic) w.Put(c);
+  w.Put(kVersion);
+  w.Put<uint64_t>(entries_.size());
+  for (const auto& [name, data] : entries_) {
+    w.PutString(name);
+    w.Put<uint64_t>(data.size());
+    w.Put<uint64_t>(XXH64(data.data(), data.size(), 0));
+    w.bytes().insert(w.bytes().end(), data.begin(), data.end());
+  }
+  WriteFileAtomic(path, w.bytes());
+}
+
+ArchiveReader ArchiveReader::Load(const std::string& path) {
+  ArchiveReader a;
+  a.path_ = path;
+  const std::vector<uint8_t> data = ReadFile(path);
+  ByteReader r(data, "checkpoint '" + path + "'");
+  char magic[8];
+  for (char& c : magic) c = r.Get<char>();
+  if (std::memcmp(magic, kMagic, 8) != 0) {
+    throw Error("'" + path + "' is not a seer checkpoint (bad magic)");
+  }
+  const auto version = r.Get<uint32_t>();
+  if (version != kVersion) {
+    throw Error("checkpoint '" + path + "' has format version " + std::to_string(version) +
+                ", this seer reads version " + std::to_string(kVersion));
+  }
+  const auto n = r.Get<uint64_t>();
+  for (uint64_t i = 0; i < n; ++i) {
+    std::string name = r.GetString();
+    const auto size = r.Get<uint64_t>();
+    const auto hash = r.Get<uint64_t>();
+    const auto span = r.GetSpan(size);
+    std::vector<uint8_t> entry(span.begin(), span.end());
+    if (XXH64(entry.data(), entry.size(), 0) != hash) {
+      throw Error("checkpoint '" + path + "': entry '" + name + "' fails its checksum");
+    }
+    a.entries_[std::move(name)] = std::move(entry);
+  }
+  r.ExpectEnd();
+  return a;
+}
+
+const std::vector<uint8_t>& ArchiveReader::Get(const std::string& name) const {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) {
+    throw Error("checkpoint '" + path_ + "' has no entry '" + name + "'");
+  }
+  return it->second;
+}
+
+std::string ArchiveReader::GetText(const std::string& name) const {
+  const auto& d = Get(name);
+  return std::string(d.begin(), d.end());
+}
+
+}  // namespace seer

@@ -1,0 +1,108 @@
+#include "seer/core/run_dir.h"
+
+#include <algorithm>
+#include <ctime>
+#include <filesystem>
+#include <vector>
+
+#include "seer/core/error.h"
+#include "seer/core/fs.h"
+
+namespace fs = std::filesystem;
+
+namespace seer {
+
+RunDir RunDir::Create(const std::string& root, const std::string& task, const std::string& method,
+                      const std::string& name) {
+  for (const auto* part : {&task, &method, &name}) {
+    if (part->empty() || part->find('/') != std::string::npos || *part == "." || *part == "..") {
+      throw Error("run directory part '" + *part + "' must be a plain, non-empty name");
+    }
+  }
+  const fs::path p = fs::path(root) / task / method / name;
+  if (fs::exists(p)) {
+    throw Error("run directory '" + p.string() +
+                "' already exists; resume it with --resume or choose another name=");
+  }
+  std::error_code ec;
+  fs::create_directories(p / "checkpoints", ec);
+  if (ec) throw Error("cannot create run directory '" + p.string() + "': " + ec.message());
+  RunDir r;
+  r.path_ = p.string();
+  r.log_ = std::fopen(r.File("log.txt").c_str(), "w");
+  if (!r.log_) throw Error("cannot create '" + r.File("log.txt") + "'");
+  return r;
+}
+
+RunDir RunDir::Open(const std::string& path) {
+  const fs::path p(path);
+  if (!fs::is_directory(p)) throw Error("--resume: '" + path + "' is not a directory");
+  for (const char* f : {"config.yaml", "train.csv", "eval.csv", "checkpoints"}) {
+    if (!fs::exists(p / f)) {
+      throw Error("--resume: '" + path + "' is not a run directory (no " + f + ")");
+    }
+  }
+  RunDir r;
+  r.path_ = p.string();
+  while (r.path_.size() > 1 && r.path_.back() == '/') r.path_.pop_back();
+  r.log_ = std::fopen(r.File("log.txt").c_str(), "a");
+  if (!r.log_) throw Error("cannot open '" + r.File("log.txt") + "'");
+  return r;
+}
+
+RunDir::RunDir(RunDir&& o) noexcept : path_(std::move(o.path_)), log_(o.log_) { o.log_ = nullptr; }
+RunDir& RunDir::operator=(RunDir&& o) noexcept {
+  std::swap(path_, o.path_);
+  std::swap(log_, o.log_);
+  return *this;
+}
+RunDir::~RunDir() {
+  if (log_) std::fclose(log_);
+}
+
+std::optional<std::string> RunDir::LatestCheckpoint() const {
+  const std::string latest = checkpoint_dir() + "/LATEST";
+  if (!fs::exists(latest)) return std::nullopt;
+  std::string name = ReadTextFile(latest);
+  while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+  const std::string file = checkpoint_dir() + "/" + name;
+  if (name.empty() || !fs::exists(file)) {
+    throw Error("'" + latest + "' names a checkpoint that does not exist: '" + name + "'");
+  }
+  return file;
+}
+
+void RunDir::CommitCheckpoint(const std::string& file, int keep) {
+  const std::string name = fs::path(file).filename().string();
+  WriteFileAtomic(checkpoint_dir() + "/LATEST", name + "\n");
+  // Remove the oldest step_*.ckpt beyond `keep` (never the one just committed).
+  std::vector<std::pair<int64_t, fs::path>> ckpts;
+  for (const auto& e : fs::directory_iterator(checkpoint_dir())) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("step_", 0) == 0 && e.path().extension() == ".ckpt") {
+      ckpts.emplace_back(std::stoll(f.substr(5)), e.path());
+    }
+  }
+  std::sort(ckpts.begin(), ckpts.end());
+  for (size_t i = 0; i + keep < ckpts.size(); ++i) {
+    if (ckpts[i].second.filename() != name) fs::remove(ckpts[i].second);
+  }
+}
+
+void RunDir::Log(const std::string& line) {
+  if (!log_) return;
+  std::fputs(line.c_str(), log_);
+  if (line.empty() || line.back() != '\n') std::fputc('\n', log_);
+  std::fflush(log_);
+}
+
+std::string DefaultRunName(int64_t seed) {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
+  return std::string(buf) + "_seed" + std::to_string(seed);
+}
+
+}  // namespace seer

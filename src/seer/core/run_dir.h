@@ -1,0 +1,50 @@
+// A run directory: runs/<task>/<method>/<name>/ holding
+//   config.yaml   the resolved config
+//   train.csv     one row per training episode
+//   eval.csv      one row per evaluation
+//   log.txt       everything the run printed
+//   checkpoints/  step_<N>.ckpt files and LATEST (the name of the newest complete one)
+#pragma once
+
+#include <cstdio>
+#include <optional>
+#include <string>
+
+namespace seer {
+
+class RunDir {
+ public:
+  // Creates a new run directory; throws seer::Error if it already exists (a run is never
+  // overwritten: resume it with --resume or choose another name=).
+  static RunDir Create(const std::string& root, const std::string& task, const std::string& method,
+                       const std::string& name);
+  // Opens an existing run directory for resuming; throws seer::Error naming what is missing.
+  static RunDir Open(const std::string& path);
+
+  RunDir(RunDir&&) noexcept;
+  RunDir& operator=(RunDir&&) noexcept;
+  ~RunDir();
+
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+  std::string checkpoint_dir() const { return path_ + "/checkpoints"; }
+
+  // Path of the newest complete checkpoint, if any.
+  std::optional<std::string> LatestCheckpoint() const;
+  // Records `file` (inside checkpoints/) as the newest checkpoint and removes older ones beyond
+  // the newest `keep`.
+  void CommitCheckpoint(const std::string& file, int keep);
+
+  // Appends a line to log.txt (and flushes); the caller prints to the terminal itself.
+  void Log(const std::string& line);
+
+ private:
+  RunDir() = default;
+  std::string path_;
+  std::FILE* log_ = nullptr;
+};
+
+// A default run name: <YYYYmmdd-HHMMSS>_seed<seed>.
+std::string DefaultRunName(int64_t seed);
+
+}  // namespace seer

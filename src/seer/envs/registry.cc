@@ -1,0 +1,35 @@
+#include "seer/envs/registry.h"
+
+#include "seer/core/error.h"
+#include "seer/core/strings.h"
+#include "seer/envs/sokoban/sokoban.h"
+
+namespace seer {
+
+const std::vector<TaskInfo>& Tasks() {
+  static const std::vector<TaskInfo> tasks = [] {
+    std::vector<TaskInfo> t;
+    for (const SokobanTask& s : SokobanTasks()) {
+      t.push_back({s.name, s.description, [s] { return std::make_unique<SokobanEnv>(s); }});
+    }
+    return t;
+  }();
+  return tasks;
+}
+
+std::vector<std::string> TaskNames() {
+  std::vector<std::string> names;
+  for (const auto& t : Tasks()) names.push_back(t.name);
+  return names;
+}
+
+std::unique_ptr<Env> MakeEnv(std::string_view name) {
+  for (const auto& t : Tasks()) {
+    if (t.name == name) return t.make();
+  }
+  const auto names = TaskNames();
+  throw Error("unknown task '" + std::string(name) + "' (did you mean '" +
+              NearestMatch(name, names) + "'?); tasks: " + Join(names));
+}
+
+}  // namespace seer

@@ -1,0 +1,70 @@
+#include "seer/nn/runtime.h"
+
+#include <dlfcn.h>
+#include <omp.h>
+#include <torch/torch.h>
+
+#include <climits>
+#include <cstdlib>
+
+#include "seer/core/error.h"
+#include "seer/version.h"
+
+namespace seer {
+
+namespace {
+template <typename F>
+F Lookup(const char* name) {
+  return reinterpret_cast<F>(dlsym(RTLD_DEFAULT, name));
+}
+}  // namespace
+
+BlasInfo QueryBlas() {
+  BlasInfo info;
+  void* sgemm = dlsym(RTLD_DEFAULT, "sgemm_");
+  Dl_info dl{};
+  if (sgemm && dladdr(sgemm, &dl) && dl.dli_fname) {
+    char resolved[PATH_MAX];
+    info.library = realpath(dl.dli_fname, resolved) ? resolved : dl.dli_fname;
+  } else {
+    info.library = "not loaded";
+  }
+  if (auto get_config = Lookup<char* (*)()>("openblas_get_config")) {
+    info.is_openblas = true;
+    info.name = std::string("OpenBLAS ") + get_config();
+    auto get_parallel = Lookup<int (*)()>("openblas_get_parallel");
+    const int p = get_parallel ? get_parallel() : -1;
+    info.parallel = p == 0 ? "sequential" : p == 1 ? "pthreads" : p == 2 ? "OpenMP" : "unknown";
+  } else if (info.library.find("/blas/") != std::string::npos) {
+    info.name = "reference BLAS (slow: run scripts/setup.sh to install OpenBLAS)";
+    info.parallel = "n/a";
+  } else {
+    info.name = "unknown";
+    info.parallel = "unknown";
+  }
+  return info;
+}
+
+void SetThreads(int n) {
+  SEER_CHECK(n >= 1) << "threads must be >= 1";
+  omp_set_num_threads(n);
+  torch::set_num_threads(n);
+  if (auto set = Lookup<void (*)(int)>("openblas_set_num_threads")) set(n);
+}
+
+std::string RuntimeBanner() {
+  const BlasInfo b = QueryBlas();
+  auto get_threads = Lookup<int (*)()>("openblas_get_num_threads");
+  std::string s = std::string("seer ") + kSeerVersion + " | BLAS: " + b.name + " [" +
+                  b.parallel + "] " + b.library + " | threads: torch " +
+                  std::to_string(torch::get_num_threads()) + ", OpenMP " +
+                  std::to_string(omp_get_max_threads());
+  if (get_threads) s += ", OpenBLAS " + std::to_string(get_threads());
+  if (b.is_openblas && b.parallel == "pthreads") {
+    s += " | warning: pthread OpenBLAS spins against torch's OpenMP pool with threads > 1; "
+         "scripts/setup.sh selects the OpenMP build";
+  }
+  return s;
+}
+
+}  // namespace seer

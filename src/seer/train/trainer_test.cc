@@ -1,0 +1,106 @@
+// Tests for train/trainer: a complete run directory, determinism, resume equivalence.
+#include "seer/train/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "seer/core/csv.h"
+#include "seer/core/error.h"
+#include "seer/core/fs.h"
+
+namespace fs = std::filesystem;
+
+namespace seer {
+namespace {
+
+std::string ConfigDir() { return std::string(std::getenv("SEER_SOURCE_DIR")) + "/configs"; }
+
+fs::path Root(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / "seer_trainer_test" / name;
+  fs::remove_all(p);
+  return p;
+}
+
+std::unique_ptr<Trainer> NewRun(const fs::path& root, const std::string& name,
+                                std::vector<std::string> extra = {}) {
+  std::vector<std::string> o = {"seed=5", "train.steps=3000", "train.eval_every=1000",
+                                "train.eval_episodes=3", "runs_dir=" + root.string(),
+                                "name=" + name};
+  o.insert(o.end(), extra.begin(), extra.end());
+  std::string yaml;
+  RunConfig c = ComposeRunConfig(ConfigDir(), o, &yaml);
+  RunDir dir = RunDir::Create(c.runs_dir, c.task, c.method, c.name);
+  return std::make_unique<Trainer>(c, std::move(dir), yaml);
+}
+
+TEST(Trainer, WritesCompleteRunDirectory) {
+  const auto root = Root("complete");
+  auto t = NewRun(root, "a");
+  ASSERT_EQ(t->Run(), Trainer::Outcome::kFinished);
+  const fs::path dir = root / "sokoban-push-5x5-1" / "random" / "a";
+  for (const char* f : {"config.yaml", "train.csv", "eval.csv", "log.txt", "checkpoints/LATEST"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  const CsvTable eval = ReadCsv((dir / "eval.csv").string());
+  ASSERT_EQ(eval.rows.size(), 3u);
+  EXPECT_EQ(eval.rows[0][eval.Column("step")], 1000);
+  EXPECT_EQ(eval.rows[2][eval.Column("step")], 3000);
+  const CsvTable train = ReadCsv((dir / "train.csv").string());
+  for (const char* c : {"step", "episode", "episode_reward", "true_episode_reward",
+                        "total_feedback", "labeled_feedback", "success"}) {
+    EXPECT_GE(train.Column(c), 0) << c;
+  }
+  // Random play on 5x5 rooms: episodes end by truncation (120 steps) or by solving.
+  ASSERT_GT(train.rows.size(), 20u);
+  for (const auto& row : train.rows) {
+    EXPECT_LE(row[train.Column("episode_length")], 120);
+    EXPECT_GE(row[train.Column("true_episode_reward")], -12.0 - 1e-9);
+  }
+  // Only the newest 2 checkpoints are kept.
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) n += e.path().extension() == ".ckpt";
+  EXPECT_EQ(n, 2);
+}
+
+TEST(Trainer, SameSeedSameMetrics) {
+  const auto root = Root("determinism");
+  NewRun(root, "a")->Run();
+  NewRun(root, "b")->Run();
+  const fs::path base = root / "sokoban-push-5x5-1" / "random";
+  EXPECT_EQ(ReadTextFile((base / "a/train.csv").string()), ReadTextFile((base / "b/train.csv").string()));
+  EXPECT_EQ(ReadTextFile((base / "a/eval.csv").string()), ReadTextFile((base / "b/eval.csv").string()));
+  NewRun(root, "c", {"seed=6"})->Run();
+  EXPECT_NE(ReadTextFile((base / "a/train.csv").string()), ReadTextFile((base / "c/train.csv").string()));
+}
+
+TEST(Trainer, ResumeEqualsUninterrupted) {
+  const auto root = Root("resume");
+  NewRun(root, "full")->Run();
+  // A run stopped after its first checkpoint (step 1000), then resumed to the end. Rows written
+  // after the checkpoint (up to step 1500 here) must be dropped and recomputed.
+  {
+    auto t = NewRun(root, "cut", {"train.steps=1500"});
+    t->Run();
+  }
+  const fs::path base = root / "sokoban-push-5x5-1" / "random";
+  // Make the 1500-step checkpoint disappear so resume starts from step 1000 as after a crash.
+  fs::remove(base / "cut/checkpoints/step_1500.ckpt");
+  WriteFileAtomic((base / "cut/checkpoints/LATEST").string(), std::string("step_1000.ckpt\n"));
+  auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), 3000);
+  EXPECT_EQ(r->step(), 1000);
+  ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
+  EXPECT_EQ(ReadTextFile((base / "full/train.csv").string()), ReadTextFile((base / "cut/train.csv").string()));
+  EXPECT_EQ(ReadTextFile((base / "full/eval.csv").string()), ReadTextFile((base / "cut/eval.csv").string()));
+  EXPECT_NE(ReadTextFile((base / "cut/log.txt").string()).find("resumed from"), std::string::npos);
+}
+
+TEST(Trainer, ExistingRunDirectoryIsNotOverwritten) {
+  const auto root = Root("exists");
+  NewRun(root, "a")->Run();
+  EXPECT_THROW(NewRun(root, "a"), Error);
+}
+
+}  // namespace
+}  // namespace seer

@@ -1,0 +1,157 @@
+// CLI smoke tests: run the `seer` binary and check its output, exit codes and files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "seer/core/csv.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result RunSeer(const std::string& args) {
+  const std::string cmd = std::string(SEER_BINARY) + " " + args + " 2>&1";
+  Result r;
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path Temp(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / "seer_cli_test" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+TEST(Cli, EnvListShowsAllSokobanTasks) {
+  const Result r = RunSeer("env list");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* t : {"sokoban-push-5x5-1", "sokoban-push-5x5-2", "sokoban-push-6x6-1",
+                        "sokoban-push-6x6-2", "sokoban-push-7x7-1", "sokoban-push-7x7-2"}) {
+    EXPECT_NE(r.out.find(t), std::string::npos) << t;
+  }
+}
+
+TEST(Cli, EnvShowPrintsRoomAndWritesPng) {
+  const fs::path dir = Temp("show");
+  const Result r = RunSeer("env show --task sokoban-push-5x5-1 --seed 3 --png " + (dir / "r.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  // Five rows of the room in text notation, with one player and one box.
+  int rows = 0, players = 0, boxes = 0;
+  size_t pos = r.out.find('\n') + 1;
+  for (int i = 0; i < 5; ++i) {
+    const size_t end = r.out.find('\n', pos);
+    const std::string line = r.out.substr(pos, end - pos);
+    EXPECT_EQ(line.size(), 5u) << line;
+    rows++;
+    for (char c : line) {
+      players += c == '@' || c == '+';
+      boxes += c == '$' || c == '*';
+    }
+    pos = end + 1;
+  }
+  EXPECT_EQ(rows, 5);
+  EXPECT_EQ(players, 1);
+  EXPECT_EQ(boxes, 1);
+  EXPECT_TRUE(fs::exists(dir / "r.png"));
+  EXPECT_GT(fs::file_size(dir / "r.png"), 100u);
+  // The same seed shows the same room.
+  EXPECT_EQ(RunSeer("env show --task sokoban-push-5x5-1 --seed 3").out.substr(0, pos),
+            r.out.substr(0, pos));
+}
+
+TEST(Cli, EnvPlayAppliesLurd) {
+  const Result r = RunSeer("env play --task sokoban-push-5x5-1 --seed 3 --actions lurd");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("steps 4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("solved no"), std::string::npos) << r.out;
+  const Result bad = RunSeer("env play --task sokoban-push-5x5-1 --seed 3 --actions lux");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("error: "), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("'x'"), std::string::npos) << bad.out;
+}
+
+TEST(Cli, UnknownTaskIsRejected) {
+  const Result r = RunSeer("env show --task sokoban-push-5x5-9");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("error: unknown task 'sokoban-push-5x5-9' (did you mean "
+                       "'sokoban-push-5x5-1'?)"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, UnknownConfigKeyMessage) {
+  const Result r = RunSeer("train train.stesp=10");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out,
+            "error: unknown config key 'train.stesp' (command line); did you mean 'train.steps'? "
+            "valid keys: task, method, seed, threads, name, runs_dir, train.steps, "
+            "train.eval_every, train.eval_episodes, train.checkpoint_keep, "
+            "train.progress_seconds, agent.kind\n");
+}
+
+TEST(Cli, BadConfigValueMessages) {
+  Result r = RunSeer("train threads=0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "error: config key 'threads' (command line): 0 is out of range [1, 256]\n");
+  r = RunSeer("train seed=abc");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "error: config key 'seed' (command line): expected an integer, got 'abc'\n");
+  r = RunSeer("train oops");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "error: argument 'oops' is not of the form key=value\n");
+}
+
+TEST(Cli, PrintConfigShowsResolvedYaml) {
+  const Result r = RunSeer("train --print-config seed=9 train.steps=123");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("seed: 9\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("train:\n  steps: 123\n"), std::string::npos) << r.out;
+}
+
+TEST(Cli, TrainWritesRunDirectoryAndResumes) {
+  const fs::path root = Temp("train");
+  const std::string common = "runs_dir=" + root.string() + " name=smoke seed=2 train.eval_every=500 train.eval_episodes=2";
+  Result r = RunSeer("train " + common + " train.steps=1000");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("BLAS: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("threads: torch 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final evaluation return"), std::string::npos) << r.out;
+  const fs::path dir = root / "sokoban-push-5x5-1" / "random" / "smoke";
+  for (const char* f : {"config.yaml", "train.csv", "eval.csv", "log.txt", "checkpoints/LATEST"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  // Not on a terminal: plain progress lines, no carriage returns.
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);
+  // The same name again is refused; --resume extends the run.
+  r = RunSeer("train " + common + " train.steps=1000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("already exists"), std::string::npos) << r.out;
+  r = RunSeer("train --resume " + dir.string() + " train.steps=2000");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("resumed from"), std::string::npos) << r.out;
+  const auto eval = seer::ReadCsv((dir / "eval.csv").string());
+  EXPECT_EQ(eval.rows.size(), 4u);
+  r = RunSeer("train --resume " + dir.string() + " seed=3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("only train.steps may be given"), std::string::npos) << r.out;
+  r = RunSeer("train --resume " + (root / "nope").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("is not a directory"), std::string::npos) << r.out;
+}
+
+}  // namespace
