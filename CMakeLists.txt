@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Programs, tests and benchmarks land in build/ itself: build/seer, build/sokoban_bench, ...
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 option(SEER_BUILD_TESTS "Build the test suite" ON)
 option(SEER_BUILD_BENCH "Build the benchmarks (bench/)" ON)

@@ -51,12 +51,14 @@ void BM_MlpUpdate(benchmark::State& state) {
   torch::optim::Adam opt(net->parameters(), 1e-3);
   const auto x = torch::randn({kBatch, kIn});
   const auto y = torch::randn({kBatch, kOut});
-  for (auto _ : state) {
+  auto step = [&] {
     opt.zero_grad();
     const auto loss = (net->forward(x) - y).pow(2).mean();
     loss.backward();
     opt.step();
-  }
+  };
+  for (int i = 0; i < 20; ++i) step();  // warm-up: thread pool start, allocator
+  for (auto _ : state) step();
   state.counters["GFLOP/s"] = benchmark::Counter(MlpFlops() / 1e9 * state.iterations(),
                                                  benchmark::Counter::kIsRate);
 }

@@ -31,7 +31,7 @@ BlasInfo QueryBlas() {
   }
   if (auto get_config = Lookup<char* (*)()>("openblas_get_config")) {
     info.is_openblas = true;
-    info.name = std::string("OpenBLAS ") + get_config();
+    info.name = get_config();  // "OpenBLAS 0.3.21 ... USE_OPENMP ..."
     auto get_parallel = Lookup<int (*)()>("openblas_get_parallel");
     const int p = get_parallel ? get_parallel() : -1;
     info.parallel = p == 0 ? "sequential" : p == 1 ? "pthreads" : p == 2 ? "OpenMP" : "unknown";
