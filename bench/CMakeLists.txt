@@ -4,3 +4,10 @@ target_link_libraries(sokoban_bench PRIVATE seer_envs benchmark::benchmark)
 add_executable(threads_bench threads_bench.cc)
 target_link_libraries(threads_bench PRIVATE seer_nn benchmark::benchmark)
 target_precompile_headers(threads_bench REUSE_FROM seer_torch_pch)
+
+add_executable(pref_bench pref_bench.cc)
+target_link_libraries(pref_bench PRIVATE seer_pref benchmark::benchmark)
+target_precompile_headers(pref_bench REUSE_FROM seer_torch_pch)
+
+add_executable(mujoco_bench mujoco_bench.cc)
+target_link_libraries(mujoco_bench PRIVATE seer_mujoco benchmark::benchmark)

@@ -9,6 +9,7 @@ packages=(
   libtorch-dev libopenblas0-openmp
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev libqhull-dev libosmesa6-dev libwebp-dev
 )
 
 sudo=""

@@ -11,6 +11,7 @@
 
 #include "seer/core/error.h"
 #include "seer/core/run_dir.h"
+#include "seer/envs/mujoco/video.h"
 #include "seer/envs/registry.h"
 #include "seer/envs/sokoban/sokoban.h"
 #include "seer/nn/runtime.h"
@@ -138,6 +139,31 @@ int EnvPlay(const std::string& task, uint64_t seed, const std::string& actions,
   return 0;
 }
 
+// `seer env video`: one episode under a policy as an animated WebP (clips for labellers).
+int EnvVideo(const std::string& task, VideoOptions options, const std::string& size,
+             const std::string& out) {
+  // --size is WxH, or N for N x N.
+  const size_t x = size.find('x');
+  try {
+    size_t used = 0;
+    options.width = std::stoi(size.substr(0, x), &used);
+    options.height = x == std::string::npos ? options.width : std::stoi(size.substr(x + 1));
+    if (used != (x == std::string::npos ? size.size() : x)) throw std::invalid_argument(size);
+  } catch (const std::exception&) {
+    throw Error("--size: expected WxH (e.g. 480x480), got '" + size + "'");
+  }
+  if (options.width < 8 || options.height < 8 || options.width > 4096 || options.height > 4096) {
+    throw Error("--size: each side must be 8..4096 pixels, got '" + size + "'");
+  }
+  auto env = MakeEnv(task);
+  const VideoSummary v = RecordVideo(*env, options, out);
+  std::printf("wrote %s (%dx%d, %d frames at %.4g fps, %d steps, every %d step%s shown) | "
+              "return %.2f | %s\n",
+              out.c_str(), options.width, options.height, v.frames, v.fps, v.steps, v.step_stride,
+              v.step_stride == 1 ? "" : "s", v.episode_return, v.end.c_str());
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"seer: preference-based reinforcement learning (SEER, PEBBLE and baselines)"};
   app.require_subcommand(1);
@@ -152,7 +178,7 @@ int Main(int argc, char** argv) {
   train->add_option("--config-dir", config_dir, "folder of YAML presets (default: the source's configs/)");
   train->add_flag("--print-config", print_config, "print the resolved config and exit");
 
-  auto* env = app.add_subcommand("env", "environments: list, show, play");
+  auto* env = app.add_subcommand("env", "environments: list, show, play, video");
   env->require_subcommand(1);
   env->add_subcommand("list", "list the registered tasks");
   std::string task;
@@ -169,6 +195,21 @@ int Main(int argc, char** argv) {
   }
   play->add_option("--actions", actions,
                    "LURD string: l/u/r/d move, L/U/R/D push (e.g. \"rrU\")")->required();
+  VideoOptions video_options;
+  std::string video_size = "480x480", video_out;
+  auto* video = env->add_subcommand("video", "record an episode as an animated WebP clip");
+  video->add_option("--task", task, "task name (seer env list)")->required();
+  video->add_option("--seed", video_options.seed, "seed of the episode and the policy")
+      ->default_val(0);
+  video->add_option("--policy", video_options.policy, "random or zero")->default_val("random");
+  video->add_option("--out", video_out, "animated WebP file to write")->required();
+  video->add_option("--frames", video_options.frames, "frames to record (0: the whole episode)")
+      ->default_val(0);
+  video->add_option("--size", video_size, "frame size WxH")->default_val("480x480");
+  video->add_option("--camera", video_options.camera,
+                    "camera name (MuJoCo tasks; default: the task's)");
+  video->add_option("--fps", video_options.fps, "frame rate (0: real time, at most 50 fps)")
+      ->default_val(0);
   auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
 
   CLI11_PARSE(app, argc, argv);
@@ -182,6 +223,7 @@ int Main(int argc, char** argv) {
     if (env->get_subcommand("list")->parsed()) return EnvList();
     if (show->parsed()) return EnvShow(task, seed, png, size);
     if (play->parsed()) return EnvPlay(task, seed, actions, png, size);
+    if (video->parsed()) return EnvVideo(task, video_options, video_size, video_out);
   }
   return 0;
 }

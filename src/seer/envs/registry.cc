@@ -2,6 +2,7 @@
 
 #include "seer/core/error.h"
 #include "seer/core/strings.h"
+#include "seer/envs/mujoco/dmc.h"
 #include "seer/envs/sokoban/sokoban.h"
 
 namespace seer {
@@ -11,6 +12,9 @@ const std::vector<TaskInfo>& Tasks() {
     std::vector<TaskInfo> t;
     for (const SokobanTask& s : SokobanTasks()) {
       t.push_back({s.name, s.description, [s] { return std::make_unique<SokobanEnv>(s); }});
+    }
+    for (const DmcTask& d : DmcTasks()) {
+      t.push_back({d.name, d.description, [d] { return DmcEnv::Make(d); }});
     }
     return t;
   }();

@@ -1,0 +1,136 @@
+// Preference-learning benchmarks (DMC-like shapes: obs 17, act 6, segments of 50):
+//   - reward ensemble training, one epoch over 100 and 1000 labels;
+//   - disagreement query selection (128 of 1280 candidates) over 100k stored transitions, with
+//     the members' predictions cached by relabeling (what the trainer does) and recomputed;
+//   - relabeling 1M transitions with the 3-member ensemble.
+// Each figure is printed with its achieved GFLOP/s and the ratio to a same-run matrix product of
+// the network's shapes (the arithmetic floor). Peer figures: shared/reference/performance.md.
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "seer/nn/runtime.h"
+#include "seer/pref/reward_model.h"
+#include "seer/pref/teacher.h"
+
+namespace {
+
+using namespace seer;
+
+constexpr int64_t kObs = 17, kAct = 6, kH = 50, kHidden = 256;
+const StepLayout kLayout{.obs_size = kObs, .act_size = kAct};
+
+// Multiply-adds × 2 of one member's forward pass for one (s, a) row.
+double ForwardFlopsPerRow() {
+  return 2.0 * ((kObs + kAct) * kHidden + 2 * kHidden * kHidden + kHidden);
+}
+
+EpisodeStore MakeStore(int episodes, int length, uint64_t seed) {
+  EpisodeStore store(kLayout, episodes);
+  Rng rng(seed);
+  std::vector<float> s(kObs), a(kAct);
+  for (int e = 0; e < episodes; ++e) {
+    store.BeginEpisode(e, {});
+    for (int t = 0; t < length; ++t) {
+      for (auto& x : s) x = static_cast<float>(rng.Normal());
+      for (auto& x : a) x = static_cast<float>(rng.Uniform(-1, 1));
+      store.AddStep(ObsView{DType::kFloat32, s.data(), nullptr, kObs}, Action::Continuous(a),
+                    s[0] + a[0]);
+    }
+    store.EndEpisode();
+  }
+  return store;
+}
+
+// GFLOP/s of a same-shape matrix product: [rows, 256] × [256, 256].
+double MatmulGflops(int64_t rows) {
+  const auto x = torch::randn({rows, kHidden}), w = torch::randn({kHidden, kHidden});
+  for (int i = 0; i < 3; ++i) x.mm(w);
+  const int reps = 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < reps; ++i) benchmark::DoNotOptimize(x.mm(w));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return 2.0 * rows * kHidden * kHidden * reps / s / 1e9;
+}
+
+void Report(benchmark::State& state, double flops_per_iter, int64_t matmul_rows) {
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(flops_per_iter / 1e9 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["matmul_GFLOP/s"] = MatmulGflops(matmul_rows);
+}
+
+void BM_RewardTrainEpoch(benchmark::State& state) {
+  SetThreads(1);
+  const int labels = static_cast<int>(state.range(0));
+  const EpisodeStore store = MakeStore(100, 200, 1);
+  Rng rng(2);
+  const auto pairs = DrawCandidates(store, labels, kH, rng);
+  const auto y = ScriptedTeacher(TeacherConfig{}).LabelPairs(pairs, rng);
+  PreferenceDataset data(kLayout, kH);
+  for (int i = 0; i < labels; ++i) data.Add(pairs[i], y[i]);
+  RewardModelConfig c;
+  c.max_epochs = 1;
+  c.stop_accuracy = 2.0;  // never stop early: time exactly one epoch
+  Rng init(3);
+  RewardEnsemble model(kLayout, {kObs}, c, init);
+  for (auto _ : state) model.Train(data, rng);
+  // Forward + backward ≈ 3 forward passes, for every (s, a) row of every pair, every member.
+  Report(state, 3.0 * ForwardFlopsPerRow() * labels * 2 * kH * c.members, 128 * 2 * kH);
+}
+BENCHMARK(BM_RewardTrainEpoch)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_DisagreementCached(benchmark::State& state) {
+  SetThreads(1);
+  EpisodeStore store = MakeStore(100, 1000, 4);  // 100k transitions
+  Rng init(5), rng(6);
+  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
+  model.Relabel(store);  // done after every reward update anyway
+  const QueryConfig q{QuerySampling::kDisagreement, 128, 10, kH};
+  const PairScorer scorer = CachedScorer(store, model.members());
+  for (auto _ : state) benchmark::DoNotOptimize(SelectQueries(store, q, rng, scorer));
+}
+BENCHMARK(BM_DisagreementCached)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_DisagreementRecomputed(benchmark::State& state) {
+  SetThreads(1);
+  const EpisodeStore store = MakeStore(100, 1000, 4);
+  Rng init(5), rng(6);
+  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
+  const QueryConfig q{QuerySampling::kDisagreement, 128, 10, kH};
+  const PairScorer scorer = [&](const std::vector<SegmentPair>& p) {
+    return model.Probabilities(p);
+  };
+  for (auto _ : state) benchmark::DoNotOptimize(SelectQueries(store, q, rng, scorer));
+  Report(state, ForwardFlopsPerRow() * 1280 * 2 * kH * 3, 16384);
+}
+BENCHMARK(BM_DisagreementRecomputed)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Relabel1M(benchmark::State& state) {
+  SetThreads(1);
+  const int64_t n = 1000000;
+  std::vector<uint8_t> obs(n * kObs * 4);
+  std::vector<float> act(n * kAct), out(n * 3);
+  {
+    Rng rng(7);
+    auto* o = reinterpret_cast<float*>(obs.data());
+    for (int64_t i = 0; i < n * kObs; ++i) o[i] = static_cast<float>(rng.Normal());
+    for (auto& x : act) x = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  Rng init(8);
+  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
+  for (auto _ : state) model.PredictMembers(obs.data(), act.data(), n, out.data());
+  Report(state, ForwardFlopsPerRow() * n * 3, 16384);
+}
+BENCHMARK(BM_Relabel1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  seer::SetThreads(1);
+  std::printf("%s\n", seer::RuntimeBanner().c_str());
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}

@@ -1,0 +1,526 @@
+#include "seer/envs/mujoco/dmc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "seer/core/bytes.h"
+#include "seer/core/error.h"
+#include "seer/envs/mujoco/tolerance.h"
+
+namespace seer {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kEpisodeSteps = 1000;
+// Tag of the state layout below (bump when it changes).
+constexpr uint32_t kStateVersion = 0x444d4301;  // "DMC" 1
+
+DmcTask MakeTask(std::string name, std::string description, DmcDomain domain, std::string model,
+                 int n_sub_steps, int observation_size) {
+  DmcTask t;
+  t.name = std::move(name);
+  t.description = std::move(description);
+  t.domain = domain;
+  t.model = std::move(model);
+  t.n_sub_steps = n_sub_steps;
+  t.observation_size = observation_size;
+  t.max_steps = kEpisodeSteps;
+  t.camera = "side";
+  return t;
+}
+
+// ---- Cheetah run ------------------------------------------------------------------------------
+
+class CheetahRun : public DmcEnv {
+ public:
+  explicit CheetahRun(DmcTask task) : DmcEnv(std::move(task)) {
+    speed_adr_ = SensorAdr("torso_subtreelinvel", 3);
+  }
+
+  double Reward() const override {
+    // Run at 10 m/s or faster; linearly less down to standing still.
+    const double speed = data()->sensordata[speed_adr_];
+    return Tolerance(speed, kRunSpeed, kInf, kRunSpeed, Sigmoid::kLinear, 0.0);
+  }
+
+ protected:
+  void InitializeEpisode(Rng& rng) override {
+    // Random joint angles, then let the cheetah settle for 200 physics steps at zero control.
+    RandomizeJoints(rng, /*unlimited_hinges=*/false);
+    for (int i = 0; i < kSettleSteps; ++i) mj_step(model(), mutable_data());
+    mutable_data()->time = 0.0;
+  }
+
+  void WriteObservation(float* out) const override {
+    // position: qpos without rootx (8); velocity: qvel (9).
+    const mjModel* m = model();
+    const mjData* d = data();
+    for (int i = 1; i < m->nq; ++i) *out++ = static_cast<float>(d->qpos[i]);
+    for (int i = 0; i < m->nv; ++i) *out++ = static_cast<float>(d->qvel[i]);
+  }
+
+ private:
+  static constexpr double kRunSpeed = 10.0;
+  static constexpr int kSettleSteps = 200;
+  int speed_adr_ = 0;
+};
+
+// ---- Walker walk ------------------------------------------------------------------------------
+
+class WalkerWalk : public DmcEnv {
+ public:
+  explicit WalkerWalk(DmcTask task) : DmcEnv(std::move(task)) {
+    torso_ = BodyId("torso");
+    speed_adr_ = SensorAdr("torso_subtreelinvel", 3);
+    SEER_CHECK(model()->nbody == kBodies + 1) << "walker.xml: expected 7 bodies";
+  }
+
+  double Reward() const override {
+    const mjData* d = data();
+    const double height = d->xpos[3 * torso_ + 2];
+    const double upright_zz = d->xmat[9 * torso_ + 8];
+    // Stand: torso above 1.2 m (gaussian fall-off over 0.6 m) and upright.
+    const double standing = Tolerance(height, kStandHeight, kInf, kStandHeight / 2);
+    const double upright = (1.0 + upright_zz) / 2.0;
+    const double stand = (3.0 * standing + upright) / 4.0;
+    // Walk: horizontal speed of the centre of mass at 1 m/s or more.
+    const double vx = d->sensordata[speed_adr_];
+    const double move = Tolerance(vx, kWalkSpeed, kInf, kWalkSpeed / 2, Sigmoid::kLinear, 0.5);
+    return stand * (5.0 * move + 1.0) / 6.0;
+  }
+
+ protected:
+  void InitializeEpisode(Rng& rng) override { RandomizeJoints(rng, /*unlimited_hinges=*/true); }
+
+  void WriteObservation(float* out) const override {
+    const mjModel* m = model();
+    const mjData* d = data();
+    // orientations: xx and xz of each body's rotation matrix (14).
+    for (int b = 1; b <= kBodies; ++b) {
+      *out++ = static_cast<float>(d->xmat[9 * b + 0]);
+      *out++ = static_cast<float>(d->xmat[9 * b + 2]);
+    }
+    // height: the torso's z (1); velocity: qvel (9).
+    *out++ = static_cast<float>(d->xpos[3 * torso_ + 2]);
+    for (int i = 0; i < m->nv; ++i) *out++ = static_cast<float>(d->qvel[i]);
+  }
+
+ private:
+  static constexpr int kBodies = 7;
+  static constexpr double kStandHeight = 1.2;
+  static constexpr double kWalkSpeed = 1.0;
+  int torso_ = 0;
+  int speed_adr_ = 0;
+};
+
+// ---- Quadruped walk ---------------------------------------------------------------------------
+
+class QuadrupedWalk : public DmcEnv {
+ public:
+  explicit QuadrupedWalk(DmcTask task) : DmcEnv(std::move(task)) {
+    const mjModel* m = model();
+    torso_ = BodyId("torso");
+    root_ = JointId("root");
+    SEER_CHECK(m->jnt_type[root_] == mjJNT_FREE) << "quadruped.xml: root is not a free joint";
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_type[j] == mjJNT_HINGE) hinges_.push_back(j);
+    }
+    SEER_CHECK(hinges_.size() == kHinges && m->na == kActuators)
+        << "quadruped.xml: expected 16 hinges and 12 activations";
+    velocimeter_adr_ = SensorAdr("velocimeter", 3);
+    // IMU and toe loads, in the model's sensor order.
+    for (int s = 0; s < m->nsensor; ++s) {
+      const int type = m->sensor_type[s];
+      if (type == mjSENS_ACCELEROMETER || type == mjSENS_GYRO) imu_.push_back(s);
+      if (type == mjSENS_FORCE || type == mjSENS_TORQUE) force_torque_.push_back(s);
+    }
+    SEER_CHECK(imu_.size() == 2 && force_torque_.size() == 8)
+        << "quadruped.xml: expected an accelerometer, a gyro and 8 toe force/torque sensors";
+  }
+
+  double Reward() const override {
+    // Upright (linear in the torso's zz) times moving forward at 0.5 m/s in the torso frame.
+    const double upright =
+        Tolerance(TorsoUpright(), kUprightBound, kInf, 1.0 + kUprightBound, Sigmoid::kLinear, 0.0);
+    const double vx = data()->sensordata[velocimeter_adr_];
+    const double move = Tolerance(vx, kWalkSpeed, kInf, kWalkSpeed, Sigmoid::kLinear, 0.5);
+    return upright * move;
+  }
+
+ protected:
+  void InitializeEpisode(Rng& rng) override {
+    // A uniformly random orientation, at the lowest height (1 cm steps) free of contacts.
+    double quat[4];
+    for (double& q : quat) q = rng.Normal();
+    mju_normalize4(quat);
+    mjData* d = mutable_data();
+    const int adr = model()->jnt_qposadr[root_];
+    double z = 0.0;
+    for (int attempt = 0;; ++attempt) {
+      if (attempt >= kMaxHeightAttempts) {
+        throw Error(task().name + ": no contact-free initial height found");
+      }
+      mj_resetData(model(), d);
+      d->qpos[adr + 0] = 0.0;
+      d->qpos[adr + 1] = 0.0;
+      d->qpos[adr + 2] = z;
+      mju_copy4(d->qpos + adr + 3, quat);
+      ForwardWithoutActuation();
+      if (d->ncon == 0) break;
+      z += kHeightStep;
+    }
+  }
+
+  void WriteObservation(float* out) const override {
+    const mjModel* m = model();
+    const mjData* d = data();
+    // egocentric_state: hinge angles (16), hinge velocities (16), activations (12).
+    for (int j : hinges_) *out++ = static_cast<float>(d->qpos[m->jnt_qposadr[j]]);
+    for (int j : hinges_) *out++ = static_cast<float>(d->qvel[m->jnt_dofadr[j]]);
+    for (int i = 0; i < m->na; ++i) *out++ = static_cast<float>(d->act[i]);
+    // torso_velocity (3), torso_upright (1).
+    for (int i = 0; i < 3; ++i) *out++ = static_cast<float>(d->sensordata[velocimeter_adr_ + i]);
+    *out++ = static_cast<float>(TorsoUpright());
+    // imu: accelerometer then gyro (6).
+    for (int s : imu_) {
+      for (int i = 0; i < m->sensor_dim[s]; ++i) {
+        *out++ = static_cast<float>(d->sensordata[m->sensor_adr[s] + i]);
+      }
+    }
+    // force_torque: arcsinh of the toe forces then torques (24).
+    for (int s : force_torque_) {
+      for (int i = 0; i < m->sensor_dim[s]; ++i) {
+        *out++ = static_cast<float>(std::asinh(d->sensordata[m->sensor_adr[s] + i]));
+      }
+    }
+  }
+
+ private:
+  static constexpr size_t kHinges = 16;
+  static constexpr int kActuators = 12;
+  static constexpr double kWalkSpeed = 0.5;
+  static constexpr double kUprightBound = 1.0;  // cos of the allowed deviation (0 degrees)
+  static constexpr double kHeightStep = 0.01;
+  static constexpr int kMaxHeightAttempts = 10000;
+
+  double TorsoUpright() const { return data()->xmat[9 * torso_ + 8]; }
+
+  int torso_ = 0;
+  int root_ = 0;
+  int velocimeter_adr_ = 0;
+  std::vector<int> hinges_, imu_, force_torque_;
+};
+
+}  // namespace
+
+// ---- Task list --------------------------------------------------------------------------------
+
+const std::vector<DmcTask>& DmcTasks() {
+  static const std::vector<DmcTask> tasks = {
+      MakeTask("dmc-cheetah-run",
+               "DMC cheetah run: planar cheetah, 6 motors, 17-d state, 1000 steps of 0.01 s",
+               DmcDomain::kCheetah, "cheetah.xml", 1, 17),
+      MakeTask("dmc-walker-walk",
+               "DMC walker walk: planar biped, 6 motors, 24-d state, 1000 steps of 0.025 s",
+               DmcDomain::kWalker, "walker.xml", 10, 24),
+      MakeTask("dmc-quadruped-walk",
+               "DMC quadruped walk: 3-D quadruped, 12 servos, 78-d state, 1000 steps of 0.02 s",
+               DmcDomain::kQuadruped, "quadruped.xml", 4, 78),
+  };
+  return tasks;
+}
+
+std::unique_ptr<DmcEnv> DmcEnv::Make(const DmcTask& task) {
+  switch (task.domain) {
+    case DmcDomain::kCheetah:
+      return std::make_unique<CheetahRun>(task);
+    case DmcDomain::kWalker:
+      return std::make_unique<WalkerWalk>(task);
+    case DmcDomain::kQuadruped:
+      return std::make_unique<QuadrupedWalk>(task);
+  }
+  throw Error("unknown DMC domain of task " + task.name);
+}
+
+// ---- Construction -----------------------------------------------------------------------------
+
+DmcEnv::DmcEnv(DmcTask task)
+    : task_(std::move(task)),
+      spec_{task_.name,
+            Box(-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                {task_.observation_size}),
+            Box(-1.0f, 1.0f, {1}), task_.max_steps},
+      model_(LoadBuiltinModel(task_.model)),
+      data_(MakeData(model_.get())),
+      obs_(task_.observation_size, 0.0f) {
+  const mjModel* m = model_.get();
+  SEER_CHECK(task_.n_sub_steps >= 1 && task_.max_steps >= 1) << "bad DMC task " << task_.name;
+  // The agent's actions are [-1, 1]^nu; each actuator's ctrlrange is where they land.
+  spec_.action = Box(-1.0f, 1.0f, {m->nu});
+  for (int i = 0; i < m->nu; ++i) {
+    if (!m->actuator_ctrllimited[i]) {
+      throw Error(task_.model + ": actuator " + std::to_string(i) + " has no ctrlrange");
+    }
+    ctrl_low_.push_back(m->actuator_ctrlrange[2 * i]);
+    ctrl_high_.push_back(m->actuator_ctrlrange[2 * i + 1]);
+  }
+  CameraId(task_.camera);  // the default camera must exist
+}
+
+DmcEnv::~DmcEnv() = default;
+
+int DmcEnv::BodyId(std::string_view name) const {
+  const int id = mj_name2id(model_.get(), mjOBJ_BODY, std::string(name).c_str());
+  if (id < 0) throw Error(task_.model + ": no body named '" + std::string(name) + "'");
+  return id;
+}
+
+int DmcEnv::JointId(std::string_view name) const {
+  const int id = mj_name2id(model_.get(), mjOBJ_JOINT, std::string(name).c_str());
+  if (id < 0) throw Error(task_.model + ": no joint named '" + std::string(name) + "'");
+  return id;
+}
+
+int DmcEnv::SensorAdr(std::string_view name, int dim) const {
+  const int id = mj_name2id(model_.get(), mjOBJ_SENSOR, std::string(name).c_str());
+  if (id < 0 || model_->sensor_dim[id] != dim) {
+    throw Error(task_.model + ": no " + std::to_string(dim) + "-d sensor named '" +
+                std::string(name) + "'");
+  }
+  return model_->sensor_adr[id];
+}
+
+int DmcEnv::CameraId(std::string_view name) const {
+  const std::string camera(name.empty() ? std::string_view(task_.camera) : name);
+  const int id = mj_name2id(model_.get(), mjOBJ_CAMERA, camera.c_str());
+  if (id < 0) {
+    std::string known;
+    for (const auto& c : CameraNames()) known += (known.empty() ? "" : ", ") + c;
+    throw Error(task_.name + ": no camera named '" + camera + "' (cameras: " + known + ")");
+  }
+  return id;
+}
+
+std::vector<std::string> DmcEnv::CameraNames() const {
+  std::vector<std::string> names;
+  for (int i = 0; i < model_->ncam; ++i)
+    names.emplace_back(mj_id2name(model_.get(), mjOBJ_CAMERA, i));
+  return names;
+}
+
+// ---- Episodes ---------------------------------------------------------------------------------
+
+void DmcEnv::ForwardWithoutActuation() {
+  mjModel* m = model_.get();
+  const int flags = m->opt.disableflags;
+  m->opt.disableflags |= mjDSBL_ACTUATION;
+  mj_forward(m, data_.get());
+  m->opt.disableflags = flags;
+}
+
+void DmcEnv::RandomizeJoints(Rng& rng, bool unlimited_hinges) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  for (int j = 0; j < m->njnt; ++j) {
+    const int type = m->jnt_type[j];
+    if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
+    double& q = d->qpos[m->jnt_qposadr[j]];
+    if (m->jnt_limited[j]) {
+      q = rng.Uniform(m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
+    } else if (type == mjJNT_HINGE && unlimited_hinges) {
+      q = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+    }
+  }
+}
+
+TimeStep DmcEnv::DoReset(uint64_t episode_seed) {
+  Rng rng(episode_seed);
+  mj_resetData(model_.get(), data_.get());
+  ForwardWithoutActuation();
+  InitializeEpisode(rng);
+  ForwardWithoutActuation();
+  num_env_steps_ = 0;
+  started_ = true;
+  terminated_ = truncated_ = false;
+  reason_.clear();
+  WriteObservation(obs_.data());
+  return MakeTimeStep(0.0);
+}
+
+TimeStep DmcEnv::Step(const Action& action) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  // Check everything before touching the state: a rejected action is not a step.
+  if (static_cast<int>(action.values.size()) != m->nu) {
+    throw Error(spec_.name + ": action has " + std::to_string(action.values.size()) +
+                " values, the task needs " + std::to_string(m->nu));
+  }
+  for (size_t i = 0; i < action.values.size(); ++i) {
+    if (!std::isfinite(action.values[i])) {
+      throw Error(spec_.name + ": action value " + std::to_string(i) + " is not finite");
+    }
+  }
+  if (!started_) throw Error(spec_.name + ": Step called before Reset");
+  if (terminated_ || truncated_) {
+    throw Error(spec_.name + ": Step called after the episode ended (" +
+                (terminated_ ? "terminated" : "truncated") + " at step " +
+                std::to_string(num_env_steps_) + "); call Reset first");
+  }
+
+  // dmc2gym: [-1, 1] maps affinely onto ctrlrange (values beyond are clipped, as MuJoCo would).
+  for (int i = 0; i < m->nu; ++i) {
+    const double a = std::clamp(static_cast<double>(action.values[i]), -1.0, 1.0);
+    d->ctrl[i] = ctrl_low_[i] + (a + 1.0) * 0.5 * (ctrl_high_[i] - ctrl_low_[i]);
+  }
+  // dm_control's step: n_sub_steps physics steps, then mj_step1 so that positions and
+  // velocity-dependent quantities match the new qpos/qvel.
+  const MjWarningCounts before = WarningCounts(d);
+  for (int i = 0; i < task_.n_sub_steps; ++i) mj_step(m, d);
+  mj_step1(m, d);
+  ++num_env_steps_;
+
+  // A physics warning (MuJoCo has reset the data on bad qacc) ends the episode.
+  const int warning = NewPhysicsWarning(d, before);
+  if (warning >= 0) {
+    terminated_ = true;
+    reason_ = DescribeWarning(d, warning) + " at step " + std::to_string(num_env_steps_);
+  }
+  truncated_ = !terminated_ && num_env_steps_ >= task_.max_steps;
+  const double reward = Reward();
+  WriteObservation(obs_.data());
+  return MakeTimeStep(reward);
+}
+
+TimeStep DmcEnv::SetPhysicsState(std::span<const double> qpos, std::span<const double> qvel) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  SEER_CHECK(static_cast<int>(qpos.size()) == m->nq && static_cast<int>(qvel.size()) == m->nv)
+      << spec_.name << ": SetPhysicsState needs " << m->nq << " qpos and " << m->nv << " qvel";
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  std::copy(qvel.begin(), qvel.end(), d->qvel);
+  mj_forward(m, d);
+  WriteObservation(obs_.data());
+  return MakeTimeStep(Reward());
+}
+
+TimeStep DmcEnv::MakeTimeStep(double reward) const {
+  TimeStep ts;
+  ts.observation.dtype = DType::kFloat32;
+  ts.observation.f32 = obs_.data();
+  ts.observation.size = static_cast<int64_t>(obs_.size());
+  ts.reward = reward;
+  ts.terminated = terminated_;
+  ts.truncated = truncated_;
+  ts.info.reason = reason_;
+  return ts;
+}
+
+// ---- Rendering --------------------------------------------------------------------------------
+
+Image DmcEnv::Render(int width, int height) const { return Render(width, height, ""); }
+
+Image DmcEnv::Render(int width, int height, std::string_view camera, bool show_robot) const {
+  RenderRequest request{width, height, CameraId(camera), show_robot};
+  if (width < 1 || height < 1) {
+    throw Error(spec_.name + ": Render needs a positive size, got " + std::to_string(width) + "x" +
+                std::to_string(height));
+  }
+  if (!renderer_) renderer_ = std::make_unique<MjRenderer>(model_.get());
+  return renderer_->Render(data_.get(), request);
+}
+
+// ---- State ------------------------------------------------------------------------------------
+
+std::vector<uint8_t> DmcEnv::DoState() const {
+  // Everything the next step depends on (qpos, qvel, act, ctrl, qacc_warmstart, time), and the
+  // sensor readings, whose acceleration-stage values (IMU, toe loads) come from the last
+  // substep and cannot be recomputed from the state.
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  auto vec = [](const mjtNum* p, int n) { return std::vector<double>(p, p + n); };
+  ByteWriter w;
+  w.Put<uint32_t>(kStateVersion);
+  w.Put<uint8_t>(started_);
+  w.Put<uint8_t>(terminated_);
+  w.Put<uint8_t>(truncated_);
+  w.Put<int32_t>(num_env_steps_);
+  w.PutString(reason_);
+  w.Put<double>(d->time);
+  w.PutVector(vec(d->qpos, m->nq));
+  w.PutVector(vec(d->qvel, m->nv));
+  w.PutVector(vec(d->act, m->na));
+  w.PutVector(vec(d->ctrl, m->nu));
+  w.PutVector(vec(d->qacc_warmstart, m->nv));
+  w.PutVector(vec(d->sensordata, m->nsensordata));
+  return w.Take();
+}
+
+TimeStep DmcEnv::DoRestore(std::span<const uint8_t> state) {
+  // Read and check everything into locals first, so bad data leaves the env unchanged.
+  const mjModel* m = model_.get();
+  ByteReader r(state, spec_.name + " state");
+  const uint32_t version = r.Get<uint32_t>();
+  const uint8_t started = r.Get<uint8_t>();
+  const uint8_t terminated = r.Get<uint8_t>();
+  const uint8_t truncated = r.Get<uint8_t>();
+  const int32_t steps = r.Get<int32_t>();
+  std::string reason = r.GetString();
+  const double time = r.Get<double>();
+  const auto qpos = r.GetVector<double>();
+  const auto qvel = r.GetVector<double>();
+  const auto act = r.GetVector<double>();
+  const auto ctrl = r.GetVector<double>();
+  const auto warmstart = r.GetVector<double>();
+  const auto sensordata = r.GetVector<double>();
+  r.ExpectEnd();
+
+  const std::string bad = spec_.name + " state: ";
+  if (version != kStateVersion) throw Error(bad + "unknown layout version");
+  if (started > 1 || terminated > 1 || truncated > 1 || (terminated && truncated) || steps < 0 ||
+      steps > task_.max_steps || (truncated && steps != task_.max_steps) ||
+      (!started && (terminated || truncated || steps != 0))) {
+    throw Error(bad + "invalid episode flags or step count");
+  }
+  if (static_cast<int>(qpos.size()) != m->nq || static_cast<int>(qvel.size()) != m->nv ||
+      static_cast<int>(act.size()) != m->na || static_cast<int>(ctrl.size()) != m->nu ||
+      static_cast<int>(warmstart.size()) != m->nv ||
+      static_cast<int>(sensordata.size()) != m->nsensordata) {
+    throw Error(bad + "array sizes do not match " + task_.model);
+  }
+  auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (!std::isfinite(time) || !finite(qpos) || !finite(qvel) || !finite(act) || !finite(ctrl) ||
+      !finite(warmstart) || !finite(sensordata)) {
+    throw Error(bad + "non-finite physics values");
+  }
+
+  // Rebuild the data: the state, then positions and velocities (mj_step1), then the saved
+  // sensor readings and the solver's warm start.
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  d->time = time;
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  std::copy(qvel.begin(), qvel.end(), d->qvel);
+  std::copy(act.begin(), act.end(), d->act);
+  std::copy(ctrl.begin(), ctrl.end(), d->ctrl);
+  mj_step1(m, d);
+  std::copy(sensordata.begin(), sensordata.end(), d->sensordata);
+  std::copy(warmstart.begin(), warmstart.end(), d->qacc_warmstart);
+
+  started_ = started;
+  terminated_ = terminated;
+  truncated_ = truncated;
+  num_env_steps_ = steps;
+  reason_ = std::move(reason);
+  if (started_) {
+    WriteObservation(obs_.data());
+  } else {
+    std::fill(obs_.begin(), obs_.end(), 0.0f);
+  }
+  return MakeTimeStep(0.0);
+}
+
+}  // namespace seer

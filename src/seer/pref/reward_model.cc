@@ -1,0 +1,341 @@
+#include "seer/pref/reward_model.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "seer/core/error.h"
+#include "seer/nn/mlp.h"
+#include "seer/pref/preference_loss.h"
+
+namespace seer {
+
+namespace {
+
+constexpr int64_t kPredictChunk = 16384;
+
+// One member network: r̂(s, a) ∈ (−1, 1).
+struct MemberImpl : torch::nn::Module {
+  MemberImpl(RewardNet net, const StepLayout& layout, const std::vector<int64_t>& shape,
+             const RewardModelConfig& c)
+      : net(net), shape(shape) {
+    const int64_t act_in = layout.num_actions > 0 ? layout.num_actions : layout.act_size;
+    if (net == RewardNet::kMlp) {
+      mlp = register_module("mlp", Mlp(MlpOptions{.input = layout.obs_size + act_in,
+                                                   .output = 1,
+                                                   .hidden = c.hidden,
+                                                   .depth = c.depth,
+                                                   .activation = Activation::kLeakyReLU,
+                                                   .output_activation = Activation::kTanh}));
+    } else {
+      conv = register_module(
+          "conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(shape[2], c.conv_channels, 3)));
+      const int64_t flat = c.conv_channels * (shape[0] - 2) * (shape[1] - 2);
+      fc1 = register_module("fc1", torch::nn::Linear(flat + act_in, c.conv_hidden));
+      fc2 = register_module("fc2", torch::nn::Linear(c.conv_hidden, 1));
+    }
+  }
+
+  // obs: [N, obs_size] floats; act: [N, act_in]. Returns [N].
+  torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& act) {
+    if (net == RewardNet::kMlp) return mlp->forward(torch::cat({obs, act}, 1)).squeeze(1);
+    const int64_t n = obs.size(0);
+    auto x = obs.view({n, shape[0], shape[1], shape[2]}).permute({0, 3, 1, 2});
+    x = torch::relu(conv->forward(x)).flatten(1);
+    x = torch::relu(fc1->forward(torch::cat({x, act}, 1)));
+    return torch::tanh(fc2->forward(x)).squeeze(1);
+  }
+
+  RewardNet net;
+  std::vector<int64_t> shape;
+  Mlp mlp{nullptr};
+  torch::nn::Conv2d conv{nullptr};
+  torch::nn::Linear fc1{nullptr}, fc2{nullptr};
+};
+TORCH_MODULE(Member);
+
+// PyTorch's default initialisation (uniform ±1/sqrt(fan_in) for weights and biases of Linear and
+// Conv2d layers), drawn from a generator seeded by the run's Rng instead of torch's global one.
+void InitMember(Member& m, Rng& rng) {
+  auto gen = at::detail::createCPUGenerator(rng.Next());
+  torch::NoGradGuard no_grad;
+  for (auto& module : m->modules(/*include_self=*/false)) {
+    torch::Tensor w, b;
+    if (auto* l = module->as<torch::nn::Linear>()) {
+      w = l->weight, b = l->bias;
+    } else if (auto* c = module->as<torch::nn::Conv2d>()) {
+      w = c->weight, b = c->bias;
+    } else {
+      continue;
+    }
+    const double fan_in = static_cast<double>(w[0].numel());
+    const double bound = 1.0 / std::sqrt(fan_in);
+    w.uniform_(-bound, bound, gen);
+    if (b.defined()) b.uniform_(-bound, bound, gen);
+  }
+}
+
+}  // namespace
+
+struct RewardEnsemble::Impl {
+  StepLayout layout;
+  std::vector<int64_t> shape;
+  mutable std::vector<Member> members;  // forward() is not const in libtorch
+  std::unique_ptr<torch::optim::Adam> opt;
+  torch::Tensor obs_low, obs_scale;  // uint8 decoding: low + scale · byte
+
+  // Observation rows [n, obs_bytes] as floats [n, obs_size].
+  torch::Tensor Obs(const torch::Tensor& rows) const {
+    if (layout.obs_dtype == DType::kUint8) return rows.to(torch::kFloat32) * obs_scale + obs_low;
+    return rows.view(torch::kFloat32);
+  }
+  torch::Tensor ObsFromPtr(const uint8_t* obs, int64_t n) const {
+    auto rows = torch::from_blob(const_cast<uint8_t*>(obs), {n, layout.obs_bytes()}, torch::kUInt8);
+    return Obs(rows);
+  }
+  // Action rows [n, act_size] as network input (one-hot for discrete actions).
+  torch::Tensor Act(const torch::Tensor& act) const {
+    if (layout.num_actions > 0) {
+      return torch::one_hot(act.view({-1}).to(torch::kLong), layout.num_actions)
+          .to(torch::kFloat32);
+    }
+    return act;
+  }
+  torch::Tensor ActFromPtr(const float* act, int64_t n) const {
+    return Act(torch::from_blob(const_cast<float*>(act), {n, layout.act_size}, torch::kFloat32));
+  }
+
+  // Segment sums of each member for pairs: [M, P, 2].
+  torch::Tensor SegmentSums(const std::vector<SegmentPair>& pairs) const {
+    const int64_t P = pairs.size();
+    if (P == 0) return torch::zeros({static_cast<int64_t>(members.size()), 0, 2});
+    const int64_t H = pairs[0].first.length, ob = layout.obs_bytes(), as = layout.act_size;
+    auto obs = torch::empty({P * 2 * H, ob}, torch::kUInt8);
+    auto act = torch::empty({P * 2 * H, as}, torch::kFloat32);
+    auto mask = torch::empty({P, 2, H}, torch::kFloat32);
+    for (int64_t i = 0; i < P; ++i) {
+      int side = 0;
+      for (const Segment* s : {&pairs[i].first, &pairs[i].second}) {
+        SEER_CHECK(s->length == H) << "pairs must have one segment length";
+        const int64_t row = (i * 2 + side) * H;
+        std::memcpy(obs.data_ptr<uint8_t>() + row * ob, s->obs.data(), H * ob);
+        std::memcpy(act.data_ptr<float>() + row * as, s->act.data(), H * as * sizeof(float));
+        std::memcpy(mask.data_ptr<float>() + (i * 2 + side) * H, s->mask.data(), H * sizeof(float));
+        ++side;
+      }
+    }
+    torch::InferenceMode guard;
+    const auto o = Obs(obs), a = Act(act);
+    std::vector<torch::Tensor> out;
+    for (auto& m : members) {
+      std::vector<torch::Tensor> parts;
+      for (int64_t r = 0; r < o.size(0); r += kPredictChunk) {
+        const int64_t e = std::min(o.size(0), r + kPredictChunk);
+        parts.push_back(m->forward(o.slice(0, r, e), a.slice(0, r, e)));
+      }
+      out.push_back((torch::cat(parts).view({P, 2, H}) * mask).sum(2));
+    }
+    return torch::stack(out);
+  }
+};
+
+RewardEnsemble::RewardEnsemble(const StepLayout& layout, std::vector<int64_t> obs_shape,
+                               RewardModelConfig config, Rng& init_rng)
+    : config_(config), impl_(std::make_unique<Impl>()) {
+  SEER_CHECK(config.members >= 1) << "reward model needs at least one member";
+  impl_->layout = layout;
+  impl_->shape = obs_shape;
+  net_ = obs_shape.size() == 3 && layout.obs_dtype == DType::kUint8 ? RewardNet::kConv
+                                                                     : RewardNet::kMlp;
+  if (net_ == RewardNet::kConv) {
+    SEER_CHECK(obs_shape[0] >= 3 && obs_shape[1] >= 3) << "conv encoder needs images >= 3x3";
+  }
+  std::vector<torch::Tensor> params;
+  for (int m = 0; m < config.members; ++m) {
+    Member member(net_, layout, obs_shape, config);
+    InitMember(member, init_rng);
+    for (const auto& p : member->parameters()) params.push_back(p);
+    impl_->members.push_back(member);
+  }
+  impl_->opt = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(config.lr));
+  // uint8 observations of seer's image tasks decode as byte / 255 (Box(0, 1)).
+  impl_->obs_low = torch::zeros({layout.obs_size});
+  impl_->obs_scale = torch::full({layout.obs_size}, 1.0f / 255.0f);
+}
+
+RewardEnsemble::~RewardEnsemble() = default;
+
+void RewardEnsemble::PredictMembers(const uint8_t* obs, const float* act, int64_t n,
+                                    float* out) const {
+  torch::InferenceMode guard;
+  const int M = members();
+  const int64_t ob = impl_->layout.obs_bytes(), as = impl_->layout.act_size;
+  for (int64_t r = 0; r < n; r += kPredictChunk) {
+    const int64_t len = std::min(kPredictChunk, n - r);
+    const auto o = impl_->ObsFromPtr(obs + r * ob, len);
+    const auto a = impl_->ActFromPtr(act + r * as, len);
+    std::vector<torch::Tensor> cols;
+    for (auto& m : impl_->members) cols.push_back(m->forward(o, a));
+    // [len, M], step-major.
+    const auto block = torch::stack(cols, 1).contiguous();
+    std::memcpy(out + r * M, block.data_ptr<float>(), len * M * sizeof(float));
+  }
+}
+
+void RewardEnsemble::Predict(const uint8_t* obs, const float* act, int64_t n, float* out) const {
+  torch::InferenceMode guard;
+  const int64_t ob = impl_->layout.obs_bytes(), as = impl_->layout.act_size;
+  for (int64_t r = 0; r < n; r += kPredictChunk) {
+    const int64_t len = std::min(kPredictChunk, n - r);
+    const auto o = impl_->ObsFromPtr(obs + r * ob, len);
+    const auto a = impl_->ActFromPtr(act + r * as, len);
+    torch::Tensor sum;
+    for (auto& m : impl_->members) {
+      const auto y = m->forward(o, a);
+      sum = sum.defined() ? sum + y : y;
+    }
+    const auto mean = (sum / static_cast<double>(members())).contiguous();
+    std::memcpy(out + r, mean.data_ptr<float>(), len * sizeof(float));
+  }
+}
+
+void RewardEnsemble::Relabel(EpisodeStore& store) const {
+  for (int i = 0; i < store.size(); ++i) {
+    Episode& e = store.mutable_episode(i);
+    e.r_hat.resize(e.length * members());
+    PredictMembers(e.obs.data(), e.act.data(), e.length, e.r_hat.data());
+  }
+}
+
+RewardTrainStats RewardEnsemble::Train(const PreferenceDataset& data, Rng& rng) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RewardTrainStats stats;
+  const int64_t N = data.size();
+  if (N == 0) return stats;
+  const int64_t H = data.segment_length(), ob = impl_->layout.obs_bytes(),
+                as = impl_->layout.act_size;
+  const int M = members();
+  // Views of the whole dataset (no copies): rows of pairs.
+  const auto obs_all = torch::from_blob(const_cast<uint8_t*>(data.obs_data().data()),
+                                        {N, 2 * H * ob}, torch::kUInt8);
+  const auto act_all = torch::from_blob(const_cast<float*>(data.act_data().data()),
+                                        {N, 2 * H * as}, torch::kFloat32);
+  const auto mask_all = torch::from_blob(const_cast<float*>(data.mask_data().data()),
+                                         {N, 2, H}, torch::kFloat32);
+  std::vector<int64_t> labels_v(N);
+  int64_t decisive = 0;
+  for (int64_t i = 0; i < N; ++i) {
+    labels_v[i] = static_cast<int64_t>(data.label(i));
+    decisive += data.label(i) != Label::kEqual;
+  }
+  const auto labels_all = torch::from_blob(labels_v.data(), {N}, torch::kLong);
+
+  std::vector<int64_t> perm(N);
+  std::vector<torch::Tensor> perms(M);
+  for (int epoch = 0; epoch < config_.max_epochs; ++epoch) {
+    // Each member sees the data in its own order (Fisher–Yates from the run's Rng).
+    for (int m = 0; m < M; ++m) {
+      std::iota(perm.begin(), perm.end(), 0);
+      for (int64_t i = N - 1; i > 0; --i) std::swap(perm[i], perm[rng.Below(i + 1)]);
+      perms[m] = torch::from_blob(perm.data(), {N}, torch::kLong).clone();
+    }
+    double loss_sum = 0;
+    std::vector<int64_t> correct(M, 0);
+    for (int64_t start = 0; start < N; start += config_.batch) {
+      const int64_t bs = std::min(config_.batch, N - start);
+      impl_->opt->zero_grad();
+      torch::Tensor total;
+      for (int m = 0; m < M; ++m) {
+        const auto idx = perms[m].slice(0, start, start + bs);
+        const auto o = impl_->Obs(obs_all.index_select(0, idx).view({bs * 2 * H, ob}));
+        const auto a = impl_->Act(act_all.index_select(0, idx).view({bs * 2 * H, as}));
+        const auto mask = mask_all.index_select(0, idx);
+        const auto lab = labels_all.index_select(0, idx);
+        const auto logits = (impl_->members[m]->forward(o, a).view({bs, 2, H}) * mask).sum(2);
+        const auto loss = PreferenceLoss(logits, lab, config_.label_smoothing);
+        total = total.defined() ? total + loss : loss;
+        {
+          torch::NoGradGuard ng;
+          const auto pred = logits.argmax(1);
+          correct[m] += ((pred == lab) & (lab != 2)).sum().item<int64_t>();
+        }
+      }
+      total.backward();
+      impl_->opt->step();
+      loss_sum += total.item<double>() * bs;
+    }
+    stats.epochs = epoch + 1;
+    stats.loss = loss_sum / N / M;
+    double acc = 0;
+    for (int m = 0; m < M; ++m) acc += decisive > 0 ? double(correct[m]) / decisive : 1.0;
+    stats.train_accuracy = acc / M;
+    if (stats.train_accuracy > config_.stop_accuracy) break;
+  }
+  stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return stats;
+}
+
+PairProbabilities RewardEnsemble::Probabilities(const std::vector<SegmentPair>& pairs) const {
+  const auto sums = impl_->SegmentSums(pairs);  // [M, P, 2]
+  PairProbabilities out{members(), static_cast<int64_t>(pairs.size()), {}};
+  const auto p = torch::sigmoid(sums.select(2, 0) - sums.select(2, 1)).contiguous();
+  out.p.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+  return out;
+}
+
+double RewardEnsemble::Accuracy(const std::vector<SegmentPair>& pairs,
+                                const std::vector<Label>& labels) const {
+  SEER_CHECK(pairs.size() == labels.size()) << "one label per pair";
+  const auto sums = impl_->SegmentSums(pairs).mean(0);  // [P, 2]
+  int64_t n = 0, correct = 0;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (labels[i] != Label::kFirst && labels[i] != Label::kSecond) continue;
+    const bool first = sums[i][0].item<float>() > sums[i][1].item<float>();
+    correct += first == (labels[i] == Label::kFirst);
+    ++n;
+  }
+  return n > 0 ? static_cast<double>(correct) / n : NAN;
+}
+
+std::vector<uint8_t> RewardEnsemble::Save() const {
+  torch::serialize::OutputArchive archive;
+  for (size_t m = 0; m < impl_->members.size(); ++m) {
+    torch::serialize::OutputArchive sub;
+    impl_->members[m]->save(sub);
+    archive.write("member" + std::to_string(m), sub);
+  }
+  torch::serialize::OutputArchive opt;
+  impl_->opt->save(opt);
+  archive.write("optimizer", opt);
+  std::ostringstream out;
+  archive.save_to(out);
+  const std::string s = out.str();
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+void RewardEnsemble::Load(std::span<const uint8_t> data) {
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(reinterpret_cast<const char*>(data.data()), data.size());
+    for (size_t m = 0; m < impl_->members.size(); ++m) {
+      torch::serialize::InputArchive sub;
+      archive.read("member" + std::to_string(m), sub);
+      impl_->members[m]->load(sub);
+    }
+    torch::serialize::InputArchive opt;
+    archive.read("optimizer", opt);
+    impl_->opt->load(opt);
+  } catch (const c10::Error& e) {
+    throw Error(std::string("reward model: cannot load saved state: ") + e.what_without_backtrace());
+  }
+  // libtorch 1.13 does not restore the learning rate: set it from the config.
+  for (auto& g : impl_->opt->param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.lr);
+  }
+}
+
+}  // namespace seer
