@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/pref/reward_model.h"
 #include "seer/pref/teacher.h"
@@ -75,11 +76,12 @@ void BM_RewardTrainEpoch(benchmark::State& state) {
   c.stop_accuracy = 2.0;  // never stop early: time exactly one epoch
   Rng init(3);
   RewardEnsemble model(kLayout, {kObs}, c, init);
+  model.Train(data, rng);  // warm-up: Adam state, allocator
   for (auto _ : state) model.Train(data, rng);
   // Forward + backward ≈ 3 forward passes, for every (s, a) row of every pair, every member.
   Report(state, 3.0 * ForwardFlopsPerRow() * labels * 2 * kH * c.members, 128 * 2 * kH);
 }
-BENCHMARK(BM_RewardTrainEpoch)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RewardTrainEpoch)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_DisagreementCached(benchmark::State& state) {
   SetThreads(1);
@@ -128,6 +130,7 @@ BENCHMARK(BM_Relabel1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iteration
 }  // namespace
 
 int main(int argc, char** argv) {
+  seer::ConfigureProcess();
   seer::SetThreads(1);
   std::printf("%s\n", seer::RuntimeBanner().c_str());
   benchmark::Initialize(&argc, argv);

@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "seer/nn/mlp.h"
+#include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 
 namespace {
@@ -77,6 +78,7 @@ BENCHMARK(BM_MatMul1024)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseReal
 }  // namespace
 
 int main(int argc, char** argv) {
+  seer::ConfigureProcess();
   std::printf("%s\n", seer::RuntimeBanner().c_str());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

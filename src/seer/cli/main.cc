@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "seer/core/error.h"
+#include "seer/core/process.h"
 #include "seer/core/run_dir.h"
 #include "seer/envs/mujoco/video.h"
 #include "seer/envs/registry.h"
@@ -232,6 +233,7 @@ int Main(int argc, char** argv) {
 }  // namespace seer
 
 int main(int argc, char** argv) {
+  seer::ConfigureProcess();
   try {
     return seer::Main(argc, argv);
   } catch (const seer::Error& e) {

@@ -1,0 +1,13 @@
+// Process-wide settings applied at the start of every seer program (the CLI, tests, benchmarks).
+#pragma once
+
+namespace seer {
+
+// Keeps glibc from returning large freed blocks to the OS. Torch allocates its temporaries
+// (activations of a 16k-row batch are 16 MB) with malloc; by default glibc maps such blocks
+// fresh and unmaps them on free, or trims the heap, so every batch pays page faults (≈12 µs per
+// 4 KiB page here: 50 ms per 16 MB block). Raising the mmap threshold to its maximum (32 MiB) and
+// the trim threshold to 1 GiB keeps those blocks in the heap for reuse (performance.md).
+void ConfigureProcess();
+
+}  // namespace seer
