@@ -16,7 +16,7 @@
 #include "seer/core/env.h"
 #include "seer/core/rng.h"
 #include "seer/core/run_dir.h"
-#include "seer/train/agent.h"
+#include "seer/rl/agent.h"
 #include "seer/train/run_config.h"
 
 namespace seer {

@@ -1,4 +1,4 @@
-#include "seer/train/agent.h"
+#include "seer/rl/agent.h"
 
 #include "seer/core/error.h"
 

@@ -20,6 +20,8 @@ class Agent {
   // An action for `obs`. The returned Action may view memory owned by the agent until the next
   // call. Every random draw comes from `rng`, which the trainer owns and checkpoints.
   virtual Action Act(const ObsView& obs, ActMode mode, Rng& rng) = 0;
+  // Told the environment step before each training Act (exploration schedules).
+  virtual void OnStep(int64_t env_step) {}
   // Stores what the agent needs to continue bit-identically under entries prefixed `prefix`.
   virtual void Save(ArchiveWriter& archive, const std::string& prefix) const = 0;
   virtual void Load(const ArchiveReader& archive, const std::string& prefix) = 0;

@@ -1,0 +1,77 @@
+#include "seer/nn/init.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "seer/core/error.h"
+
+namespace seer {
+
+void InitFanInUniform(torch::nn::Module& module, Rng& rng) {
+  auto gen = at::detail::createCPUGenerator(rng.Next());
+  torch::NoGradGuard no_grad;
+  for (auto& m : module.modules(/*include_self=*/true)) {
+    torch::Tensor w, b;
+    if (auto* l = m->as<torch::nn::Linear>()) {
+      w = l->weight, b = l->bias;
+    } else if (auto* c = m->as<torch::nn::Conv2d>()) {
+      w = c->weight, b = c->bias;
+    } else {
+      continue;
+    }
+    const double bound = 1.0 / std::sqrt(static_cast<double>(w[0].numel()));
+    w.uniform_(-bound, bound, gen);
+    if (b.defined()) b.uniform_(-bound, bound, gen);
+  }
+}
+
+void HardUpdate(torch::nn::Module& to, const torch::nn::Module& from) {
+  torch::NoGradGuard no_grad;
+  const auto src = from.parameters();
+  auto dst = to.parameters();
+  SEER_CHECK(src.size() == dst.size()) << "HardUpdate: modules differ";
+  for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+}
+
+std::vector<uint8_t> SaveModules(
+    const std::vector<std::pair<std::string, torch::nn::Module*>>& m,
+    const std::vector<std::pair<std::string, torch::optim::Optimizer*>>& o) {
+  torch::serialize::OutputArchive archive;
+  for (const auto& [name, module] : m) {
+    torch::serialize::OutputArchive sub;
+    module->save(sub);
+    archive.write(name, sub);
+  }
+  for (const auto& [name, opt] : o) {
+    torch::serialize::OutputArchive sub;
+    opt->save(sub);
+    archive.write(name, sub);
+  }
+  std::ostringstream out;
+  archive.save_to(out);
+  const std::string s = out.str();
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+void LoadModules(std::span<const uint8_t> data, const std::string& what,
+                 const std::vector<std::pair<std::string, torch::nn::Module*>>& m,
+                 const std::vector<std::pair<std::string, torch::optim::Optimizer*>>& o) {
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(reinterpret_cast<const char*>(data.data()), data.size());
+    for (const auto& [name, module] : m) {
+      torch::serialize::InputArchive sub;
+      archive.read(name, sub);
+      module->load(sub);
+    }
+    for (const auto& [name, opt] : o) {
+      torch::serialize::InputArchive sub;
+      archive.read(name, sub);
+      opt->load(sub);
+    }
+  } catch (const c10::Error& e) {
+    throw Error(what + ": cannot load saved state: " + e.what_without_backtrace());
+  }
+}
+
+}  // namespace seer

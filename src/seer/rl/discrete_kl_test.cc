@@ -1,0 +1,49 @@
+// Tests for rl/discrete_kl: value and gradient against the analytic KL on a hand-made example.
+#include "seer/rl/discrete_kl.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace seer {
+namespace {
+
+TEST(DiscreteKl, ValueAndGradientMatchAnalytic) {
+  // One state with ∂A = {0, 2} of 3 actions; logits z = (1, 5, 0), Q̂ = (0.5, 9, 1.5).
+  auto z = torch::tensor({{1.0f, 5.0f, 0.0f}}).requires_grad_(true);
+  const auto q_hat = torch::tensor({{0.5f, 9.0f, 1.5f}});
+  const auto mask = torch::tensor({{true, false, true}});
+  const auto valid = torch::tensor({true});
+  const auto kl = DiscreteKl(z, q_hat, mask, valid, false);
+  // π on ∂A: softmax(1, 0) = (0.731059, 0.268941); π̂: softmax(0.5, 1.5) = (0.268941, 0.731059).
+  const double p0 = 1 / (1 + std::exp(-1.0)), p2 = 1 - p0;
+  const double q0 = 1 / (1 + std::exp(1.0)), q2 = 1 - q0;
+  const double expected = p0 * std::log(p0 / q0) + p2 * std::log(p2 / q2);
+  EXPECT_NEAR(kl.item<double>(), expected, 1e-5);
+  kl.backward();
+  // ∂KL/∂z_i = p_i (log p_i − log q_i − KL) on ∂A, 0 off it.
+  const auto g = z.grad();
+  EXPECT_NEAR(g[0][0].item<double>(), p0 * (std::log(p0 / q0) - expected), 1e-5);
+  EXPECT_NEAR(g[0][2].item<double>(), p2 * (std::log(p2 / q2) - expected), 1e-5);
+  EXPECT_NEAR(g[0][1].item<double>(), 0.0, 1e-7);
+}
+
+TEST(DiscreteKl, OnlyValidRowsAndZeroWhenEqual) {
+  const auto z = torch::tensor({{1.0f, 2.0f}, {3.0f, -1.0f}});
+  const auto mask = torch::ones({2, 2}, torch::kBool);
+  // Row 0 has π = π̂ (same logits); row 1 is not in the graph.
+  const auto q_hat = torch::tensor({{1.0f, 2.0f}, {0.0f, 0.0f}});
+  const auto valid = torch::tensor({true, false});
+  EXPECT_NEAR(DiscreteKl(z, q_hat, mask, valid, false).item<double>(), 0.0, 1e-7);
+  EXPECT_EQ(DiscreteKl(z, q_hat, mask, torch::tensor({false, false}), false).item<double>(), 0.0);
+  // The reverse direction differs from the forward one in general.
+  const auto q2 = torch::tensor({{0.0f, 4.0f}, {0.0f, 0.0f}});
+  const double fwd = DiscreteKl(z, q2, mask, valid, false).item<double>();
+  const double rev = DiscreteKl(z, q2, mask, valid, true).item<double>();
+  EXPECT_GT(fwd, 0);
+  EXPECT_GT(rev, 0);
+  EXPECT_NE(fwd, rev);
+}
+
+}  // namespace
+}  // namespace seer
