@@ -11,3 +11,10 @@ target_precompile_headers(pref_bench REUSE_FROM seer_torch_pch)
 
 add_executable(mujoco_bench mujoco_bench.cc)
 target_link_libraries(mujoco_bench PRIVATE seer_mujoco benchmark::benchmark)
+
+add_executable(knn_bench knn_bench.cc)
+target_link_libraries(knn_bench PRIVATE seer_entropy benchmark::benchmark)
+target_precompile_headers(knn_bench REUSE_FROM seer_torch_pch)
+
+add_executable(graph_bench graph_bench.cc)
+target_link_libraries(graph_bench PRIVATE seer_qhat benchmark::benchmark)

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libtorch-dev libopenblas0-openmp
+  libtorch-dev libopenblas0-openmp gnuplot-nox
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev libosmesa6-dev libwebp-dev

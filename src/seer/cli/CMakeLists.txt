@@ -1,5 +1,5 @@
 add_executable(seer main.cc)
-target_link_libraries(seer PRIVATE seer_train seer_nn)
+target_link_libraries(seer PRIVATE seer_train seer_nn seer_report)
 if(TARGET CLI11::CLI11)
   target_link_libraries(seer PRIVATE CLI11::CLI11)
 endif()

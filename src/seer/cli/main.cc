@@ -16,6 +16,7 @@
 #include "seer/envs/registry.h"
 #include "seer/envs/sokoban/sokoban.h"
 #include "seer/nn/runtime.h"
+#include "seer/report/report.h"
 #include "seer/train/run_config.h"
 #include "seer/train/trainer.h"
 #include "seer/version.h"
@@ -165,6 +166,33 @@ int EnvVideo(const std::string& task, VideoOptions options, const std::string& s
   return 0;
 }
 
+// `seer plot` / `seer report`: learning curves and result tables from finished run directories.
+int PlotCommand(const std::vector<std::string>& runs, const std::string& metric,
+                const std::string& out) {
+  PlotOptions options;
+  options.metric = metric;
+  PlotCurves(LoadRuns(runs), options, out);
+  std::printf("wrote %s (data and gnuplot script next to it)\n", out.c_str());
+  return 0;
+}
+
+int ReportCommand(const std::vector<std::string>& runs, ReportOptions options,
+                  const std::string& out, int argc, char** argv) {
+  // The exact command line, quoted where needed, goes into the report.
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.empty() || a.find_first_of(" \t'\"$`\\|&;<>()*?") != std::string::npos) {
+      std::string q = "'";
+      for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      a = q + "'";
+    }
+    options.command_line += (i ? " " : "") + a;
+  }
+  std::printf("%s", WriteReport(LoadRuns(runs), options, out).c_str());
+  std::printf("wrote %s (and its .csv / _pairs.csv)\n", out.c_str());
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"seer: preference-based reinforcement learning (SEER, PEBBLE and baselines)"};
   app.require_subcommand(1);
@@ -212,9 +240,30 @@ int Main(int argc, char** argv) {
   video->add_option("--fps", video_options.fps, "frame rate (0: real time, at most 50 fps)")
       ->default_val(0);
   auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
+  std::vector<std::string> result_runs;
+  std::string result_out, result_metric = "true_episode_reward";
+  ReportOptions report_options;
+  auto* plot = app.add_subcommand("plot", "learning curves of runs (PNG drawn by gnuplot)");
+  auto* report = app.add_subcommand("report", "final scores, seed statistics, bootstrap CIs");
+  for (auto* c : {plot, report}) {
+    c->add_option("runs", result_runs, "run directories, or folders searched for runs")->required();
+    c->add_option("--out", result_out, c == plot ? "PNG to write" : "Markdown file to write")
+        ->required();
+    c->add_option("--metric", result_metric, "eval.csv column (e.g. success_rate)")
+        ->default_val("true_episode_reward");
+  }
+  report->add_option("--last", report_options.last, "evaluations averaged for a final score")
+      ->default_val(5)
+      ->check(CLI::PositiveNumber);
+  report->add_option("--seed", report_options.bootstrap.seed, "bootstrap seed")->default_val(0);
 
   CLI11_PARSE(app, argc, argv);
   if (train->parsed()) return Train(overrides, resume, ConfigDir(config_dir), print_config);
+  if (plot->parsed()) return PlotCommand(result_runs, result_metric, result_out);
+  if (report->parsed()) {
+    report_options.metric = result_metric;
+    return ReportCommand(result_runs, report_options, result_out, argc, argv);
+  }
   if (version->parsed()) {
     SetThreads(1);
     std::printf("%s\n", RuntimeBanner().c_str());

@@ -30,6 +30,7 @@ add_library(seer_envs
   sokoban/generator.cc
   sokoban/sokoban.cc
   sokoban/solver.cc
+  debug/chain.cc
 )
 target_link_libraries(seer_envs PUBLIC seer_core seer_mujoco)
 

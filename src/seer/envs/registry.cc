@@ -3,6 +3,7 @@
 #include "seer/core/error.h"
 #include "seer/core/strings.h"
 #include "seer/envs/mujoco/dmc.h"
+#include "seer/envs/debug/chain.h"
 #include "seer/envs/sokoban/sokoban.h"
 
 namespace seer {
@@ -16,6 +17,8 @@ const std::vector<TaskInfo>& Tasks() {
     for (const DmcTask& d : DmcTasks()) {
       t.push_back({d.name, d.description, [d] { return DmcEnv::Make(d); }});
     }
+    t.push_back({"debug-chain-8", "8-state chain, 2 actions, +1 per step at the right end (tests, smoke runs)",
+                 [] { return std::make_unique<ChainEnv>(8); }});
     return t;
   }();
   return tasks;

@@ -56,6 +56,7 @@ class ScriptedTeacher {
   double thres_skip() const { return thres_skip_; }
   double thres_equal() const { return thres_equal_; }
   int sessions() const { return sessions_; }
+  void set_sessions(int n) { sessions_ = n; }  // resume
 
  private:
   TeacherConfig config_;

@@ -117,22 +117,29 @@ Segment EpisodeStore::Sample(Rng& rng, int64_t H, int* episode_index, int64_t* s
   return Extract(i, s, H);
 }
 
+namespace {
+void PutEpisode(ByteWriter& w, const Episode& e) {
+  w.Put(e.id);
+  w.Put(e.episode_seed);
+  w.PutVector(e.start_state);
+  w.Put(e.length);
+  w.PutVector(e.obs);
+  w.PutVector(e.act);
+  w.PutVector(e.reward);
+  w.PutVector(e.r_hat);
+}
+}  // namespace
+
 std::vector<uint8_t> EpisodeStore::Save() const {
   ByteWriter w;
   w.Put(layout_);
   w.Put(capacity_);
   w.Put(next_id_);
   w.Put<uint64_t>(episodes_.size());
-  for (const auto& e : episodes_) {
-    w.Put(e.id);
-    w.Put(e.episode_seed);
-    w.PutVector(e.start_state);
-    w.Put(e.length);
-    w.PutVector(e.obs);
-    w.PutVector(e.act);
-    w.PutVector(e.reward);
-    w.PutVector(e.r_hat);
-  }
+  for (const auto& e : episodes_) PutEpisode(w, e);
+  // The episode being recorded, so a run resumed mid-episode goes on recording it.
+  w.Put<uint8_t>(current_.has_value());
+  if (current_) PutEpisode(w, *current_);
   return w.Take();
 }
 
@@ -147,7 +154,8 @@ void EpisodeStore::Load(std::span<const uint8_t> data) {
   const uint64_t next_id = r.Get<uint64_t>();
   std::deque<Episode> eps;
   const auto n = r.Get<uint64_t>();
-  for (uint64_t i = 0; i < n; ++i) {
+  for (uint64_t i = 0; i <= n; ++i) {
+    if (i == n && r.Get<uint8_t>() == 0) break;  // no episode being recorded
     Episode e;
     e.id = r.Get<uint64_t>();
     e.episode_seed = r.Get<uint64_t>();
@@ -167,8 +175,12 @@ void EpisodeStore::Load(std::span<const uint8_t> data) {
   r.ExpectEnd();
   capacity_ = capacity;
   next_id_ = next_id;
-  episodes_ = std::move(eps);
   current_.reset();
+  if (eps.size() > n) {
+    current_ = std::move(eps.back());
+    eps.pop_back();
+  }
+  episodes_ = std::move(eps);
 }
 
 }  // namespace seer

@@ -76,8 +76,9 @@ std::vector<uint8_t> ReplayBuffer::Save() const {
   w.Put(capacity_);
   w.Put(size_);
   w.Put(next_);
+  // Only the filled rows (rows [0, size) — the ring fills from row 0).
   auto put = [&](const torch::Tensor& t) {
-    const auto bytes = t.numel() * t.element_size();
+    const auto bytes = size_ * (t.numel() / capacity_) * t.element_size();
     w.Put<uint64_t>(bytes);
     const auto* p = static_cast<const uint8_t*>(t.data_ptr());
     w.bytes().insert(w.bytes().end(), p, p + bytes);
@@ -97,10 +98,11 @@ void ReplayBuffer::Load(std::span<const uint8_t> data) {
   }
   const auto size = r.Get<int64_t>();
   const auto next = r.Get<int64_t>();
+  if (size < 0 || size > capacity_) throw Error("replay buffer: size out of range");
   std::vector<std::span<const uint8_t>> parts;
   for (const auto* t : {&obs_, &next_obs_, &act_, &reward_, &true_reward_, &not_done_}) {
     const auto bytes = r.Get<uint64_t>();
-    if (bytes != static_cast<uint64_t>(t->numel() * t->element_size())) {
+    if (bytes != static_cast<uint64_t>(size * (t->numel() / capacity_) * t->element_size())) {
       throw Error("replay buffer: a column has the wrong size");
     }
     parts.push_back(r.GetSpan(bytes));

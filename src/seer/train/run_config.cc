@@ -6,6 +6,7 @@
 #include "seer/core/error.h"
 #include "seer/core/strings.h"
 #include "seer/envs/registry.h"
+#include "seer/pref/teacher.h"
 
 namespace fs = std::filesystem;
 
@@ -19,6 +20,8 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("name", &c.name, "run name (empty: <date>-<time>_seed<seed>)");
   b.Add("runs_dir", &c.runs_dir, "root of run directories");
   b.Add("train.steps", &c.train.steps, "environment steps of the run").Range(1, 1.0e12);
+  b.Add("train.seed_steps", &c.train.seed_steps, "random-action steps before learning")
+      .Range(0, 1.0e12);
   b.Add("train.eval_every", &c.train.eval_every, "steps between evaluations").Range(1, 1.0e12);
   b.Add("train.eval_episodes", &c.train.eval_episodes, "held-out episodes per evaluation")
       .Range(1, 100000);
@@ -27,7 +30,52 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("train.progress_seconds", &c.train.progress_seconds,
         "seconds between progress lines when not on a terminal")
       .Range(0.1, 86400);
-  b.Add("agent.kind", &c.agent.kind, "agent that acts").Choices({"random"});
+  b.Add("train.replay_capacity", &c.train.replay_capacity, "replay (and graph) capacity")
+      .Range(1, 1.0e9);
+  b.Add("agent.kind", &c.agent.kind, "agent that acts").Choices({"random", "dqn", "sac_discrete"});
+  b.Add("agent.lr", &c.agent.lr, "Adam learning rate").Range(1e-8, 1);
+  b.Add("agent.gamma", &c.agent.gamma, "discount").Range(0, 1);
+  b.Add("agent.batch", &c.agent.batch, "minibatch size").Range(1, 1e6);
+  b.Add("agent.update_every", &c.agent.update_every, "env steps per update").Range(1, 1e6);
+  b.Add("agent.target_update_every", &c.agent.target_update_every, "hard target period (steps)")
+      .Range(1, 1e9);
+  b.Add("agent.eps_start", &c.agent.eps_start, "DQN epsilon at start").Range(0, 1);
+  b.Add("agent.eps_end", &c.agent.eps_end, "DQN epsilon at the end").Range(0, 1);
+  b.Add("agent.eps_fraction", &c.agent.eps_fraction, "DQN share of the run to decay epsilon")
+      .Range(0, 1);
+  b.Add("agent.td_loss", &c.agent.td_loss, "DQN TD loss").Choices({"squared", "huber"});
+  b.Add("agent.init_temperature", &c.agent.init_temperature, "SAC-discrete initial alpha")
+      .Range(1e-6, 100);
+  b.Add("agent.target_entropy_scale", &c.agent.target_entropy_scale,
+        "SAC-discrete target entropy / log|A|").Range(0, 1);
+  b.Add("pref.enabled", &c.pref.enabled, "learn the reward from preferences");
+  b.Add("pref.budget", &c.pref.budget, "labels asked in total").Range(1, 1e9);
+  b.Add("pref.sessions", &c.pref.sessions, "sessions the budget is spent in").Range(1, 1e6);
+  b.Add("pref.feedback_every", &c.pref.feedback_every, "env steps between sessions")
+      .Range(1, 1e12);
+  b.Add("pref.segment", &c.pref.segment, "segment length H").Range(1, 100000);
+  b.Add("pref.sampling", &c.pref.sampling, "query selection")
+      .Choices({"uniform", "disagreement", "entropy"});
+  b.Add("pref.first_uniform", &c.pref.first_uniform, "first session samples uniformly");
+  b.Add("pref.label_smoothing", &c.pref.label_smoothing, "label smoothing lambda").Range(0, 0.5);
+  b.Add("pref.reward_epochs", &c.pref.reward_epochs, "reward epochs per session").Range(1, 1e6);
+  b.Add("pref.members", &c.pref.members, "reward ensemble size").Range(1, 100);
+  b.Add("pref.reward_lr", &c.pref.reward_lr, "reward model learning rate").Range(1e-8, 1);
+  b.Add("pref.teacher", &c.pref.teacher, "scripted teacher").Choices(TeacherPresetNames());
+  b.Add("pref.ties", &c.pref.ties, "label of exactly tied returns (B-Pref: first)")
+      .Choices({"equal", "first"});
+  b.Add("pref.reset_critic", &c.pref.reset_critic, "reset the critic after the first session");
+  b.Add("pref.reset_updates", &c.pref.reset_updates, "updates after the reset").Range(0, 1e6);
+  b.Add("pref.heldout_pairs", &c.pref.heldout_pairs, "held-out oracle pairs per session")
+      .Range(0, 1e6);
+  b.Add("pref.shuffle_labels", &c.pref.shuffle_labels,
+        "negative control: permute each session's labels");
+  b.Add("seer.graph", &c.seer.graph, "build the graph memory Q-hat");
+  b.Add("seer.eta", &c.seer.eta, "KL regularizer weight eta").Range(0, 1e6);
+  b.Add("seer.temperature", &c.seer.temperature, "softmax temperature").Range(1e-6, 1e6);
+  b.Add("seer.reverse_kl", &c.seer.reverse_kl, "KL(pi_hat || pi) instead of KL(pi || pi_hat)");
+  b.Add("seer.update_batch", &c.seer.update_batch, "graph updates per episode end")
+      .Range(0, 1e9);
 }
 
 std::vector<std::string> MethodPresets(const std::string& config_dir) {

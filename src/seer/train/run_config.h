@@ -14,25 +14,70 @@ namespace seer {
 
 struct TrainSchedule {
   int64_t steps = 20000;          // environment steps of the whole run
+  int64_t seed_steps = 1000;      // uniformly random actions first, no updates (PEBBLE: 1000)
   int64_t eval_every = 10000;     // steps between evaluations (paper: 10k)
   int eval_episodes = 10;         // held-out episodes per evaluation (paper: 10)
   int checkpoint_keep = 2;        // newest checkpoints kept in checkpoints/
   double progress_seconds = 30;   // seconds between plain progress lines when not on a terminal
+  int64_t replay_capacity = 1000000;  // transitions kept (paper: 1e6); the graph holds the same
 };
 
 struct AgentConfig {
-  std::string kind = "random";    // which agent acts: random (uniform actions)
+  std::string kind = "random";    // random | dqn | sac_discrete
+  double lr = 1e-4;               // Adam learning rate (paper: 1e-4)
+  double gamma = 0.99;            // discount γ
+  int64_t batch = 256;            // minibatch (paper: 256)
+  int64_t update_every = 4;       // environment steps per gradient update (paper: 4)
+  int64_t target_update_every = 8000;  // hard target update period, env steps (paper: 8000)
+  double eps_start = 1.0;         // DQN ε-greedy start
+  double eps_end = 0.01;          // DQN ε-greedy end
+  double eps_fraction = 0.5;      // DQN: share of the run over which ε decays
+  std::string td_loss = "squared";  // DQN TD loss: squared (paper) | huber (CEER)
+  double init_temperature = 0.2;  // SAC-discrete initial α (paper: 0.2)
+  double target_entropy_scale = 0.98;  // SAC-discrete target entropy = scale · log|A|
+};
+
+// Preference learning (PEBBLE / SEER): budget, schedule, teacher, reward model.
+struct PrefConfig {
+  bool enabled = false;           // learn the reward from preferences (else the true reward)
+  int64_t budget = 300;           // preference labels asked in total (max_feedback)
+  int sessions = 10;              // the budget is spent in sessions of budget / sessions queries
+  int64_t feedback_every = 2000;  // env steps between sessions (paper, discrete: 2000)
+  int64_t segment = 50;           // segment length H (paper: 50)
+  std::string sampling = "disagreement";  // query selection after the first session
+  bool first_uniform = true;      // the first session samples uniformly (PEBBLE)
+  double label_smoothing = 0.0;   // λ (SEER: 0.05)
+  int reward_epochs = 200;        // reward_update: epochs per session (paper: 200)
+  int members = 3;                // reward ensemble size
+  double reward_lr = 3e-4;        // reward model Adam learning rate
+  std::string teacher = "oracle"; // scripted teacher preset
+  std::string ties = "equal";     // label of exactly equal returns: equal | first (B-Pref)
+  bool reset_critic = true;       // PEBBLE's critic reset after the first session
+  int reset_updates = 100;        // updates right after the reset (PEBBLE: 100)
+  int heldout_pairs = 200;        // oracle-labelled pairs drawn per session for held-out accuracy
+  bool shuffle_labels = false;    // negative control: each session's labels permuted at random
+};
+
+// SEER's conservative estimate and regularizer (discrete: the graph memory Q̂).
+struct SeerConfig {
+  bool graph = false;             // build the graph memory Q̂ from the replay transitions
+  double eta = 6.0;               // η, weight of KL(π ‖ π̂) (paper: 6); 0 disables the term
+  double temperature = 1.0;       // softmax temperature of π and π̂
+  bool reverse_kl = false;        // KL(π̂ ‖ π) (CEER's direction)
+  int64_t update_batch = 32;      // graph vertex updates per episode end (paper: 32)
 };
 
 struct RunConfig {
   std::string task = "sokoban-push-5x5-1";  // registered task (seer env list)
-  std::string method = "random";            // preset in configs/method/
+  std::string method = "seer";              // preset in configs/method/
   int64_t seed = 1;                         // seed of every RNG of the run
   int threads = 1;                          // torch + OpenBLAS threads
   std::string name;                         // run name; empty: <date>-<time>_seed<seed>
   std::string runs_dir = "runs";            // root of run directories
   TrainSchedule train;
   AgentConfig agent;
+  PrefConfig pref;
+  SeerConfig seer;
 };
 
 // Registers every field of `c` with `b`.

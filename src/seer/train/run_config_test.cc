@@ -15,10 +15,21 @@ std::string ConfigDir() { return std::string(std::getenv("SEER_SOURCE_DIR")) + "
 TEST(RunConfig, DefaultsAndOverrides) {
   const RunConfig c = ComposeRunConfig(ConfigDir(), {"seed=7", "train.steps=500"});
   EXPECT_EQ(c.task, "sokoban-push-5x5-1");
-  EXPECT_EQ(c.method, "random");
+  EXPECT_EQ(c.method, "seer");
   EXPECT_EQ(c.seed, 7);
   EXPECT_EQ(c.train.steps, 500);
-  EXPECT_EQ(c.agent.kind, "random");
+  // The seer preset: DQN, preferences with λ = 0.05, the graph and η = 6; the task preset's budget.
+  EXPECT_EQ(c.agent.kind, "dqn");
+  EXPECT_TRUE(c.pref.enabled);
+  EXPECT_DOUBLE_EQ(c.pref.label_smoothing, 0.05);
+  EXPECT_TRUE(c.seer.graph);
+  EXPECT_DOUBLE_EQ(c.seer.eta, 6.0);
+  EXPECT_EQ(c.pref.budget, 300);
+  const RunConfig d = ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", "method=pebble"});
+  EXPECT_EQ(d.agent.kind, "sac_discrete");
+  EXPECT_EQ(d.pref.budget, 1000);
+  EXPECT_DOUBLE_EQ(d.pref.label_smoothing, 0.0);
+  EXPECT_FALSE(d.seer.graph);
 }
 
 TEST(RunConfig, UnknownTaskAndMethod) {

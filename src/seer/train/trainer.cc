@@ -11,6 +11,12 @@
 #include "seer/core/fs.h"
 #include "seer/core/progress.h"
 #include "seer/envs/registry.h"
+#include "seer/pref/reward_model.h"
+#include "seer/pref/teacher.h"
+#include "seer/qhat/graph_memory.h"
+#include "seer/rl/dqn.h"
+#include "seer/rl/sac_discrete.h"
+#include "seer/replay/replay_buffer.h"
 
 namespace seer {
 
@@ -27,14 +33,41 @@ const std::vector<std::string> kTrainColumns = {
 const std::vector<std::string> kEvalColumns = {
     "step", "episode", "episode_reward", "true_episode_reward", "success_rate",
     "total_feedback", "labeled_feedback"};
+const std::vector<std::string> kFeedbackColumns = {
+    "step",  "session", "queries", "labels", "skipped", "first", "second", "equal",
+    "epochs", "loss", "train_accuracy", "heldout_accuracy", "heldout_pairs",
+    "graph_sweeps", "graph_max_change"};
 
 // The evaluation RNG depends only on the run seed and the step, so evaluations do not shift the
-// training stream and a resumed run evaluates exactly like an uninterrupted one.
+// training streams and a resumed run evaluates exactly like an uninterrupted one.
 Rng EvalRng(int64_t seed, int64_t step) {
   return Rng(static_cast<uint64_t>(seed)).Derive("eval@" + std::to_string(step));
 }
 
+// Names of the run's RNG streams, in checkpoint order.
+enum Stream { kAct, kUpdate, kQuery, kTeacher, kReward, kHeldout, kGraph, kReset, kNumStreams };
+const char* kStreamNames[kNumStreams] = {"act",    "update",  "query", "teacher",
+                                         "reward", "heldout", "graph", "reset"};
+
 }  // namespace
+
+// The learning parts of a run; absent parts stay null.
+struct Trainer::Parts {
+  StepLayout layout;
+  std::unique_ptr<Agent> agent;
+  Learner* learner = nullptr;  // agent as a Learner, when it learns
+  std::unique_ptr<ReplayBuffer> replay;
+  std::unique_ptr<EpisodeStore> episodes;
+  std::unique_ptr<PreferenceDataset> dataset;
+  std::unique_ptr<RewardEnsemble> reward_model;
+  std::unique_ptr<ScriptedTeacher> teacher;
+  std::unique_ptr<GraphMemory> graph;
+  Rng rng[kNumStreams];
+  std::vector<uint8_t> prev_obs;  // bytes of s_t while stepping to s_{t+1}
+  int64_t total_feedback = 0, labeled_feedback = 0;
+  int64_t next_session_step = 0;
+  bool reward_trained = false;
+};
 
 EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng) {
   EvalResult r;
@@ -54,19 +87,88 @@ EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng) {
 }
 
 Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
-    : config_(std::move(config)), run_dir_(std::move(run_dir)) {
+    : config_(std::move(config)), run_dir_(std::move(run_dir)), parts_(std::make_unique<Parts>()) {
   env_ = MakeEnv(config_.task);
   eval_env_ = MakeEnv(config_.task);
-  agent_ = MakeAgent(config_.agent.kind, env_->spec());
+  Parts& p = *parts_;
+  const EnvSpec& spec = env_->spec();
+  p.layout = StepLayout::FromSpec(spec);
+  p.prev_obs.resize(p.layout.obs_bytes());
   // Each component gets its own stream derived from the run seed.
   const Rng root(static_cast<uint64_t>(config_.seed));
   env_->Seed(root.Derive("env").Next());
-  act_rng_ = root.Derive("act");
+  for (int s = 0; s < kNumStreams; ++s) p.rng[s] = root.Derive(kStreamNames[s]);
+  Rng init = root.Derive("init");
+
+  // The agent.
+  const auto& a = config_.agent;
+  const auto& shape = spec.observation.shape();
+  if (a.kind == "random") {
+    p.agent = MakeAgent("random", spec);
+  } else {
+    if (p.layout.num_actions == 0) {
+      throw Error("config key 'agent.kind': " + a.kind + " needs a discrete action space; task '" +
+                  config_.task + "' is continuous");
+    }
+    if (a.kind == "dqn") {
+      DqnConfig c;
+      c.lr = a.lr;
+      c.gamma = a.gamma;
+      c.target_update_every = a.target_update_every;
+      c.eps_start = a.eps_start;
+      c.eps_end = a.eps_end;
+      c.eps_fraction = a.eps_fraction;
+      c.total_steps = config_.train.steps;
+      c.loss = a.td_loss == "huber" ? TdLoss::kHuber : TdLoss::kSquared;
+      p.agent = std::make_unique<DqnAgent>(p.layout, shape, c, init);
+    } else {
+      SacDiscreteConfig c;
+      c.lr = a.lr;
+      c.gamma = a.gamma;
+      c.target_update_every = a.target_update_every;
+      c.init_temperature = a.init_temperature;
+      c.target_entropy_scale = a.target_entropy_scale;
+      p.agent = std::make_unique<SacDiscreteAgent>(p.layout, shape, c, init);
+    }
+    p.learner = dynamic_cast<Learner*>(p.agent.get());
+    p.replay = std::make_unique<ReplayBuffer>(p.layout, config_.train.replay_capacity);
+  }
+
+  // Preference learning.
+  if (config_.pref.enabled) {
+    if (!p.learner) throw Error("config key 'pref.enabled': needs a learning agent (agent.kind)");
+    p.episodes = std::make_unique<EpisodeStore>(p.layout, 100);
+    p.dataset = std::make_unique<PreferenceDataset>(p.layout, config_.pref.segment);
+    RewardModelConfig rc;
+    rc.members = config_.pref.members;
+    rc.lr = config_.pref.reward_lr;
+    rc.max_epochs = config_.pref.reward_epochs;
+    rc.label_smoothing = config_.pref.label_smoothing;
+    p.reward_model = std::make_unique<RewardEnsemble>(p.layout, shape, rc, init);
+    TeacherConfig tc = TeacherPreset(config_.pref.teacher);
+    tc.ties_equal = config_.pref.ties == "equal";
+    p.teacher = std::make_unique<ScriptedTeacher>(tc);
+    p.next_session_step = config_.train.seed_steps;
+  }
+  // SEER's graph memory over the same transitions as the replay buffer.
+  if (config_.seer.graph) {
+    if (!p.learner || p.layout.num_actions == 0) {
+      throw Error("config key 'seer.graph': the graph memory needs a discrete learning agent");
+    }
+    GraphMemoryConfig g;
+    g.capacity = config_.train.replay_capacity;
+    g.gamma = config_.agent.gamma;
+    g.update_batch = config_.seer.update_batch;
+    g.obs_bytes = p.layout.obs_bytes();
+    p.graph = std::make_unique<GraphMemory>(g);
+  }
   if (!resolved_yaml.empty()) {
     WriteFileAtomic(run_dir_.File("config.yaml"), resolved_yaml);
     OpenMetrics(std::nullopt);
   }
 }
+
+Trainer::~Trainer() = default;
 
 std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> new_steps) {
   RunConfig config = LoadResolvedConfig(run_dir.File("config.yaml"));
@@ -86,6 +188,9 @@ std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> 
 void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   train_csv_.Open(run_dir_.File("train.csv"), kTrainColumns, keep_through_step);
   eval_csv_.Open(run_dir_.File("eval.csv"), kEvalColumns, keep_through_step);
+  if (config_.pref.enabled) {
+    feedback_csv_.Open(run_dir_.File("feedback.csv"), kFeedbackColumns, keep_through_step);
+  }
 }
 
 void Trainer::Say(const std::string& line) {
@@ -99,16 +204,190 @@ void Trainer::StartEpisode() {
   episode_reward_ = true_episode_reward_ = 0;
   episode_length_ = 0;
   need_reset_ = false;
+  if (parts_->episodes) parts_->episodes->BeginEpisode(env_->episode_seed(), env_->State());
+}
+
+void Trainer::EnvStep() {
+  Parts& p = *parts_;
+  if (need_reset_) StartEpisode();
+  // Act: uniformly random during the seed steps (and for the random agent).
+  if (p.learner) p.learner->OnStep(step_);
+  Action action;
+  if (p.learner && step_ < config_.train.seed_steps) {
+    action = Action::Discrete(static_cast<int64_t>(p.rng[kAct].Below(p.layout.num_actions)));
+  } else {
+    action = p.agent->Act(ts_.observation, ActMode::kExplore, p.rng[kAct]);
+  }
+  const auto bytes = ts_.observation.bytes();
+  std::copy(bytes.begin(), bytes.end(), p.prev_obs.begin());
+  ts_ = env_->Step(action);
+  ++step_;
+  ++episode_length_;
+
+  // The reward the agent learns from: r̂(s, a) once a reward model is trained, else 0 until the
+  // first session relabels everything; the true reward for the true-reward methods.
+  float r_learn = static_cast<float>(ts_.reward);
+  if (p.reward_model) {
+    r_learn = 0.0f;
+    if (p.reward_trained) {
+      const float act = static_cast<float>(action.index);
+      p.reward_model->Predict(p.prev_obs.data(),
+                              p.layout.num_actions > 0 ? &act : action.values.data(), 1, &r_learn);
+    }
+    const ObsView prev{p.layout.obs_dtype, reinterpret_cast<const float*>(p.prev_obs.data()),
+                       p.prev_obs.data(), p.layout.obs_size};
+    p.episodes->AddStep(prev, action, ts_.reward);
+  }
+  episode_reward_ += r_learn;
+  true_episode_reward_ += ts_.reward;
+  if (p.replay) {
+    p.replay->Add(p.prev_obs.data(), action, r_learn, static_cast<float>(ts_.reward),
+                  ts_.observation.bytes().data(), ts_.terminated);
+  }
+  if (p.graph) {
+    p.graph->Insert(p.prev_obs, action.index, r_learn, ts_.observation.bytes(), ts_.terminated);
+  }
+  if (ts_.done()) {
+    ++episode_;
+    train_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_), episode_reward_,
+                      true_episode_reward_, static_cast<double>(episode_length_),
+                      ts_.info.success ? 1.0 : 0.0, static_cast<double>(p.total_feedback),
+                      static_cast<double>(p.labeled_feedback)});
+    if (p.episodes) p.episodes->EndEpisode();
+    if (p.graph) p.graph->EndEpisode(p.rng[kGraph]);
+    need_reset_ = true;
+  }
+}
+
+void Trainer::UpdateAgent() {
+  Parts& p = *parts_;
+  const ReplayBatch batch = p.replay->Sample(config_.agent.batch, p.rng[kUpdate]);
+  std::optional<DiscreteRegularizer> reg;
+  if (p.graph && config_.seer.eta > 0) {
+    // ∂A(s) and Q̂(s, ·) of the batch states found in the graph.
+    const int64_t B = batch.index.size(0), A = p.layout.num_actions;
+    const auto rows = p.replay->obs_rows().index_select(0, batch.index).contiguous();
+    std::vector<uint8_t> found, mask;
+    std::vector<float> q_hat;
+    p.graph->LookupBatch(std::span<const uint8_t>(rows.data_ptr<uint8_t>(), rows.numel()), B, A,
+                         &found, &mask, &q_hat);
+    reg.emplace();
+    reg->valid = torch::from_blob(found.data(), {B}, torch::kUInt8).to(torch::kBool);
+    reg->mask = torch::from_blob(mask.data(), {B, A}, torch::kUInt8).to(torch::kBool);
+    reg->q_hat = torch::from_blob(q_hat.data(), {B, A}, torch::kFloat32).clone();
+    reg->eta = config_.seer.eta;
+    reg->temperature = config_.seer.temperature;
+    reg->reverse = config_.seer.reverse_kl;
+  }
+  p.learner->Update(batch, reg ? &*reg : nullptr, step_);
+}
+
+bool Trainer::FeedbackDue() const {
+  const Parts& p = *parts_;
+  return p.reward_model && p.total_feedback < config_.pref.budget &&
+         step_ >= p.next_session_step && p.episodes->size() > 0;
+}
+
+void Trainer::FeedbackSession() {
+  Parts& p = *parts_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& pc = config_.pref;
+  const bool first = sessions_done_ == 0;
+  const int64_t H = pc.segment;
+  // Thresholds from the last 10 episodes, then the queries.
+  p.teacher->SetThresholds(p.episodes->MeanRecentReturn(10), H, env_->spec().max_episode_steps);
+  const int64_t per_session = std::max<int64_t>(1, pc.budget / pc.sessions);
+  QueryConfig q;
+  q.sampling = first && pc.first_uniform ? QuerySampling::kUniform : ParseQuerySampling(pc.sampling);
+  q.batch = std::min(per_session, pc.budget - p.total_feedback);
+  q.segment_length = H;
+  // Uncertainty sampling reads the members' r̂ cached in the episode store; fill what is missing.
+  for (int i = 0; i < p.episodes->size(); ++i) {
+    Episode& e = p.episodes->mutable_episode(i);
+    if (static_cast<int64_t>(e.r_hat.size()) != e.length * p.reward_model->members()) {
+      e.r_hat.resize(e.length * p.reward_model->members());
+      p.reward_model->PredictMembers(e.obs.data(), e.act.data(), e.length, e.r_hat.data());
+    }
+  }
+  const auto queries =
+      SelectQueries(*p.episodes, q, p.rng[kQuery], CachedScorer(*p.episodes, p.reward_model->members()));
+  auto labels = p.teacher->LabelPairs(queries, p.rng[kTeacher]);
+  if (pc.shuffle_labels) {  // negative control: the labels no longer belong to their pairs
+    for (size_t i = labels.size(); i > 1; --i) {
+      std::swap(labels[i - 1], labels[p.rng[kTeacher].Below(i)]);
+    }
+  }
+  int64_t answered = 0, skipped = 0;
+  for (size_t i = 0; i < queries.size(); ++i) {
+    if (labels[i] == Label::kSkip) {
+      ++skipped;
+      continue;
+    }
+    p.dataset->Add(queries[i], labels[i]);
+    ++answered;
+  }
+  p.dataset->CountQueries(static_cast<int64_t>(queries.size()), answered);
+  p.total_feedback += static_cast<int64_t>(queries.size());
+  p.labeled_feedback += answered;
+
+  // Reward learning, then relabel everything that holds r̂.
+  const RewardTrainStats stats = p.reward_model->Train(*p.dataset, p.rng[kReward]);
+  p.reward_trained = true;
+  const auto predict = [&](const uint8_t* obs, const float* act, int64_t n, float* out) {
+    p.reward_model->Predict(obs, act, n, out);
+  };
+  p.replay->Relabel(predict);
+  p.reward_model->Relabel(*p.episodes);
+  SweepResult sweep;
+  if (p.graph) {
+    std::vector<float> acts;
+    sweep = p.graph->Relabel([&](std::span<const uint8_t> obs, std::span<const int64_t> a,
+                                 std::span<float> r_hat) {
+      acts.assign(a.begin(), a.end());
+      p.reward_model->Predict(obs.data(), acts.data(), static_cast<int64_t>(a.size()),
+                              r_hat.data());
+    });
+  }
+  // Held-out accuracy on fresh oracle-labelled pairs (exact ties excluded).
+  double heldout = NAN;
+  if (pc.heldout_pairs > 0) {
+    const auto pairs = DrawCandidates(*p.episodes, pc.heldout_pairs, H, p.rng[kHeldout]);
+    TeacherConfig oracle;
+    oracle.ties_equal = true;
+    heldout = p.reward_model->Accuracy(pairs, ScriptedTeacher(oracle).LabelPairs(pairs, p.rng[kHeldout]));
+  }
+  ++sessions_done_;
+  p.next_session_step = step_ + pc.feedback_every;
+  const auto counts = p.dataset->LabelCounts();
+  feedback_csv_.Write({static_cast<double>(step_), static_cast<double>(sessions_done_),
+                       static_cast<double>(queries.size()), static_cast<double>(answered),
+                       static_cast<double>(skipped), static_cast<double>(counts[0]),
+                       static_cast<double>(counts[1]), static_cast<double>(counts[2]),
+                       static_cast<double>(stats.epochs), stats.loss, stats.train_accuracy,
+                       heldout, static_cast<double>(pc.heldout_pairs),
+                       static_cast<double>(sweep.sweeps), sweep.max_change});
+  // PEBBLE: after the first session a new critic, trained at once for reset_updates updates.
+  if (first && pc.reset_critic) {
+    p.learner->ResetCritic(p.rng[kReset]);
+    for (int i = 0; i < pc.reset_updates && p.replay->size() > 0; ++i) UpdateAgent();
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "feedback session %ld at step %ld: %zu queries (%s), %ld labels, %d epochs, "
+                "train accuracy %.3f, held-out %.3f, %.2f s",
+                sessions_done_, step_, queries.size(), QuerySamplingName(q.sampling), answered,
+                stats.epochs, stats.train_accuracy, heldout,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  run_dir_.Log(buf);
 }
 
 void Trainer::EvaluateNow() {
   Rng rng = EvalRng(config_.seed, step_);
-  const EvalResult r = Evaluate(*eval_env_, *agent_, config_.train.eval_episodes, rng);
+  const EvalResult r = Evaluate(*eval_env_, *parts_->agent, config_.train.eval_episodes, rng);
   last_eval_return_ = r.mean_return;
-  // Without a learned reward the agent's reward is the true one.
   eval_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_), r.mean_return,
-                   r.mean_return, r.success_rate, static_cast<double>(total_feedback_),
-                   static_cast<double>(labeled_feedback_)});
+                   r.mean_return, r.success_rate, static_cast<double>(parts_->total_feedback),
+                   static_cast<double>(parts_->labeled_feedback)});
   char buf[160];
   std::snprintf(buf, sizeof(buf), "eval step %ld: return %.3f, success %.2f (%d held-out episodes)",
                 step_, r.mean_return, r.success_rate, config_.train.eval_episodes);
@@ -116,6 +395,7 @@ void Trainer::EvaluateNow() {
 }
 
 void Trainer::SaveCheckpoint() {
+  const Parts& p = *parts_;
   ArchiveWriter a;
   a.PutText("config.yaml", ReadTextFile(run_dir_.File("config.yaml")));
   ByteWriter w;
@@ -127,12 +407,20 @@ void Trainer::SaveCheckpoint() {
   w.Put<uint8_t>(need_reset_);
   w.Put<uint8_t>(last_eval_return_.has_value());
   w.Put(last_eval_return_.value_or(0.0));
-  w.Put(total_feedback_);
-  w.Put(labeled_feedback_);
-  w.Put(act_rng_.state());
+  w.Put(sessions_done_);
+  w.Put(p.total_feedback);
+  w.Put(p.labeled_feedback);
+  w.Put(p.next_session_step);
+  w.Put<uint8_t>(p.reward_trained);
+  for (const auto& r : p.rng) w.Put(r.state());
   a.Put("trainer", w.Take());
   a.Put("env", env_->State());
-  agent_->Save(a, "agent/");
+  p.agent->Save(a, "agent/");
+  if (p.replay) a.Put("replay", p.replay->Save());
+  if (p.episodes) a.Put("episodes", p.episodes->Save());
+  if (p.dataset) a.Put("dataset", p.dataset->Serialize());
+  if (p.reward_model) a.Put("reward_model", p.reward_model->Save());
+  if (p.graph) a.Put("graph", p.graph->Save());
   const std::string file =
       run_dir_.checkpoint_dir() + "/step_" + std::to_string(step_) + ".ckpt";
   a.Save(file);
@@ -140,6 +428,7 @@ void Trainer::SaveCheckpoint() {
 }
 
 void Trainer::LoadCheckpoint(const std::string& path) {
+  Parts& p = *parts_;
   const ArchiveReader a = ArchiveReader::Load(path);
   ByteReader r(a.Get("trainer"), "checkpoint '" + path + "' entry 'trainer'");
   step_ = r.Get<int64_t>();
@@ -151,62 +440,67 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   const bool has_eval = r.Get<uint8_t>() != 0;
   const double eval = r.Get<double>();
   last_eval_return_ = has_eval ? std::optional<double>(eval) : std::nullopt;
-  total_feedback_ = r.Get<int64_t>();
-  labeled_feedback_ = r.Get<int64_t>();
-  act_rng_.set_state(r.Get<Rng::State>());
+  sessions_done_ = r.Get<int64_t>();
+  p.total_feedback = r.Get<int64_t>();
+  p.labeled_feedback = r.Get<int64_t>();
+  p.next_session_step = r.Get<int64_t>();
+  p.reward_trained = r.Get<uint8_t>() != 0;
+  for (auto& rng : p.rng) rng.set_state(r.Get<Rng::State>());
   r.ExpectEnd();
   ts_ = env_->Restore(a.Get("env"));
-  agent_->Load(a, "agent/");
+  p.agent->Load(a, "agent/");
+  if (p.replay) p.replay->Load(a.Get("replay"));
+  if (p.episodes) p.episodes->Load(a.Get("episodes"));
+  if (p.dataset) p.dataset->Deserialize(a.Get("dataset"), "checkpoint '" + path + "' dataset");
+  if (p.reward_model) p.reward_model->Load(a.Get("reward_model"));
+  if (p.graph) p.graph->Load(a.Get("graph"));
+  if (p.teacher) p.teacher->set_sessions(static_cast<int>(sessions_done_));
 }
 
 Trainer::Outcome Trainer::Run() {
+  Parts& p = *parts_;
   const int64_t total = config_.train.steps;
   Progress progress(total, step_, stdout, Progress::IsTerminal(stdout),
                     config_.train.progress_seconds);
   const auto start = std::chrono::steady_clock::now();
   const int64_t start_step = step_;
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "train %s with %s: steps %ld..%ld, seed %ld, feedback budget %ld",
-                config_.task.c_str(), config_.method.c_str(), step_, total, config_.seed,
-                feedback_budget_);
+  const int64_t budget = config_.pref.enabled ? config_.pref.budget : 0;
+  char buf[320];
+  std::snprintf(buf, sizeof(buf),
+                "train %s with %s (agent %s): steps %ld..%ld, seed %ld, feedback budget %ld",
+                config_.task.c_str(), config_.method.c_str(), config_.agent.kind.c_str(), step_,
+                total, config_.seed, budget);
   Say(buf);
   while (step_ < total) {
-    if (StopSignal().load() != 0) {
+    if (StopSignal().load() != 0 || (stop_at_step_ && step_ >= *stop_at_step_)) {
       progress.Finish();
       SaveCheckpoint();
       Say("stopped by signal at step " + std::to_string(step_) +
           "; checkpoint written; continue with: seer train --resume " + run_dir_.path());
       return Outcome::kInterrupted;
     }
-    if (need_reset_) StartEpisode();
-    ts_ = env_->Step(agent_->Act(ts_.observation, ActMode::kExplore, act_rng_));
-    ++step_;
-    ++episode_length_;
-    episode_reward_ += ts_.reward;
-    true_episode_reward_ += ts_.reward;
-    if (ts_.done()) {
-      ++episode_;
-      train_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_),
-                        episode_reward_, true_episode_reward_,
-                        static_cast<double>(episode_length_), ts_.info.success ? 1.0 : 0.0,
-                        static_cast<double>(total_feedback_),
-                        static_cast<double>(labeled_feedback_)});
-      need_reset_ = true;
+    EnvStep();
+    if (FeedbackDue()) FeedbackSession();
+    if (p.learner && step_ >= config_.train.seed_steps &&
+        step_ % config_.agent.update_every == 0 && p.replay->size() >= 1) {
+      UpdateAgent();
     }
     if (step_ % config_.train.eval_every == 0 || step_ == total) {
       EvaluateNow();
       SaveCheckpoint();
     }
-    progress.Update(step_, last_eval_return_, total_feedback_, feedback_budget_);
+    progress.Update(step_, last_eval_return_, p.labeled_feedback, budget);
   }
   progress.Finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::snprintf(buf, sizeof(buf),
-                "finished %ld steps (%ld this session) in %s (%.0f steps/s); final evaluation "
-                "return %.3f over %d held-out episodes; run directory %s",
+                "finished %ld steps (%ld this session) in %s (%.0f steps/s); feedback %ld labels "
+                "of %ld asked (budget %ld); final evaluation return %.3f over %d held-out "
+                "episodes; run directory %s",
                 step_, step_ - start_step, FormatDuration(wall).c_str(),
-                wall > 0 ? (step_ - start_step) / wall : 0.0, last_eval_return_.value_or(NAN),
+                wall > 0 ? (step_ - start_step) / wall : 0.0, p.labeled_feedback,
+                p.total_feedback, budget, last_eval_return_.value_or(NAN),
                 config_.train.eval_episodes, run_dir_.path().c_str());
   Say(buf);
   return Outcome::kFinished;

@@ -1,9 +1,14 @@
-// The online trainer (the paper's Algorithm 1 schedule). It owns the schedule — steps,
-// evaluation, checkpoints, metrics — and nothing else; every part it calls is testable alone.
+// The online trainer (the paper's Algorithm 1), shared by every online method. It owns the
+// schedule — seed steps, updates, feedback sessions, evaluation, checkpoints, metrics — and
+// nothing else; every part it calls is testable alone.
 //
-// At this stage the learning parts (reward model, queries, Q̂) are not wired in yet: the trainer
-// runs an Agent (random by default), evaluates it on held-out episodes, and writes a complete run
-// directory that `--resume` continues bit-identically.
+// Per environment step: act (random during seed steps), store the transition in the replay
+// buffer (reward: r̂ for preference methods, else the true one), the episode store (queries) and
+// the graph memory (SEER, discrete); update the agent every `update_every` steps with SEER's
+// regularizer on batch states found in the graph. Every `feedback_every` steps until the budget is
+// spent: a feedback session (thresholds, query selection — uniform first, then disagreement —,
+// teacher labels, reward training, relabeling of replay, episode store and graph, and after the
+// first session PEBBLE's critic reset with `reset_updates` updates).
 #pragma once
 
 #include <atomic>
@@ -39,6 +44,7 @@ class Trainer {
 
   // A new run writing to `run_dir`.
   Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml);
+  ~Trainer();
   // Resumes the run in `run_dir` from its latest checkpoint.
   static std::unique_ptr<Trainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps);
 
@@ -47,21 +53,28 @@ class Trainer {
   const RunDir& run_dir() const { return run_dir_; }
   int64_t step() const { return step_; }
   std::optional<double> last_eval_return() const { return last_eval_return_; }
+  // Testing seam: stop (checkpoint and return kInterrupted) as a signal would, at this step.
+  void set_stop_at_step(int64_t step) { stop_at_step_ = step; }
 
  private:
+  struct Parts;  // learning parts (torch), see trainer.cc
+
   void OpenMetrics(std::optional<int64_t> keep_through_step);
   void StartEpisode();
+  void EnvStep();
+  void UpdateAgent();
+  void FeedbackSession();
   void EvaluateNow();
   void SaveCheckpoint();
   void LoadCheckpoint(const std::string& path);
   void Say(const std::string& line);
+  bool FeedbackDue() const;
 
   RunConfig config_;
   RunDir run_dir_;
   std::unique_ptr<Env> env_, eval_env_;
-  std::unique_ptr<Agent> agent_;
-  Rng act_rng_;  // exploration draws of the agent
-  CsvWriter train_csv_, eval_csv_;
+  std::unique_ptr<Parts> parts_;
+  CsvWriter train_csv_, eval_csv_, feedback_csv_;
 
   // Counters and the current episode (all checkpointed).
   int64_t step_ = 0;
@@ -71,7 +84,8 @@ class Trainer {
   bool need_reset_ = true;
   TimeStep ts_;
   std::optional<double> last_eval_return_;
-  int64_t total_feedback_ = 0, labeled_feedback_ = 0, feedback_budget_ = 0;
+  int64_t sessions_done_ = 0;
+  std::optional<int64_t> stop_at_step_;
 };
 
 }  // namespace seer

@@ -25,7 +25,7 @@ fs::path Root(const std::string& name) {
 
 std::unique_ptr<Trainer> NewRun(const fs::path& root, const std::string& name,
                                 std::vector<std::string> extra = {}) {
-  std::vector<std::string> o = {"seed=5", "train.steps=3000", "train.eval_every=1000",
+  std::vector<std::string> o = {"method=random", "seed=5", "train.steps=3000", "train.eval_every=1000",
                                 "train.eval_episodes=3", "runs_dir=" + root.string(),
                                 "name=" + name};
   o.insert(o.end(), extra.begin(), extra.end());
@@ -94,6 +94,81 @@ TEST(Trainer, ResumeEqualsUninterrupted) {
   EXPECT_EQ(ReadTextFile((base / "full/train.csv").string()), ReadTextFile((base / "cut/train.csv").string()));
   EXPECT_EQ(ReadTextFile((base / "full/eval.csv").string()), ReadTextFile((base / "cut/eval.csv").string()));
   EXPECT_NE(ReadTextFile((base / "cut/log.txt").string()).find("resumed from"), std::string::npos);
+}
+
+// A short SEER run (DQN, preferences, graph memory, regularizer) at a test scale.
+const std::vector<std::string> kSmallSeer = {
+    "method=seer", "train.steps=2400", "train.seed_steps=400", "train.replay_capacity=3000",
+    "pref.feedback_every=500", "pref.budget=40", "pref.sessions=4", "pref.reward_epochs=20",
+    "pref.heldout_pairs=40", "agent.batch=32", "agent.target_update_every=400",
+    "train.eval_every=800"};
+
+std::string Read(const fs::path& p) { return ReadTextFile(p.string()); }
+
+TEST(Trainer, SeerRunIsDeterministic) {
+  const auto root = Root("seer_determinism");
+  NewRun(root, "a", kSmallSeer)->Run();
+  NewRun(root, "b", kSmallSeer)->Run();
+  const fs::path base = root / "sokoban-push-5x5-1" / "seer";
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+    EXPECT_EQ(Read(base / "a" / f), Read(base / "b" / f)) << f;
+  }
+  // Every session asked its 10 queries; the budget of 40 was spent in 4 sessions.
+  const CsvTable fb = ReadCsv((base / "a/feedback.csv").string());
+  ASSERT_EQ(fb.rows.size(), 4u);
+  EXPECT_EQ(fb.rows[0][fb.Column("step")], 400);
+  EXPECT_EQ(fb.rows[3][fb.Column("step")], 1900);
+  EXPECT_EQ(fb.rows[3][fb.Column("labels")], 10);
+  const CsvTable eval = ReadCsv((base / "a/eval.csv").string());
+  EXPECT_EQ(eval.rows.back()[eval.Column("labeled_feedback")], 40);
+}
+
+TEST(Trainer, SeerResumeEqualsUninterrupted) {
+  const auto root = Root("seer_resume");
+  NewRun(root, "full", kSmallSeer)->Run();
+  // Stopped mid-episode and mid-schedule (as by SIGTERM), then resumed from that checkpoint.
+  {
+    auto t = NewRun(root, "cut", kSmallSeer);
+    t->set_stop_at_step(1234);
+    ASSERT_EQ(t->Run(), Trainer::Outcome::kInterrupted);
+  }
+  const fs::path base = root / "sokoban-push-5x5-1" / "seer";
+  auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
+  EXPECT_EQ(r->step(), 1234);
+  ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+    EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
+  }
+  const std::string log = Read(base / "cut/log.txt");
+  EXPECT_NE(log.find("resumed from"), std::string::npos);
+  EXPECT_NE(log.find("at step 1234"), std::string::npos);
+}
+
+// SEER with an oracle teacher learns the chain task from at most 50 labels; the same run with
+// each session's labels shuffled (negative control) does not.
+std::vector<std::string> ChainSeer(const std::string& extra) {
+  return {"task=debug-chain-8", "method=seer", "train.steps=6000", "train.seed_steps=500",
+          "train.replay_capacity=10000", "pref.feedback_every=500", "pref.budget=50",
+          "pref.sessions=5", "pref.segment=8", "pref.reward_epochs=50", "pref.heldout_pairs=50",
+          "agent.lr=1e-3", "agent.batch=64", "agent.update_every=1", "agent.target_update_every=200",
+          "agent.eps_fraction=0.3", "train.eval_every=1000", "train.eval_episodes=4", extra};
+}
+
+TEST(Trainer, SeerSolvesChainWithFiftyOracleLabels) {
+  const auto root = Root("chain");
+  NewRun(root, "oracle", ChainSeer("pref.shuffle_labels=false"))->Run();
+  NewRun(root, "shuffled", ChainSeer("pref.shuffle_labels=true"))->Run();
+  const fs::path base = root / "debug-chain-8" / "seer";
+  const CsvTable good = ReadCsv((base / "oracle/eval.csv").string());
+  const CsvTable bad = ReadCsv((base / "shuffled/eval.csv").string());
+  const int sr = good.Column("success_rate"), fb = good.Column("labeled_feedback");
+  EXPECT_LE(good.rows.back()[fb], 50);
+  // Every held-out start reaches the goal with the learned reward ...
+  EXPECT_EQ(good.rows.back()[sr], 1.0);
+  // ... and not with shuffled labels.
+  EXPECT_LT(bad.rows.back()[sr], 1.0);
+  std::printf("chain: oracle success %.2f, shuffled success %.2f\n", good.rows.back()[sr],
+              bad.rows.back()[sr]);
 }
 
 TEST(Trainer, ExistingRunDirectoryIsNotOverwritten) {

@@ -1,0 +1,3 @@
+# DQN with the true reward.
+agent:
+  kind: dqn

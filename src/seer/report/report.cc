@@ -1,0 +1,435 @@
+#include "seer/report/report.h"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "seer/core/error.h"
+#include "seer/core/fs.h"
+#include "seer/core/rng.h"
+
+namespace seer {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- Loading ---------------------------------------------------------------------------------
+
+// Reads a scalar key of config.yaml, "" when absent.
+std::string ScalarKey(const YAML::Node& root, const char* key) {
+  const YAML::Node n = root[key];
+  return n && n.IsScalar() ? n.as<std::string>() : std::string();
+}
+
+RunData LoadRun(const fs::path& dir) {
+  RunData run;
+  run.dir = dir.string();
+  const std::string eval_path = (dir / "eval.csv").string();
+  if (!fs::is_regular_file(eval_path)) throw Error("'" + eval_path + "': no such file");
+  run.eval = ReadCsv(eval_path);
+  if (run.eval.Column("step") < 0) throw Error("'" + eval_path + "': no 'step' column");
+
+  // Task and method: config.yaml when it names them, else runs/<task>/<method>/<name>/.
+  const fs::path config = dir / "config.yaml";
+  if (fs::is_regular_file(config)) {
+    try {
+      const YAML::Node root = YAML::LoadFile(config.string());
+      if (root.IsMap()) {
+        run.task = ScalarKey(root, "task");
+        run.method = ScalarKey(root, "method");
+        run.seed = ScalarKey(root, "seed");
+      }
+    } catch (const YAML::Exception& e) {
+      throw Error("'" + config.string() + "': " + e.what());
+    }
+  }
+  const fs::path norm = fs::absolute(dir).lexically_normal();
+  const fs::path parent = (norm.has_filename() ? norm : norm.parent_path()).parent_path();
+  if (run.method.empty()) run.method = parent.filename().string();
+  if (run.task.empty()) run.task = parent.parent_path().filename().string();
+  if (run.task.empty() || run.method.empty()) {
+    throw Error("'" + run.dir + "': cannot tell the run's task and method (no config.yaml " +
+                "naming them, and the path is not runs/<task>/<method>/<name>)");
+  }
+  return run;
+}
+
+// --- Formatting ------------------------------------------------------------------------------
+
+std::string Fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, std::abs(v) >= 1 || v == 0 ? "%.2f" : "%.3f", v);
+  return buf;
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// Markdown table cell: pipes escaped.
+std::string Cell(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// gnuplot single-quoted string: ' is written ''.
+std::string GpQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// <dir>/<stem><suffix> for an output path.
+std::string Sibling(const std::string& out, const std::string& suffix) {
+  const fs::path p(out);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double SampleStd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+// Linear interpolation between order statistics of a sorted sample (numpy's default).
+double Quantile(const std::vector<double>& sorted, double q) {
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+int MetricColumn(const RunData& run, const std::string& metric) {
+  const int col = run.eval.Column(metric);
+  if (col < 0) {
+    std::string names;
+    for (const auto& c : run.eval.columns) names += (names.empty() ? "" : ", ") + c;
+    throw Error("'" + run.dir + "/eval.csv': no column '" + metric + "' (columns: " + names + ")");
+  }
+  return col;
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) {
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (ec) throw Error("cannot create folder '" + parent.string() + "': " + ec.message());
+  }
+  WriteFileAtomic(path, text);
+}
+
+// The program `name` as an executable path: as given when it contains '/', else found in PATH.
+std::string FindProgram(const std::string& name) {
+  if (name.find('/') != std::string::npos) return access(name.c_str(), X_OK) == 0 ? name : "";
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + name;
+    if (access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::vector<RunData> LoadRuns(const std::vector<std::string>& paths) {
+  // Each path is a run directory, an eval.csv, or a folder searched for eval.csv files.
+  std::vector<fs::path> dirs;
+  for (const auto& p : paths) {
+    if (!fs::exists(p)) throw Error("'" + p + "': no such run directory or folder");
+    if (fs::is_regular_file(p)) {
+      if (fs::path(p).filename() != "eval.csv") {
+        throw Error("'" + p + "': expected a run directory, a folder of runs or an eval.csv");
+      }
+      dirs.push_back(fs::path(p).parent_path());
+      continue;
+    }
+    if (fs::exists(fs::path(p) / "eval.csv")) {
+      dirs.push_back(p);
+      continue;
+    }
+    std::vector<fs::path> found;
+    for (const auto& e : fs::recursive_directory_iterator(p)) {
+      if (e.is_regular_file() && e.path().filename() == "eval.csv") {
+        found.push_back(e.path().parent_path());
+      }
+    }
+    if (found.empty()) {
+      throw Error("'" + (fs::path(p) / "eval.csv").string() +
+                  "': no such file (and no run directory with an eval.csv below '" + p + "')");
+    }
+    std::sort(found.begin(), found.end());
+    dirs.insert(dirs.end(), found.begin(), found.end());
+  }
+  // A run named twice (directly and through its parent) is loaded once.
+  std::vector<RunData> runs;
+  std::set<fs::path> seen;
+  for (const auto& d : dirs) {
+    if (!seen.insert(fs::weakly_canonical(d)).second) continue;
+    runs.push_back(LoadRun(d));
+  }
+  return runs;
+}
+
+double FinalScore(const RunData& run, const std::string& metric, int last) {
+  SEER_CHECK(last >= 1) << "--last must be >= 1, got " << last;
+  const int col = MetricColumn(run, metric);
+  const auto& rows = run.eval.rows;
+  if (rows.empty()) throw Error("'" + run.dir + "/eval.csv': no evaluations");
+  const size_t from = rows.size() > static_cast<size_t>(last) ? rows.size() - last : 0;
+  double s = 0;
+  for (size_t i = from; i < rows.size(); ++i) s += rows[i][col];
+  return s / static_cast<double>(rows.size() - from);
+}
+
+std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
+                                    int last) {
+  std::map<std::pair<std::string, std::string>, GroupSummary> groups;
+  for (const auto& r : runs) {
+    GroupSummary& g = groups[{r.task, r.method}];
+    g.task = r.task;
+    g.method = r.method;
+    g.runs.push_back(r.dir);
+    g.scores.push_back(FinalScore(r, metric, last));
+  }
+  std::vector<GroupSummary> out;
+  for (auto& [key, g] : groups) {
+    g.mean = Mean(g.scores);
+    g.std = SampleStd(g.scores);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+DiffCi BootstrapDiff(const std::vector<double>& a, const std::vector<double>& b,
+                     const BootstrapOptions& options) {
+  SEER_CHECK(!a.empty() && !b.empty()) << "bootstrap needs two non-empty samples";
+  SEER_CHECK(options.resamples >= 1) << "bootstrap resamples must be >= 1";
+  SEER_CHECK(options.level > 0 && options.level < 1) << "bootstrap level must be in (0, 1)";
+  // Resample each method's seeds with replacement; record the difference of the means.
+  Rng rng(options.seed);
+  std::vector<double> diffs(options.resamples);
+  for (auto& d : diffs) {
+    double sa = 0, sb = 0;
+    for (size_t i = 0; i < a.size(); ++i) sa += a[rng.Below(a.size())];
+    for (size_t i = 0; i < b.size(); ++i) sb += b[rng.Below(b.size())];
+    d = sa / static_cast<double>(a.size()) - sb / static_cast<double>(b.size());
+  }
+  std::sort(diffs.begin(), diffs.end());
+  const double tail = (1 - options.level) / 2;
+  return DiffCi{
+      .diff = Mean(a) - Mean(b), .low = Quantile(diffs, tail), .high = Quantile(diffs, 1 - tail)};
+}
+
+std::vector<Comparison> CompareMethods(const std::vector<GroupSummary>& groups,
+                                       const BootstrapOptions& options) {
+  // Groups are sorted by (task, method): pairs i < j within a task.
+  std::vector<Comparison> out;
+  for (size_t i = 0; i < groups.size(); ++i) {
+    for (size_t j = i + 1; j < groups.size() && groups[j].task == groups[i].task; ++j) {
+      Comparison c;
+      c.task = groups[i].task, c.a = groups[i].method, c.b = groups[j].method;
+      c.valid = groups[i].n() >= 2 && groups[j].n() >= 2;
+      if (c.valid) {
+        BootstrapOptions o = options;
+        o.seed = Rng(options.seed).Derive(c.task + "\n" + c.a + "\n" + c.b).Next();
+        c.ci = BootstrapDiff(groups[i].scores, groups[j].scores, o);
+      } else {
+        c.ci.diff = groups[i].mean - groups[j].mean;
+      }
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& options,
+                        const std::string& out_md) {
+  SEER_CHECK(!runs.empty()) << "no runs to report";
+  const auto groups = Summarize(runs, options.metric, options.last);
+  const auto pairs = CompareMethods(groups, options.bootstrap);
+  const int pct = static_cast<int>(std::lround(options.bootstrap.level * 100));
+  auto verdict = [](const Comparison& c) -> std::string {
+    if (!c.valid) return "n < 2";
+    if (c.ci.low > 0) return c.a + " beats " + c.b;
+    if (c.ci.high < 0) return c.b + " beats " + c.a;
+    return "no clear difference";
+  };
+
+  // The Markdown report: how it was made, the groups, the pairs, the runs.
+  std::ostringstream md;
+  md << "# seer report\n\n";
+  if (!options.command_line.empty()) md << "Command: `" << options.command_line << "`\n\n";
+  md << "Metric `" << options.metric << "`. A run's final score is the mean of its last "
+     << options.last << " evaluations; each group shows the mean and the sample std (n − 1) of "
+     << "its runs' final scores.\n\n";
+  md << "| task | method | n | final mean | std |\n|---|---|---:|---:|---:|\n";
+  for (const auto& g : groups) {
+    md << "| " << Cell(g.task) << " | " << Cell(g.method) << " | " << g.n() << " | " << Fmt(g.mean)
+       << " | " << Fmt(g.std) << " |\n";
+  }
+  if (!pairs.empty()) {
+    md << "\n## Differences between methods\n\n"
+       << pct << "% percentile bootstrap CI of mean(A) − mean(B): seeds resampled with "
+       << "replacement within each method, " << options.bootstrap.resamples << " resamples, "
+       << "seed " << options.bootstrap.seed << ". A beats B when the CI lies above 0.\n\n"
+       << "| task | A | B | A − B | " << pct << "% CI | verdict |\n|---|---|---|---:|---|---|\n";
+    for (const auto& c : pairs) {
+      md << "| " << Cell(c.task) << " | " << Cell(c.a) << " | " << Cell(c.b) << " | "
+         << Fmt(c.ci.diff) << " | "
+         << (c.valid ? "[" + Fmt(c.ci.low) + ", " + Fmt(c.ci.high) + "]" : std::string("—"))
+         << " | " << Cell(verdict(c)) << " |\n";
+    }
+  }
+  md << "\n## Runs\n\n| task | method | seed | evaluations | final score | run |\n"
+     << "|---|---|---|---:|---:|---|\n";
+  for (const auto& r : runs) {
+    md << "| " << Cell(r.task) << " | " << Cell(r.method) << " | " << Cell(r.seed) << " | "
+       << r.eval.rows.size() << " | " << Fmt(FinalScore(r, options.metric, options.last)) << " | "
+       << Cell(r.dir) << " |\n";
+  }
+
+  // The same numbers at full precision: one CSV for the groups, one for the pairs.
+  std::ostringstream csv, pcsv;
+  csv << "task,method,n,mean,std\n";
+  for (const auto& g : groups) {
+    csv << CsvField(g.task) << "," << CsvField(g.method) << "," << g.n() << "," << CsvNumber(g.mean)
+        << "," << CsvNumber(g.std) << "\n";
+  }
+  pcsv << "task,method_a,method_b,n_a,n_b,diff,ci_low,ci_high,verdict\n";
+  std::map<std::pair<std::string, std::string>, int> n_of;
+  for (const auto& g : groups) n_of[{g.task, g.method}] = g.n();
+  for (const auto& c : pairs) {
+    pcsv << CsvField(c.task) << "," << CsvField(c.a) << "," << CsvField(c.b) << ","
+         << n_of[{c.task, c.a}] << "," << n_of[{c.task, c.b}] << "," << CsvNumber(c.ci.diff) << ","
+         << (c.valid ? CsvNumber(c.ci.low) : "") << "," << (c.valid ? CsvNumber(c.ci.high) : "")
+         << "," << CsvField(verdict(c)) << "\n";
+  }
+  WriteText(out_md, md.str());
+  WriteText(Sibling(out_md, ".csv"), csv.str());
+  WriteText(Sibling(out_md, "_pairs.csv"), pcsv.str());
+  return md.str();
+}
+
+void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
+                const std::string& out_png) {
+  SEER_CHECK(!runs.empty()) << "no runs to plot";
+  const std::string gnuplot = FindProgram(options.gnuplot);
+  if (gnuplot.empty()) {
+    throw Error("gnuplot not found ('" + options.gnuplot + "'): install the Debian package " +
+                "gnuplot-nox (scripts/setup.sh does)");
+  }
+  // task → method → runs.
+  std::map<std::string, std::map<std::string, std::vector<const RunData*>>> tasks;
+  for (const auto& r : runs) tasks[r.task][r.method].push_back(&r);
+
+  // The data file: one gnuplot index block per (task, method), rows "step mean low high n" over
+  // the steps that all of the group's runs evaluated.
+  std::ostringstream dat;
+  struct Line {
+    std::string method;
+    int index;
+  };
+  std::vector<std::pair<std::string, std::vector<Line>>> panels;
+  int index = 0;
+  for (const auto& [task, methods] : tasks) {
+    panels.push_back({task, {}});
+    for (const auto& [method, group] : methods) {
+      std::map<double, std::vector<double>> by_step;  // step → one value per run
+      for (const RunData* r : group) {
+        const int col = MetricColumn(*r, options.metric), step_col = r->eval.Column("step");
+        std::map<double, double> values;  // a step evaluated twice: the last row counts
+        for (const auto& row : r->eval.rows) values[row[step_col]] = row[col];
+        for (const auto& [step, v] : values) by_step[step].push_back(v);
+      }
+      dat << "# " << task << " / " << method << " (" << group.size() << " runs)\n";
+      int rows = 0;
+      for (const auto& [step, values] : by_step) {
+        if (values.size() != group.size()) continue;  // not common to every run
+        const double m = Mean(values), s = SampleStd(values);
+        dat << CsvNumber(step) << " " << CsvNumber(m) << " " << CsvNumber(m - s) << " "
+            << CsvNumber(m + s) << " " << values.size() << "\n";
+        ++rows;
+      }
+      if (rows == 0) {
+        throw Error("runs of " + task + " / " + method + " share no evaluation step (first: '" +
+                    group.front()->dir + "')");
+      }
+      dat << "\n\n";
+      panels.back().second.push_back({method, index++});
+    }
+  }
+
+  // The script: one panel per task (up to 3 across), a band and a line per method.
+  const std::string dat_path = Sibling(out_png, ".dat"), gp_path = Sibling(out_png, ".gp");
+  const int n = static_cast<int>(panels.size()), cols = std::min(n, 3);
+  const int rows = (n + cols - 1) / cols;
+  std::ostringstream gp;
+  gp << "# Learning curves written by seer plot; run: gnuplot " << gp_path << "\n"
+     << "set terminal pngcairo size " << cols * options.width << "," << rows * options.height
+     << " font ',10'\n"
+     << "set output " << GpQuote(out_png) << "\n"
+     << "set multiplot layout " << rows << "," << cols << "\n"
+     << "set key top left noenhanced\nset grid\nset xlabel 'step'\n"
+     << "set ylabel " << GpQuote(options.metric) << " noenhanced\n"
+     << "set style fill transparent solid 0.2 noborder\n";
+  for (const auto& [task, lines] : panels) {
+    gp << "set title " << GpQuote(task) << " noenhanced\nplot \\\n";
+    for (size_t i = 0; i < lines.size(); ++i) {
+      const int color = static_cast<int>(i) + 1;
+      gp << "  " << GpQuote(dat_path) << " index " << lines[i].index
+         << " using 1:3:4 with filledcurves lc " << color << " notitle, \\\n"
+         << "  " << GpQuote(dat_path) << " index " << lines[i].index
+         << " using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc " << color << " title "
+         << GpQuote(lines[i].method) << (i + 1 < lines.size() ? ", \\\n" : "\n");
+    }
+  }
+  gp << "unset multiplot\n";
+  WriteText(dat_path, dat.str());
+  WriteText(gp_path, gp.str());
+
+  // Draw; gnuplot's own messages go into the error when it fails.
+  std::error_code ec;
+  fs::remove(out_png, ec);
+  const std::string cmd = ShellQuote(gnuplot) + " " + ShellQuote(gp_path) + " 2>&1";
+  std::FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) throw Error("cannot run " + gnuplot);
+  std::string output;
+  char buf[4096];
+  while (size_t got = std::fread(buf, 1, sizeof buf, pipe)) output.append(buf, got);
+  const int status = pclose(pipe);
+  if (status != 0 || !fs::is_regular_file(out_png) || fs::file_size(out_png) == 0) {
+    throw Error("gnuplot failed on '" + gp_path + "' (status " + std::to_string(status) +
+                "): " + output);
+  }
+}
+
+}  // namespace seer

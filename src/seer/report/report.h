@@ -1,0 +1,111 @@
+// Results of finished runs: final scores, seed statistics, bootstrap comparisons (`seer report`)
+// and learning curves drawn by gnuplot (`seer plot`). Torch-free.
+//
+// A run is a run directory runs/<task>/<method>/<name>/ holding eval.csv (docs/formats.md). Runs
+// are grouped by (task, method), read from the run's config.yaml (keys `task`, `method`) or, when
+// it has none, from the path's two parent folders. The statistics follow the project's protocol
+// (shared/reference/decisions.md §11): a run's final score is the mean of its last 5 evaluations;
+// a group reports mean ± sample std (n − 1) over its seeds; two methods on one task are compared
+// by a 95% percentile bootstrap CI of the difference of their means, and one "beats" the other
+// when that CI lies above 0.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "seer/core/csv.h"
+
+namespace seer {
+
+struct RunData {
+  std::string dir;  // the run directory
+  std::string task;
+  std::string method;
+  std::string seed;  // from config.yaml ("" if absent), for display only
+  CsvTable eval;     // eval.csv
+};
+
+// Loads runs from run directories or from folders searched recursively for eval.csv (sorted by
+// path). Throws seer::Error naming the path when a path does not exist, a folder holds no
+// eval.csv, or a run's files are malformed.
+std::vector<RunData> LoadRuns(const std::vector<std::string>& paths);
+
+// Mean of `metric` over the last `last` rows of eval.csv (all rows when there are fewer). Throws
+// seer::Error naming the file when the column is missing or there are no rows.
+double FinalScore(const RunData& run, const std::string& metric, int last);
+
+struct GroupSummary {
+  std::string task;
+  std::string method;
+  std::vector<std::string> runs;  // run directories
+  std::vector<double> scores;     // their final scores, same order
+  double mean = 0;
+  double std = 0;  // sample standard deviation (n − 1); 0 when n == 1
+  int n() const { return static_cast<int>(scores.size()); }
+};
+
+// Groups by (task, method), sorted by task then method.
+std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
+                                    int last);
+
+struct BootstrapOptions {
+  int resamples = 10000;
+  double level = 0.95;
+  uint64_t seed = 0;
+};
+
+struct DiffCi {
+  double diff = 0;  // mean(a) − mean(b)
+  double low = 0;
+  double high = 0;
+};
+
+// Percentile bootstrap CI of mean(a) − mean(b): each resample draws len(a) values of `a` and
+// len(b) values of `b` with replacement; the interval is the (1 ± level)/2 quantiles (linear
+// interpolation between order statistics) of the resampled differences. Reproducible: the draws
+// come from seer::Rng(seed). Both samples must be non-empty.
+DiffCi BootstrapDiff(const std::vector<double>& a, const std::vector<double>& b,
+                     const BootstrapOptions& options);
+
+struct Comparison {
+  std::string task;
+  std::string a, b;    // methods, a < b by name
+  DiffCi ci;           // of mean(a) − mean(b); meaningful only when valid
+  bool valid = false;  // both methods have at least 2 seeds
+};
+
+// Every pair of methods on each task. Each pair's draws use their own stream derived from the
+// seed and the pair's names, so adding a method does not change the other pairs' intervals.
+std::vector<Comparison> CompareMethods(const std::vector<GroupSummary>& groups,
+                                       const BootstrapOptions& options);
+
+struct ReportOptions {
+  std::string metric = "true_episode_reward";
+  int last = 5;
+  BootstrapOptions bootstrap;
+  std::string command_line;  // printed in the report as the command that produced it
+};
+
+// Writes the Markdown report to `out_md`, and next to it <stem>.csv (one row per group:
+// task, method, n, mean, std) and <stem>_pairs.csv (one row per pair: task, method_a, method_b,
+// n_a, n_b, diff, ci_low, ci_high, verdict). Returns the Markdown text.
+std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& options,
+                        const std::string& out_md);
+
+struct PlotOptions {
+  std::string metric = "true_episode_reward";
+  std::string gnuplot = "gnuplot";  // program name (searched in PATH) or path
+  int width = 640;                  // pixels per task panel
+  int height = 420;
+};
+
+// Learning curves: one panel per task, one line per method (mean over seeds at each step, ± one
+// sample std as a band). A group's runs are aligned on the evaluation steps they all share.
+// Writes <stem>.dat (the curves) and <stem>.gp (the gnuplot script) next to `out_png`, then runs
+// gnuplot (pngcairo terminal). Throws seer::Error when gnuplot is missing or fails, or when a
+// group's runs share no evaluation step.
+void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
+                const std::string& out_png);
+
+}  // namespace seer
