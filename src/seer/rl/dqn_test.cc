@@ -124,6 +124,35 @@ TEST(SacDiscrete, SolvesChainWithTrueReward) {
   EXPECT_NEAR(GreedyReturn(agent), 1.0 - 0.04, 1e-5);
 }
 
+TEST(Dqn, ZeroEtaGivesThePlainLoss) {
+  // The same update with a regularizer of weight 0 and with none leaves identical networks.
+  const StepLayout layout{.obs_size = Chain::kN, .act_size = 1, .num_actions = 2};
+  Rng r1(7), r2(7);
+  DqnAgent a(layout, {Chain::kN}, DqnConfig{}, r1), b(layout, {Chain::kN}, DqnConfig{}, r2);
+  ReplayBuffer buffer(layout, 100);
+  float o[Chain::kN] = {1, 0, 0, 0, 0, 0}, n[Chain::kN] = {0, 1, 0, 0, 0, 0};
+  for (int i = 0; i < 10; ++i) {
+    buffer.Add(reinterpret_cast<uint8_t*>(o), Action::Discrete(i % 2), 0.5f, 0.5f,
+               reinterpret_cast<uint8_t*>(n), false);
+  }
+  Rng s(8);
+  const ReplayBatch batch = buffer.Sample(8, s);
+  DiscreteRegularizer reg;
+  reg.mask = torch::ones({8, 2}, torch::kBool);
+  reg.q_hat = torch::randn({8, 2});
+  reg.valid = torch::ones({8}, torch::kBool);
+  reg.eta = 0.0;
+  a.Update(batch, &reg, 1);
+  b.Update(batch, nullptr, 1);
+  const auto x = torch::tensor({{1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f}});
+  EXPECT_TRUE(torch::equal(a.QValues(x), b.QValues(x)));
+  // With η > 0 the update differs.
+  DqnAgent c(layout, {Chain::kN}, DqnConfig{}, r1 = Rng(7));
+  reg.eta = 6.0;
+  c.Update(batch, &reg, 1);
+  EXPECT_FALSE(torch::equal(c.QValues(x), b.QValues(x)));
+}
+
 TEST(Dqn, SaveLoadRestoresNetworkAndOptimizer) {
   const StepLayout layout{.obs_size = Chain::kN, .act_size = 1, .num_actions = 2};
   Rng rng(3), other(4);

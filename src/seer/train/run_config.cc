@@ -22,6 +22,8 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("train.steps", &c.train.steps, "environment steps of the run").Range(1, 1.0e12);
   b.Add("train.seed_steps", &c.train.seed_steps, "random-action steps before learning")
       .Range(0, 1.0e12);
+  b.Add("train.unsup_steps", &c.train.unsup_steps, "state-entropy pre-training steps")
+      .Range(0, 1.0e12);
   b.Add("train.eval_every", &c.train.eval_every, "steps between evaluations").Range(1, 1.0e12);
   b.Add("train.eval_episodes", &c.train.eval_episodes, "held-out episodes per evaluation")
       .Range(1, 100000);

@@ -15,6 +15,8 @@ namespace seer {
 struct TrainSchedule {
   int64_t steps = 20000;          // environment steps of the whole run
   int64_t seed_steps = 1000;      // uniformly random actions first, no updates (PEBBLE: 1000)
+  int64_t unsup_steps = 0;        // then updates on the kNN state-entropy reward (PEBBLE; B-Pref's
+                                  // DMC scripts: 9000; the paper's discrete table lists none)
   int64_t eval_every = 10000;     // steps between evaluations (paper: 10k)
   int eval_episodes = 10;         // held-out episodes per evaluation (paper: 10)
   int checkpoint_keep = 2;        // newest checkpoints kept in checkpoints/

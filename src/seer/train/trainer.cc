@@ -17,6 +17,8 @@
 #include "seer/rl/dqn.h"
 #include "seer/rl/sac_discrete.h"
 #include "seer/replay/replay_buffer.h"
+#include "seer/report/report.h"
+#include "seer/train/state_entropy.h"
 
 namespace seer {
 
@@ -62,6 +64,7 @@ struct Trainer::Parts {
   std::unique_ptr<RewardEnsemble> reward_model;
   std::unique_ptr<ScriptedTeacher> teacher;
   std::unique_ptr<GraphMemory> graph;
+  std::unique_ptr<StateEntropyReward> entropy;  // unsupervised pre-training reward
   Rng rng[kNumStreams];
   std::vector<uint8_t> prev_obs;  // bytes of s_t while stepping to s_{t+1}
   int64_t total_feedback = 0, labeled_feedback = 0;
@@ -148,8 +151,9 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
     TeacherConfig tc = TeacherPreset(config_.pref.teacher);
     tc.ties_equal = config_.pref.ties == "equal";
     p.teacher = std::make_unique<ScriptedTeacher>(tc);
-    p.next_session_step = config_.train.seed_steps;
+    p.next_session_step = config_.train.seed_steps + config_.train.unsup_steps;
   }
+  if (p.learner && config_.train.unsup_steps > 0) p.entropy = std::make_unique<StateEntropyReward>();
   // SEER's graph memory over the same transitions as the replay buffer.
   if (config_.seer.graph) {
     if (!p.learner || p.layout.num_actions == 0) {
@@ -261,9 +265,23 @@ void Trainer::EnvStep() {
 
 void Trainer::UpdateAgent() {
   Parts& p = *parts_;
-  const ReplayBatch batch = p.replay->Sample(config_.agent.batch, p.rng[kUpdate]);
+  ReplayBatch batch = p.replay->Sample(config_.agent.batch, p.rng[kUpdate]);
+  const bool unsup = p.entropy && step_ < config_.train.seed_steps + config_.train.unsup_steps;
+  if (unsup) {
+    // PEBBLE's unsupervised phase: r_int(s) = distance to the k-th nearest stored state,
+    // normalised by its running std, instead of any reward.
+    const int64_t n = p.replay->size(), d = p.layout.obs_size, B = batch.obs.size(0);
+    if (n < 6) return;  // the kNN needs k + 1 = 6 stored states
+    const auto stored =
+        DecodeObservations(p.replay->obs_rows().slice(0, 0, n), p.layout).contiguous();
+    const auto queries = batch.obs.contiguous();
+    auto r = torch::empty({B});
+    p.entropy->Compute(MatrixView{queries.data_ptr<float>(), B, d},
+                       MatrixView{stored.data_ptr<float>(), n, d}, r.data_ptr<float>());
+    batch.reward = r;
+  }
   std::optional<DiscreteRegularizer> reg;
-  if (p.graph && config_.seer.eta > 0) {
+  if (p.graph && config_.seer.eta > 0 && !unsup) {
     // ∂A(s) and Q̂(s, ·) of the batch states found in the graph.
     const int64_t B = batch.index.size(0), A = p.layout.num_actions;
     const auto rows = p.replay->obs_rows().index_select(0, batch.index).contiguous();
@@ -421,6 +439,11 @@ void Trainer::SaveCheckpoint() {
   if (p.dataset) a.Put("dataset", p.dataset->Serialize());
   if (p.reward_model) a.Put("reward_model", p.reward_model->Save());
   if (p.graph) a.Put("graph", p.graph->Save());
+  if (p.entropy) {
+    ByteWriter e;
+    e.Put(p.entropy->stats().state());
+    a.Put("entropy_stats", e.Take());
+  }
   const std::string file =
       run_dir_.checkpoint_dir() + "/step_" + std::to_string(step_) + ".ckpt";
   a.Save(file);
@@ -455,6 +478,11 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   if (p.reward_model) p.reward_model->Load(a.Get("reward_model"));
   if (p.graph) p.graph->Load(a.Get("graph"));
   if (p.teacher) p.teacher->set_sessions(static_cast<int>(sessions_done_));
+  if (p.entropy) {
+    ByteReader e(a.Get("entropy_stats"), "checkpoint '" + path + "' entropy stats");
+    p.entropy->stats().set_state(e.Get<RunningMeanStd::State>());
+    e.ExpectEnd();
+  }
 }
 
 Trainer::Outcome Trainer::Run() {
@@ -494,6 +522,13 @@ Trainer::Outcome Trainer::Run() {
   progress.Finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Learning curves of this run (gnuplot); a missing gnuplot is reported, not fatal.
+  try {
+    PlotCurves(LoadRuns({run_dir_.path()}), PlotOptions{}, run_dir_.File("curves.png"));
+    Say("wrote " + run_dir_.File("curves.png"));
+  } catch (const Error& e) {
+    Say(std::string("no plot: ") + e.what());
+  }
   std::snprintf(buf, sizeof(buf),
                 "finished %ld steps (%ld this session) in %s (%.0f steps/s); feedback %ld labels "
                 "of %ld asked (budget %ld); final evaluation return %.3f over %d held-out "

@@ -98,7 +98,8 @@ TEST(Trainer, ResumeEqualsUninterrupted) {
 
 // A short SEER run (DQN, preferences, graph memory, regularizer) at a test scale.
 const std::vector<std::string> kSmallSeer = {
-    "method=seer", "train.steps=2400", "train.seed_steps=400", "train.replay_capacity=3000",
+    "method=seer", "train.steps=2400", "train.seed_steps=400", "train.unsup_steps=200",
+    "train.replay_capacity=3000",
     "pref.feedback_every=500", "pref.budget=40", "pref.sessions=4", "pref.reward_epochs=20",
     "pref.heldout_pairs=40", "agent.batch=32", "agent.target_update_every=400",
     "train.eval_every=800"};
@@ -116,8 +117,9 @@ TEST(Trainer, SeerRunIsDeterministic) {
   // Every session asked its 10 queries; the budget of 40 was spent in 4 sessions.
   const CsvTable fb = ReadCsv((base / "a/feedback.csv").string());
   ASSERT_EQ(fb.rows.size(), 4u);
-  EXPECT_EQ(fb.rows[0][fb.Column("step")], 400);
-  EXPECT_EQ(fb.rows[3][fb.Column("step")], 1900);
+  // Seed steps, then 200 unsupervised steps, then a session every 500 steps.
+  EXPECT_EQ(fb.rows[0][fb.Column("step")], 600);
+  EXPECT_EQ(fb.rows[3][fb.Column("step")], 2100);
   EXPECT_EQ(fb.rows[3][fb.Column("labels")], 10);
   const CsvTable eval = ReadCsv((base / "a/eval.csv").string());
   EXPECT_EQ(eval.rows.back()[eval.Column("labeled_feedback")], 40);
@@ -126,22 +128,23 @@ TEST(Trainer, SeerRunIsDeterministic) {
 TEST(Trainer, SeerResumeEqualsUninterrupted) {
   const auto root = Root("seer_resume");
   NewRun(root, "full", kSmallSeer)->Run();
-  // Stopped mid-episode and mid-schedule (as by SIGTERM), then resumed from that checkpoint.
+  // Stopped mid-episode during the unsupervised phase (as by SIGTERM), then resumed from that
+  // checkpoint: everything after it (sessions, graph, regularizer) is run again.
   {
     auto t = NewRun(root, "cut", kSmallSeer);
-    t->set_stop_at_step(1234);
+    t->set_stop_at_step(555);
     ASSERT_EQ(t->Run(), Trainer::Outcome::kInterrupted);
   }
   const fs::path base = root / "sokoban-push-5x5-1" / "seer";
   auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
-  EXPECT_EQ(r->step(), 1234);
+  EXPECT_EQ(r->step(), 555);
   ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
   for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
   }
   const std::string log = Read(base / "cut/log.txt");
   EXPECT_NE(log.find("resumed from"), std::string::npos);
-  EXPECT_NE(log.find("at step 1234"), std::string::npos);
+  EXPECT_NE(log.find("at step 555"), std::string::npos);
 }
 
 // SEER with an oracle teacher learns the chain task from at most 50 labels; the same run with
