@@ -18,3 +18,8 @@ target_precompile_headers(knn_bench REUSE_FROM seer_torch_pch)
 
 add_executable(graph_bench graph_bench.cc)
 target_link_libraries(graph_bench PRIVATE seer_qhat benchmark::benchmark)
+
+add_executable(loop_bench loop_bench.cc)
+target_link_libraries(loop_bench PRIVATE seer_train benchmark::benchmark)
+target_compile_definitions(loop_bench PRIVATE SEER_CONFIG_DIR="${SEER_CONFIG_DIR}")
+target_precompile_headers(loop_bench REUSE_FROM seer_torch_pch)
