@@ -396,7 +396,7 @@ void Trainer::FeedbackSession() {
                 sessions_done_, step_, queries.size(), QuerySamplingName(q.sampling), answered,
                 stats.epochs, stats.train_accuracy, heldout,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  run_dir_.Log(buf);
+  Say(buf);
 }
 
 void Trainer::EvaluateNow() {
@@ -409,7 +409,7 @@ void Trainer::EvaluateNow() {
   char buf[160];
   std::snprintf(buf, sizeof(buf), "eval step %ld: return %.3f, success %.2f (%d held-out episodes)",
                 step_, r.mean_return, r.success_rate, config_.train.eval_episodes);
-  run_dir_.Log(buf);
+  Say(buf);
 }
 
 void Trainer::SaveCheckpoint() {
