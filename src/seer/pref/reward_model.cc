@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "seer/core/error.h"
+#include "seer/nn/init.h"
 #include "seer/nn/mlp.h"
 #include "seer/pref/preference_loss.h"
 
@@ -56,27 +57,6 @@ struct MemberImpl : torch::nn::Module {
   torch::nn::Linear fc1{nullptr}, fc2{nullptr};
 };
 TORCH_MODULE(Member);
-
-// PyTorch's default initialisation (uniform ±1/sqrt(fan_in) for weights and biases of Linear and
-// Conv2d layers), drawn from a generator seeded by the run's Rng instead of torch's global one.
-void InitMember(Member& m, Rng& rng) {
-  auto gen = at::detail::createCPUGenerator(rng.Next());
-  torch::NoGradGuard no_grad;
-  for (auto& module : m->modules(/*include_self=*/false)) {
-    torch::Tensor w, b;
-    if (auto* l = module->as<torch::nn::Linear>()) {
-      w = l->weight, b = l->bias;
-    } else if (auto* c = module->as<torch::nn::Conv2d>()) {
-      w = c->weight, b = c->bias;
-    } else {
-      continue;
-    }
-    const double fan_in = static_cast<double>(w[0].numel());
-    const double bound = 1.0 / std::sqrt(fan_in);
-    w.uniform_(-bound, bound, gen);
-    if (b.defined()) b.uniform_(-bound, bound, gen);
-  }
-}
 
 }  // namespace
 
@@ -156,7 +136,7 @@ RewardEnsemble::RewardEnsemble(const StepLayout& layout, std::vector<int64_t> ob
   std::vector<torch::Tensor> params;
   for (int m = 0; m < config.members; ++m) {
     Member member(net_, layout, obs_shape, config);
-    InitMember(member, init_rng);
+    InitFanInUniform(*member, init_rng);
     for (const auto& p : member->parameters()) params.push_back(p);
     impl_->members.push_back(member);
   }
@@ -301,37 +281,23 @@ double RewardEnsemble::Accuracy(const std::vector<SegmentPair>& pairs,
   return n > 0 ? static_cast<double>(correct) / n : NAN;
 }
 
-std::vector<uint8_t> RewardEnsemble::Save() const {
-  torch::serialize::OutputArchive archive;
-  for (size_t m = 0; m < impl_->members.size(); ++m) {
-    torch::serialize::OutputArchive sub;
-    impl_->members[m]->save(sub);
-    archive.write("member" + std::to_string(m), sub);
+namespace {
+using ModuleList = std::vector<std::pair<std::string, torch::nn::Module*>>;
+ModuleList MemberList(std::vector<Member>& members) {
+  ModuleList list;
+  for (size_t m = 0; m < members.size(); ++m) {
+    list.emplace_back("member" + std::to_string(m), members[m].ptr().get());
   }
-  torch::serialize::OutputArchive opt;
-  impl_->opt->save(opt);
-  archive.write("optimizer", opt);
-  std::ostringstream out;
-  archive.save_to(out);
-  const std::string s = out.str();
-  return std::vector<uint8_t>(s.begin(), s.end());
+  return list;
+}
+}  // namespace
+
+std::vector<uint8_t> RewardEnsemble::Save() const {
+  return SaveModules(MemberList(impl_->members), {{"optimizer", impl_->opt.get()}});
 }
 
 void RewardEnsemble::Load(std::span<const uint8_t> data) {
-  try {
-    torch::serialize::InputArchive archive;
-    archive.load_from(reinterpret_cast<const char*>(data.data()), data.size());
-    for (size_t m = 0; m < impl_->members.size(); ++m) {
-      torch::serialize::InputArchive sub;
-      archive.read("member" + std::to_string(m), sub);
-      impl_->members[m]->load(sub);
-    }
-    torch::serialize::InputArchive opt;
-    archive.read("optimizer", opt);
-    impl_->opt->load(opt);
-  } catch (const c10::Error& e) {
-    throw Error(std::string("reward model: cannot load saved state: ") + e.what_without_backtrace());
-  }
+  LoadModules(data, "reward model", MemberList(impl_->members), {{"optimizer", impl_->opt.get()}});
   // libtorch 1.13 does not restore the learning rate: set it from the config.
   for (auto& g : impl_->opt->param_groups()) {
     static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.lr);
