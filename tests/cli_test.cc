@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -157,6 +158,26 @@ TEST(Cli, TrainWritesRunDirectoryAndResumes) {
   r = RunSeer("train --resume " + (root / "nope").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("is not a directory"), std::string::npos) << r.out;
+}
+
+TEST(Cli, LiveProgressLineOnATerminal) {
+  // `script` (util-linux) runs the program on a pseudo-terminal.
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  const fs::path root = Temp("tty");
+  const std::string cmd = "script -qec \"" + std::string(SEER_BINARY) +
+                          " train method=random train.steps=2000000 train.eval_every=1000000 "
+                          "runs_dir=" + root.string() + " name=t\" /dev/null 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  ASSERT_EQ(pclose(p), 0) << out;
+  // A line rewritten in place (carriage returns), with steps, steps/s, ETA, eval and feedback.
+  EXPECT_NE(out.find('\r'), std::string::npos);
+  EXPECT_NE(out.find("steps/s | ETA "), std::string::npos) << out;
+  EXPECT_NE(out.find("| eval return "), std::string::npos);
+  EXPECT_NE(out.find("| feedback 0/0"), std::string::npos);
 }
 
 }  // namespace

@@ -198,6 +198,8 @@ void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
 }
 
 void Trainer::Say(const std::string& line) {
+  // On a terminal, clear the live progress line first; it is redrawn by the next update.
+  if (Progress::IsTerminal(stdout)) std::fputs("\r\033[2K", stdout);
   std::printf("%s\n", line.c_str());
   std::fflush(stdout);
   run_dir_.Log(line);
