@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 
 #include "seer/core/archive.h"
@@ -35,6 +37,9 @@ const std::vector<std::string> kTrainColumns = {
 const std::vector<std::string> kEvalColumns = {
     "step", "episode", "episode_reward", "true_episode_reward", "success_rate",
     "total_feedback", "labeled_feedback"};
+const std::vector<std::string> kValueColumns = {
+    "step", "states", "mc_return", "q_theta", "q_theta_relative_bias", "graph_states",
+    "graph_mc_return", "q_hat", "q_hat_relative_bias", "graph_q_theta"};
 const std::vector<std::string> kFeedbackColumns = {
     "step",  "session", "queries", "labels", "skipped", "first", "second", "equal",
     "epochs", "loss", "train_accuracy", "heldout_accuracy", "heldout_pairs",
@@ -72,14 +77,28 @@ struct Trainer::Parts {
   bool reward_trained = false;
 };
 
-EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng) {
+EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* trace,
+                    const std::vector<uint64_t>* seeds) {
   EvalResult r;
+  if (seeds) episodes = static_cast<int>(seeds->size());
+  if (episodes == 0) return r;
   for (int i = 0; i < episodes; ++i) {
-    TimeStep ts = env.ResetToEpisode(EvalEpisodeSeed(static_cast<uint64_t>(i)));
+    TimeStep ts = env.ResetToEpisode(seeds ? (*seeds)[i]
+                                           : EvalEpisodeSeed(static_cast<uint64_t>(i)));
     double ret = 0;
     while (!ts.done()) {
-      ts = env.Step(agent.Act(ts.observation, ActMode::kEvaluate, rng));
+      const Action a = agent.Act(ts.observation, ActMode::kEvaluate, rng);
+      if (trace) {
+        const auto bytes = ts.observation.bytes();
+        trace->obs.insert(trace->obs.end(), bytes.begin(), bytes.end());
+        trace->actions.push_back(a.index);
+      }
+      ts = env.Step(a);
       ret += ts.reward;
+      if (trace) {
+        trace->reward.push_back(static_cast<float>(ts.reward));
+        trace->episode_end.push_back(ts.done());
+      }
     }
     r.mean_return += ret;
     r.success_rate += ts.info.success ? 1.0 : 0.0;
@@ -195,6 +214,12 @@ void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   if (config_.pref.enabled) {
     feedback_csv_.Open(run_dir_.File("feedback.csv"), kFeedbackColumns, keep_through_step);
   }
+  if (parts_->learner) {
+    // (Runs started before values.csv existed get a new one on resume.)
+    const bool exists = std::filesystem::exists(run_dir_.File("values.csv"));
+    values_csv_.Open(run_dir_.File("values.csv"), kValueColumns,
+                     exists ? keep_through_step : std::nullopt);
+  }
 }
 
 void Trainer::Say(const std::string& line) {
@@ -207,6 +232,8 @@ void Trainer::Say(const std::string& line) {
 
 void Trainer::StartEpisode() {
   ts_ = env_->Reset();
+  recent_seeds_.push_back(env_->episode_seed());
+  if (recent_seeds_.size() > 10) recent_seeds_.erase(recent_seeds_.begin());
   episode_reward_ = true_episode_reward_ = 0;
   episode_length_ = 0;
   need_reset_ = false;
@@ -401,9 +428,74 @@ void Trainer::FeedbackSession() {
   Say(buf);
 }
 
+void Trainer::ValueAccuracy(const EvalTrace& trace) {
+  // Q_θ(s, a) and Q̂(s, a) against the discounted Monte-Carlo return of the reward they are
+  // trained on (r̂, or the true reward) along the greedy evaluation trajectories (paper's
+  // overestimation analysis). Returns are cut at the episode's end (truncation included).
+  Parts& p = *parts_;
+  const int64_t n = static_cast<int64_t>(trace.actions.size());
+  if (n == 0) return;
+  std::vector<float> r(n);
+  if (p.reward_model && p.reward_trained) {
+    std::vector<float> acts(trace.actions.begin(), trace.actions.end());
+    p.reward_model->Predict(trace.obs.data(), acts.data(), n, r.data());
+  } else if (p.reward_model) {
+    std::fill(r.begin(), r.end(), 0.0f);  // what the agent is trained on before the first session
+  } else {
+    r = trace.reward;
+  }
+  std::vector<double> g(n);
+  double acc = 0;
+  for (int64_t t = n - 1; t >= 0; --t) {
+    if (trace.episode_end[t]) acc = 0;
+    acc = r[t] + config_.agent.gamma * acc;
+    g[t] = acc;
+  }
+  const auto rows =
+      torch::from_blob(const_cast<uint8_t*>(trace.obs.data()), {n, p.layout.obs_bytes()},
+                       torch::kUInt8);
+  const auto q = p.learner->QValues(DecodeObservations(rows, p.layout));
+  const auto a = torch::tensor(std::vector<int64_t>(trace.actions.begin(), trace.actions.end()));
+  const auto q_sa = q.gather(1, a.unsqueeze(1)).squeeze(1).contiguous();
+  const float* qt = q_sa.data_ptr<float>();
+  double sum_g = 0, sum_q = 0, gs = 0, g_g = 0, g_qhat = 0, g_qt = 0;
+  std::vector<int64_t> actions;
+  std::vector<float> q_hat;
+  for (int64_t t = 0; t < n; ++t) {
+    sum_g += g[t];
+    sum_q += qt[t];
+    if (p.graph) {
+      const std::span<const uint8_t> s(trace.obs.data() + t * p.layout.obs_bytes(),
+                                       p.layout.obs_bytes());
+      if (p.graph->Lookup(s, &actions, &q_hat)) {
+        const auto it = std::find(actions.begin(), actions.end(), trace.actions[t]);
+        if (it != actions.end()) {
+          ++gs;
+          g_g += g[t];
+          g_qhat += q_hat[it - actions.begin()];
+          g_qt += qt[t];
+        }
+      }
+    }
+  }
+  const auto bias = [](double q, double g) { return g != 0 ? (q - g) / std::fabs(g) : NAN; };
+  const double mg = sum_g / n, mq = sum_q / n;
+  const double mgg = gs > 0 ? g_g / gs : NAN, mqh = gs > 0 ? g_qhat / gs : NAN,
+               mqt = gs > 0 ? g_qt / gs : NAN;
+  values_csv_.Write({static_cast<double>(step_), static_cast<double>(n), mg, mq, bias(mq, mg), gs,
+                     mgg, mqh, bias(mqh, mgg), mqt});
+}
+
 void Trainer::EvaluateNow() {
   Rng rng = EvalRng(config_.seed, step_);
   const EvalResult r = Evaluate(*eval_env_, *parts_->agent, config_.train.eval_episodes, rng);
+  if (parts_->learner) {
+    // Value accuracy on the rooms of the last training episodes (Q̂ only knows training states).
+    EvalTrace trace;
+    Rng trace_rng = EvalRng(config_.seed, step_).Derive("values");
+    Evaluate(*eval_env_, *parts_->agent, 0, trace_rng, &trace, &recent_seeds_);
+    ValueAccuracy(trace);
+  }
   last_eval_return_ = r.mean_return;
   eval_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_), r.mean_return,
                    r.mean_return, r.success_rate, static_cast<double>(parts_->total_feedback),
@@ -446,6 +538,10 @@ void Trainer::SaveCheckpoint() {
     e.Put(p.entropy->stats().state());
     a.Put("entropy_stats", e.Take());
   }
+  a.Put("recent_seeds", std::vector<uint8_t>(
+                            reinterpret_cast<const uint8_t*>(recent_seeds_.data()),
+                            reinterpret_cast<const uint8_t*>(recent_seeds_.data()) +
+                                recent_seeds_.size() * sizeof(uint64_t)));
   const std::string file =
       run_dir_.checkpoint_dir() + "/step_" + std::to_string(step_) + ".ckpt";
   a.Save(file);
@@ -480,6 +576,13 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   if (p.reward_model) p.reward_model->Load(a.Get("reward_model"));
   if (p.graph) p.graph->Load(a.Get("graph"));
   if (p.teacher) p.teacher->set_sessions(static_cast<int>(sessions_done_));
+  recent_seeds_.clear();
+  if (a.Has("recent_seeds")) {  // (absent in checkpoints written before values.csv existed)
+    const auto& b = a.Get("recent_seeds");
+    if (b.size() % sizeof(uint64_t) != 0) throw Error("checkpoint '" + path + "': bad recent_seeds");
+    recent_seeds_.resize(b.size() / sizeof(uint64_t));
+    std::memcpy(recent_seeds_.data(), b.data(), b.size());
+  }
   if (p.entropy) {
     ByteReader e(a.Get("entropy_stats"), "checkpoint '" + path + "' entropy stats");
     p.entropy->stats().set_state(e.Get<RunningMeanStd::State>());

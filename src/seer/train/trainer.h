@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "seer/core/csv.h"
 #include "seer/core/env.h"
@@ -34,9 +35,19 @@ struct EvalResult {
   double success_rate = 0;
 };
 
+// What an evaluation saw, step by step (for the value-accuracy diagnostics).
+struct EvalTrace {
+  std::vector<uint8_t> obs;        // observation bytes of s_t
+  std::vector<int64_t> actions;    // a_t (discrete)
+  std::vector<float> reward;       // true r_t
+  std::vector<uint8_t> episode_end;  // 1 where the episode ended after step t
+};
+
 // Runs `episodes` held-out episodes (episode seeds EvalEpisodeSeed(0..episodes-1)) with
-// ActMode::kEvaluate; draws come from `rng`.
-EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng);
+// ActMode::kEvaluate; draws come from `rng`; `trace` (optional) records every step.
+// With `seeds`, runs exactly those episode seeds instead.
+EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* trace = nullptr,
+                    const std::vector<uint64_t>* seeds = nullptr);
 
 class Trainer {
  public:
@@ -65,6 +76,7 @@ class Trainer {
   void UpdateAgent();
   void FeedbackSession();
   void EvaluateNow();
+  void ValueAccuracy(const EvalTrace& trace);
   void SaveCheckpoint();
   void LoadCheckpoint(const std::string& path);
   void Say(const std::string& line);
@@ -74,7 +86,7 @@ class Trainer {
   RunDir run_dir_;
   std::unique_ptr<Env> env_, eval_env_;
   std::unique_ptr<Parts> parts_;
-  CsvWriter train_csv_, eval_csv_, feedback_csv_;
+  CsvWriter train_csv_, eval_csv_, feedback_csv_, values_csv_;
 
   // Counters and the current episode (all checkpointed).
   int64_t step_ = 0;
@@ -86,6 +98,7 @@ class Trainer {
   std::optional<double> last_eval_return_;
   int64_t sessions_done_ = 0;
   std::optional<int64_t> stop_at_step_;
+  std::vector<uint64_t> recent_seeds_;  // episode seeds of the last 10 training episodes
 };
 
 }  // namespace seer

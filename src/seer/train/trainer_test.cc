@@ -139,7 +139,7 @@ TEST(Trainer, SeerResumeEqualsUninterrupted) {
   auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
   EXPECT_EQ(r->step(), 555);
   ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
-  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "values.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
   }
   const std::string log = Read(base / "cut/log.txt");
