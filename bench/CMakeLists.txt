@@ -23,3 +23,7 @@ add_executable(loop_bench loop_bench.cc)
 target_link_libraries(loop_bench PRIVATE seer_train benchmark::benchmark)
 target_compile_definitions(loop_bench PRIVATE SEER_CONFIG_DIR="${SEER_CONFIG_DIR}")
 target_precompile_headers(loop_bench REUSE_FROM seer_torch_pch)
+
+add_executable(sac_bench sac_bench.cc)
+target_link_libraries(sac_bench PRIVATE seer_rl seer_qhat_continuous benchmark::benchmark)
+target_precompile_headers(sac_bench REUSE_FROM seer_torch_pch)

@@ -3,11 +3,17 @@ add_library(seer_agent agent.cc)
 target_link_libraries(seer_agent PUBLIC seer_core)
 
 # Backbones (torch).
-add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc)
+add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc)
 target_link_libraries(seer_rl PUBLIC seer_agent seer_replay_buffer seer_nn)
 target_precompile_headers(seer_rl REUSE_FROM seer_torch_pch)
 
 seer_test(rl_test SOURCES discrete_kl_test.cc dqn_test.cc LIBS seer_rl)
 if(TARGET rl_test)
   target_precompile_headers(rl_test REUSE_FROM seer_torch_pch)
+endif()
+
+# Continuous backbones (SAC, TD3) with SEER's continuous regularizer on Q_ξ.
+seer_test(rl_continuous_test SOURCES sac_test.cc LIBS seer_rl seer_qhat_continuous)
+if(TARGET rl_continuous_test)
+  target_precompile_headers(rl_continuous_test REUSE_FROM seer_torch_pch)
 endif()

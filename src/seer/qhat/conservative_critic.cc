@@ -1,0 +1,119 @@
+#include "seer/qhat/conservative_critic.h"
+
+#include <cmath>
+
+#include "seer/core/error.h"
+#include "seer/nn/init.h"
+
+namespace seer {
+
+torch::Tensor GumbelRegressionLoss(const torch::Tensor& q, const torch::Tensor& v, double beta,
+                                   double max_z) {
+  const auto z = ((q.detach() - v) / beta).clamp_max(max_z);
+  return (torch::exp(z) - z - 1.0).mean();
+}
+
+torch::Tensor LogMeanExp(const torch::Tensor& q, double beta) {
+  return beta * (torch::logsumexp(q / beta, 0) - std::log(static_cast<double>(q.size(0))));
+}
+
+ConservativeCritic::ConservativeCritic(int64_t obs_size, int64_t act_size,
+                                       ConservativeCriticConfig config, Rng& rng,
+                                       const ModuleInit& init)
+    : config_(config) {
+  SEER_CHECK(config_.beta > 0) << "ConservativeCritic: β must be positive";
+  q_ = Mlp(MlpOptions{.input = obs_size + act_size, .output = 1, .hidden = config_.hidden,
+                      .depth = config_.depth});
+  const MlpOptions vo{.input = obs_size, .output = 1, .hidden = config_.hidden, .depth = config_.depth};
+  v_ = Mlp(vo);
+  v_target_ = Mlp(vo);
+  const ModuleInit& draw = init ? init : ModuleInit(InitFanInUniform);
+  draw(*q_, rng);
+  draw(*v_, rng);
+  HardUpdate(*v_target_, *v_);
+  for (auto& p : v_target_->parameters()) p.requires_grad_(false);
+  q_opt_ = std::make_unique<torch::optim::Adam>(q_->parameters(), torch::optim::AdamOptions(config_.q_lr));
+  v_opt_ = std::make_unique<torch::optim::Adam>(v_->parameters(), torch::optim::AdamOptions(config_.v_lr));
+  SetTrainable(false);
+}
+
+void ConservativeCritic::SetTrainable(bool on) {
+  for (auto& p : q_->parameters()) p.requires_grad_(on);
+  for (auto& p : v_->parameters()) p.requires_grad_(on);
+}
+
+std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
+  std::map<std::string, double> s;
+  SetTrainable(true);
+  try {
+    const auto x = torch::cat({b.obs, b.action}, 1);
+    // V_ξ: Gumbel regression towards T^β Q_ξ on the stored (s, a).
+    torch::Tensor q_sa_fixed;
+    {
+      torch::NoGradGuard ng;
+      q_sa_fixed = q_->forward(x).squeeze(1);
+    }
+    const auto v = v_->forward(b.obs).squeeze(1);
+    const auto v_loss = GumbelRegressionLoss(q_sa_fixed, v, config_.beta, config_.max_z);
+    v_opt_->zero_grad();
+    v_loss.backward();
+    v_opt_->step();
+    // Q_ξ: regression to r̂ + γ · not_done · V̄_ξ(s′).
+    torch::Tensor target;
+    {
+      torch::NoGradGuard ng;
+      target = b.reward + config_.gamma * b.not_done * v_target_->forward(b.next_obs).squeeze(1);
+    }
+    const auto q = q_->forward(x).squeeze(1);
+    const auto q_loss = torch::mse_loss(q, target);
+    q_opt_->zero_grad();
+    q_loss.backward();
+    q_opt_->step();
+    {
+      torch::NoGradGuard ng;
+      const auto src = v_->parameters();
+      auto dst = v_target_->parameters();
+      for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - config_.tau).add_(src[i], config_.tau);
+    }
+    s["v_loss"] = v_loss.item<double>();
+    s["q_loss"] = q_loss.item<double>();
+    s["q_mean"] = q_sa_fixed.mean().item<double>();
+    s["v_mean"] = v.mean().item<double>();
+    s["z_clipped"] = ((q_sa_fixed - v.detach()) / config_.beta >= config_.max_z)
+                         .to(torch::kFloat)
+                         .mean()
+                         .item<double>();
+  } catch (...) {
+    SetTrainable(false);
+    throw;
+  }
+  SetTrainable(false);
+  return s;
+}
+
+torch::Tensor ConservativeCritic::Q(const torch::Tensor& obs, const torch::Tensor& act) {
+  return q_->forward(torch::cat({obs, act}, 1)).squeeze(1);
+}
+
+torch::Tensor ConservativeCritic::V(const torch::Tensor& obs) {
+  torch::NoGradGuard ng;
+  return v_->forward(obs).squeeze(1);
+}
+
+void ConservativeCritic::Save(ArchiveWriter& ar, const std::string& prefix) const {
+  ar.Put(prefix + "nets", SaveModules({{"q", q_.ptr().get()}, {"v", v_.ptr().get()},
+                                       {"v_target", v_target_.ptr().get()}},
+                                      {{"q_opt", q_opt_.get()}, {"v_opt", v_opt_.get()}}));
+}
+
+void ConservativeCritic::Load(const ArchiveReader& ar, const std::string& prefix) {
+  LoadModules(ar.Get(prefix + "nets"), "conservative critic",
+              {{"q", q_.ptr().get()}, {"v", v_.ptr().get()}, {"v_target", v_target_.ptr().get()}},
+              {{"q_opt", q_opt_.get()}, {"v_opt", v_opt_.get()}});
+  for (auto& g : q_opt_->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.q_lr);
+  for (auto& g : v_opt_->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.v_lr);
+  SetTrainable(false);
+  for (auto& p : v_target_->parameters()) p.requires_grad_(false);
+}
+
+}  // namespace seer

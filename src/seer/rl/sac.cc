@@ -1,0 +1,324 @@
+#include "seer/rl/sac.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "seer/core/bytes.h"
+#include "seer/core/error.h"
+#include "seer/nn/init.h"
+#include "seer/rl/dqn.h"
+
+namespace seer {
+
+namespace {
+
+std::string NormaliseTask(std::string t) {
+  for (auto& c : t) c = c == '-' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (t.rfind("dmc_", 0) == 0) t = t.substr(4);
+  return t;
+}
+
+double TaskLr(const std::string& task) {
+  const std::string t = NormaliseTask(task);
+  if (t.find("cheetah") != std::string::npos || t.find("walker") != std::string::npos) return 5e-4;
+  return 1e-4;  // quadruped_walk, and B_Pref's default for anything else
+}
+
+SacConfig Preset(const std::string& task, int64_t width) {
+  SacConfig c;
+  c.hidden = width;
+  c.depth = 2;
+  c.batch = width;
+  c.actor_lr = c.critic_lr = TaskLr(task);
+  return c;
+}
+
+// Freezes a module's parameters for one scope (the actor step must not build critic weight
+// gradients) and restores them, also when an exception leaves the scope.
+class FrozenParameters {
+ public:
+  explicit FrozenParameters(torch::nn::Module& m) : params_(m.parameters()) {
+    for (auto& p : params_) p.requires_grad_(false);
+  }
+  ~FrozenParameters() {
+    for (auto& p : params_) p.requires_grad_(true);
+  }
+
+ private:
+  std::vector<torch::Tensor> params_;
+};
+
+}  // namespace
+
+SacConfig SacPaperPreset(const std::string& task) { return Preset(task, 1024); }
+SacConfig SacCpuPreset(const std::string& task) { return Preset(task, 256); }
+
+void InitOrthogonal(torch::nn::Module& module, Rng& rng) {
+  auto gen = at::detail::createCPUGenerator(rng.Next());
+  torch::NoGradGuard no_grad;
+  for (auto& m : module.modules(/*include_self=*/true)) {
+    auto* l = m->as<torch::nn::Linear>();
+    if (!l) continue;
+    const int64_t rows = l->weight.size(0), cols = l->weight.size(1);
+    auto a = torch::empty({rows, cols}).normal_(0.0, 1.0, gen);
+    if (rows < cols) a = a.t();
+    auto [q, r] = torch::linalg_qr(a);  // reduced: q [max, min] with orthonormal columns
+    q = q * torch::sign(r.diagonal()).unsqueeze(0);
+    if (rows < cols) q = q.t();
+    l->weight.copy_(q);
+    if (l->bias.defined()) l->bias.zero_();
+  }
+}
+
+void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
+  torch::NoGradGuard no_grad;
+  const auto src = source.parameters();
+  auto dst = target.parameters();
+  SEER_CHECK(src.size() == dst.size()) << "SoftUpdate: modules differ";
+  for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - tau).add_(src[i], tau);
+}
+
+torch::Tensor BoundLogStd(const torch::Tensor& raw, double lo, double hi) {
+  return lo + 0.5 * (hi - lo) * (torch::tanh(raw) + 1.0);
+}
+
+torch::Tensor TanhGaussianLogProb(const torch::Tensor& u, const torch::Tensor& mu,
+                                  const torch::Tensor& log_std) {
+  static const double kHalfLog2Pi = 0.5 * std::log(2.0 * M_PI);
+  const auto z = (u - mu) * torch::exp(-log_std);
+  const auto gaussian = -0.5 * z.pow(2) - log_std - kHalfLog2Pi;
+  const auto log_det = 2.0 * (std::log(2.0) - u - torch::softplus(-2.0 * u));  // log(1 − tanh²u)
+  return (gaussian - log_det).sum(1);
+}
+
+torch::Tensor SacCriticTarget(const torch::Tensor& reward, const torch::Tensor& not_done,
+                              const torch::Tensor& min_q_next, const torch::Tensor& logp_next,
+                              double alpha, double gamma) {
+  return reward + gamma * not_done * (min_q_next - alpha * logp_next);
+}
+
+torch::Tensor SacActorLoss(const torch::Tensor& logp, const torch::Tensor& min_q, double alpha) {
+  return (alpha * logp - min_q).mean();
+}
+
+torch::Tensor TemperatureLoss(const torch::Tensor& log_alpha, const torch::Tensor& logp,
+                              double target_entropy) {
+  return (log_alpha.exp() * (-logp.detach() - target_entropy)).mean();
+}
+
+torch::Tensor ContinuousKlTerm(const torch::Tensor& logp, const torch::Tensor& q_xi, double tau_reg) {
+  return (logp - q_xi / tau_reg).mean();
+}
+
+DoubleQCriticImpl::DoubleQCriticImpl(int64_t obs, int64_t act, int64_t hidden, int depth) {
+  const MlpOptions o{.input = obs + act, .output = 1, .hidden = hidden, .depth = depth};
+  q1_ = register_module("q1", Mlp(o));
+  q2_ = register_module("q2", Mlp(o));
+}
+
+std::pair<torch::Tensor, torch::Tensor> DoubleQCriticImpl::forward(const torch::Tensor& obs,
+                                                                   const torch::Tensor& act) {
+  const auto x = torch::cat({obs, act}, 1);
+  return {q1_->forward(x).squeeze(1), q2_->forward(x).squeeze(1)};
+}
+
+GaussianActorImpl::GaussianActorImpl(int64_t obs, int64_t act, int64_t hidden, int depth,
+                                     double log_std_min, double log_std_max)
+    : act_(act), lo_(log_std_min), hi_(log_std_max) {
+  net_ = register_module(
+      "net", Mlp(MlpOptions{.input = obs, .output = 2 * act, .hidden = hidden, .depth = depth}));
+}
+
+std::pair<torch::Tensor, torch::Tensor> GaussianActorImpl::forward(const torch::Tensor& obs) {
+  const auto out = net_->forward(obs);
+  return {out.narrow(1, 0, act_), BoundLogStd(out.narrow(1, act_, act_), lo_, hi_)};
+}
+
+std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(std::vector<torch::Tensor> params, double lr,
+                                                       double beta1, double beta2,
+                                                       OptimizerKind kind, double weight_decay) {
+  if (kind == OptimizerKind::kAdamW) {
+    return std::make_unique<torch::optim::AdamW>(
+        params, torch::optim::AdamWOptions(lr).betas({beta1, beta2}).weight_decay(weight_decay));
+  }
+  return std::make_unique<torch::optim::Adam>(params,
+                                              torch::optim::AdamOptions(lr).betas({beta1, beta2}));
+}
+
+void SetLearningRate(torch::optim::Optimizer& opt, double lr, OptimizerKind kind) {
+  for (auto& g : opt.param_groups()) {
+    if (kind == OptimizerKind::kAdamW) {
+      static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+    } else {
+      static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+    }
+  }
+}
+
+SacAgent::SacAgent(const StepLayout& layout, SacConfig config, Rng& rng)
+    : layout_(layout), config_(config), act_buf_(layout.act_size) {
+  SEER_CHECK(layout.num_actions == 0 && layout.act_size > 0) << "SAC needs a continuous action space";
+  SEER_CHECK(config_.actor_update_frequency > 0 && config_.critic_target_update_frequency > 0)
+      << "SAC: update frequencies must be positive";
+  actor_ = GaussianActor(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth,
+                         config_.log_std_min, config_.log_std_max);
+  InitOrthogonal(*actor_, rng);
+  actor_opt_ = MakeOptimizer(actor_->parameters(), config_.actor_lr, config_.beta1, config_.beta2,
+                             config_.optimizer, config_.weight_decay);
+  log_alpha_ = torch::full({1}, std::log(config_.init_temperature)).requires_grad_(true);
+  alpha_opt_ = MakeOptimizer({log_alpha_}, config_.alpha_lr, config_.beta1, config_.beta2,
+                             config_.optimizer, 0.0);
+  target_entropy_ = config_.target_entropy_per_dim * static_cast<double>(layout_.act_size);
+  noise_rng_ = Rng(rng.Next());
+  BuildCritic(rng);
+}
+
+void SacAgent::BuildCritic(Rng& rng) {
+  critic_ = DoubleQCritic(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth);
+  critic_target_ = DoubleQCritic(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth);
+  InitOrthogonal(*critic_, rng);
+  HardUpdate(*critic_target_, *critic_);
+  for (auto& p : critic_target_->parameters()) p.requires_grad_(false);
+  critic_opt_ = MakeOptimizer(critic_->parameters(), config_.critic_lr, config_.beta1, config_.beta2,
+                              config_.optimizer, config_.weight_decay);
+}
+
+void SacAgent::SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg) {
+  SEER_CHECK(tau_reg > 0) << "SAC regularizer: τ_reg must be positive";
+  reg_ = ContinuousRegularizer{std::move(q_xi), eta, tau_reg};
+}
+
+Action SacAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
+  torch::InferenceMode guard;
+  ObservationToTensor(obs, layout_, obs_buf_);
+  auto [mu, log_std] = actor_->forward(obs_buf_);
+  const auto m = mu.contiguous(), ls = log_std.contiguous();
+  const float* pm = m.data_ptr<float>();
+  const float* pl = ls.data_ptr<float>();
+  for (int64_t i = 0; i < layout_.act_size; ++i) {
+    double u = pm[i];
+    if (mode == ActMode::kExplore) u += std::exp(static_cast<double>(pl[i])) * rng.Normal();
+    act_buf_[i] = static_cast<float>(std::tanh(u));
+  }
+  return Action::Continuous(act_buf_);
+}
+
+std::pair<torch::Tensor, torch::Tensor> SacAgent::Sample(const torch::Tensor& obs,
+                                                         at::Generator& gen) {
+  auto [mu, log_std] = actor_->forward(obs);
+  const auto eps = torch::empty_like(mu).normal_(0.0, 1.0, gen);
+  const auto u = mu + log_std.exp() * eps;
+  return {torch::tanh(u), TanhGaussianLogProb(u, mu, log_std)};
+}
+
+UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* reg, int64_t env_step) {
+  SEER_CHECK(reg == nullptr) << "SAC: the discrete regularizer does not apply; use SetRegularizer";
+  UpdateStats s;
+  ++updates_;
+  auto gen = at::detail::createCPUGenerator(noise_rng_.Next());
+  const double alpha = log_alpha_.exp().item<double>();
+  // Critic.
+  torch::Tensor target;
+  {
+    torch::NoGradGuard ng;
+    const auto [a_next, logp_next] = Sample(b.next_obs, gen);
+    const auto [tq1, tq2] = critic_target_->forward(b.next_obs, a_next);
+    target = SacCriticTarget(b.reward, b.not_done, torch::min(tq1, tq2), logp_next, alpha,
+                             config_.gamma);
+  }
+  const auto [q1, q2] = critic_->forward(b.obs, b.action);
+  const auto critic_loss = torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
+  critic_opt_->zero_grad();
+  critic_loss.backward();
+  critic_opt_->step();
+  s["critic_loss"] = critic_loss.item<double>();
+  // Actor and temperature.
+  if (updates_ % config_.actor_update_frequency == 0) {
+    torch::Tensor logp, actor_loss;
+    {
+      FrozenParameters frozen(*critic_);
+      auto [a, lp] = Sample(b.obs, gen);
+      logp = lp;
+      const auto [aq1, aq2] = critic_->forward(b.obs, a);
+      actor_loss = SacActorLoss(logp, torch::min(aq1, aq2), alpha);
+      if (reg_.active()) {
+        const auto kl = ContinuousKlTerm(logp, reg_.q_xi(b.obs, a), reg_.tau_reg);
+        actor_loss = actor_loss + reg_.eta * kl;
+        s["kl"] = kl.item<double>();
+      }
+      actor_opt_->zero_grad();
+      actor_loss.backward();
+      actor_opt_->step();
+    }
+    s["actor_loss"] = actor_loss.item<double>();
+    s["entropy"] = -logp.mean().item<double>();
+    if (config_.learnable_temperature) {
+      const auto alpha_loss = TemperatureLoss(log_alpha_, logp, target_entropy_);
+      alpha_opt_->zero_grad();
+      alpha_loss.backward();
+      alpha_opt_->step();
+      s["alpha_loss"] = alpha_loss.item<double>();
+    }
+  }
+  if (updates_ % config_.critic_target_update_frequency == 0) {
+    SoftUpdate(*critic_target_, *critic_, config_.tau);
+  }
+  s["alpha"] = alpha;
+  return s;
+}
+
+void SacAgent::ResetCritic(Rng& rng) { BuildCritic(rng); }
+
+std::pair<torch::Tensor, torch::Tensor> SacAgent::Critic(const torch::Tensor& obs,
+                                                         const torch::Tensor& act) {
+  torch::InferenceMode guard;
+  return critic_->forward(obs, act);
+}
+
+torch::Tensor SacAgent::QValues(const torch::Tensor& obs) {
+  torch::InferenceMode guard;
+  const auto mu = actor_->forward(obs).first;
+  const auto [q1, q2] = critic_->forward(obs, torch::tanh(mu));
+  return torch::min(q1, q2).unsqueeze(1);
+}
+
+void SacAgent::SetLearningRates() {
+  SetLearningRate(*actor_opt_, config_.actor_lr, config_.optimizer);
+  SetLearningRate(*critic_opt_, config_.critic_lr, config_.optimizer);
+  SetLearningRate(*alpha_opt_, config_.alpha_lr, config_.optimizer);
+}
+
+void SacAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {
+  ar.Put(prefix + "nets",
+         SaveModules({{"actor", actor_.ptr().get()}, {"critic", critic_.ptr().get()},
+                      {"critic_target", critic_target_.ptr().get()}},
+                     {{"actor_opt", actor_opt_.get()}, {"critic_opt", critic_opt_.get()},
+                      {"alpha_opt", alpha_opt_.get()}}));
+  ByteWriter w;
+  w.Put(log_alpha_.item<float>());
+  w.Put(updates_);
+  for (uint64_t x : noise_rng_.state()) w.Put(x);
+  ar.Put(prefix + "counters", w.Take());
+}
+
+void SacAgent::Load(const ArchiveReader& ar, const std::string& prefix) {
+  LoadModules(ar.Get(prefix + "nets"), "SAC agent",
+              {{"actor", actor_.ptr().get()}, {"critic", critic_.ptr().get()},
+               {"critic_target", critic_target_.ptr().get()}},
+              {{"actor_opt", actor_opt_.get()}, {"critic_opt", critic_opt_.get()},
+               {"alpha_opt", alpha_opt_.get()}});
+  SetLearningRates();
+  ByteReader r(ar.Get(prefix + "counters"), "SAC counters");
+  const float log_alpha = r.Get<float>();
+  updates_ = r.Get<int64_t>();
+  Rng::State st;
+  for (auto& x : st) x = r.Get<uint64_t>();
+  r.ExpectEnd();
+  noise_rng_.set_state(st);
+  for (auto& p : critic_target_->parameters()) p.requires_grad_(false);
+  torch::NoGradGuard ng;
+  log_alpha_.fill_(log_alpha);
+}
+
+}  // namespace seer
