@@ -31,6 +31,7 @@ add_library(seer_envs
   sokoban/sokoban.cc
   sokoban/solver.cc
   debug/chain.cc
+  debug/pointmass.cc
 )
 target_link_libraries(seer_envs PUBLIC seer_core seer_mujoco)
 

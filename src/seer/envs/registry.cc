@@ -4,6 +4,7 @@
 #include "seer/core/strings.h"
 #include "seer/envs/mujoco/dmc.h"
 #include "seer/envs/debug/chain.h"
+#include "seer/envs/debug/pointmass.h"
 #include "seer/envs/sokoban/sokoban.h"
 
 namespace seer {
@@ -19,6 +20,8 @@ const std::vector<TaskInfo>& Tasks() {
     }
     t.push_back({"debug-chain-8", "8-state chain, 2 actions, +1 per step at the right end (tests, smoke runs)",
                  [] { return std::make_unique<ChainEnv>(8); }});
+    t.push_back({"debug-pointmass", "1-D point mass to a goal, 20 steps (tests, smoke runs)",
+                 [] { return std::make_unique<PointMassEnv>(); }});
     return t;
   }();
   return tasks;

@@ -1,5 +1,5 @@
 add_library(seer_train run_config.cc trainer.cc)
-target_link_libraries(seer_train PUBLIC seer_rl seer_pref seer_qhat seer_entropy seer_report seer_agent seer_envs seer_core)
+target_link_libraries(seer_train PUBLIC seer_rl seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_envs seer_core)
 target_precompile_headers(seer_train REUSE_FROM seer_torch_pch)
 
 seer_test(train_test SOURCES trainer_test.cc run_config_test.cc LIBS seer_train)

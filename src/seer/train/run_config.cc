@@ -34,7 +34,8 @@ void Bind(ConfigBinder& b, RunConfig& c) {
       .Range(0.1, 86400);
   b.Add("train.replay_capacity", &c.train.replay_capacity, "replay (and graph) capacity")
       .Range(1, 1.0e9);
-  b.Add("agent.kind", &c.agent.kind, "agent that acts").Choices({"random", "dqn", "sac_discrete"});
+  b.Add("agent.kind", &c.agent.kind, "agent that acts")
+      .Choices({"random", "dqn", "sac_discrete", "sac", "td3"});
   b.Add("agent.lr", &c.agent.lr, "Adam learning rate").Range(1e-8, 1);
   b.Add("agent.gamma", &c.agent.gamma, "discount").Range(0, 1);
   b.Add("agent.batch", &c.agent.batch, "minibatch size").Range(1, 1e6);
@@ -50,6 +51,9 @@ void Bind(ConfigBinder& b, RunConfig& c) {
       .Range(1e-6, 100);
   b.Add("agent.target_entropy_scale", &c.agent.target_entropy_scale,
         "SAC-discrete target entropy / log|A|").Range(0, 1);
+  b.Add("agent.preset", &c.agent.preset, "continuous network preset").Choices({"cpu", "paper"});
+  b.Add("agent.hidden", &c.agent.hidden, "continuous hidden width (0: preset)").Range(0, 1e6);
+  b.Add("agent.sac_lr", &c.agent.sac_lr, "continuous learning rate (0: preset)").Range(0, 1);
   b.Add("pref.enabled", &c.pref.enabled, "learn the reward from preferences");
   b.Add("pref.budget", &c.pref.budget, "labels asked in total").Range(1, 1e9);
   b.Add("pref.sessions", &c.pref.sessions, "sessions the budget is spent in").Range(1, 1e6);
@@ -78,17 +82,22 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("seer.reverse_kl", &c.seer.reverse_kl, "KL(pi_hat || pi) instead of KL(pi || pi_hat)");
   b.Add("seer.update_batch", &c.seer.update_batch, "graph updates per episode end")
       .Range(0, 1e9);
+  b.Add("seer.q_xi", &c.seer.q_xi, "continuous: learn the conservative critic Q_xi");
+  b.Add("seer.beta", &c.seer.beta, "continuous: beta of T^beta").Range(1e-6, 1e6);
+  b.Add("seer.tau_reg", &c.seer.tau_reg, "continuous: temperature of pi_hat").Range(1e-6, 1e6);
 }
 
 std::vector<std::string> MethodPresets(const std::string& config_dir) {
   std::vector<std::string> names;
-  const fs::path dir = fs::path(config_dir) / "method";
-  if (fs::is_directory(dir)) {
+  for (const fs::path dir : {fs::path(config_dir) / "method",
+                             fs::path(config_dir) / "method" / "continuous"}) {
+    if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir)) {
       if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
     }
   }
   std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   return names;
 }
 
@@ -104,7 +113,12 @@ RunConfig ComposeRunConfig(const std::string& config_dir, const std::vector<std:
   }
   const std::string task = c.task, method = c.method;
   const fs::path task_file = fs::path(config_dir) / "task" / (task + ".yaml");
-  const fs::path method_file = fs::path(config_dir) / "method" / (method + ".yaml");
+  fs::path method_file = fs::path(config_dir) / "method" / (method + ".yaml");
+  // Continuous tasks have their own versions of the methods (SAC instead of DQN, Q_ξ, ...).
+  const bool continuous = std::holds_alternative<Box>(MakeEnv(task)->spec().action);
+  const fs::path continuous_file =
+      fs::path(config_dir) / "method" / "continuous" / (method + ".yaml");
+  if (continuous && fs::exists(continuous_file)) method_file = continuous_file;
   if (!fs::exists(method_file)) {
     const auto presets = MethodPresets(config_dir);
     throw Error("config key 'method': no preset '" + method + "' in " +

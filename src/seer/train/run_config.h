@@ -25,7 +25,7 @@ struct TrainSchedule {
 };
 
 struct AgentConfig {
-  std::string kind = "random";    // random | dqn | sac_discrete
+  std::string kind = "random";    // random | dqn | sac_discrete | sac | td3
   double lr = 1e-4;               // Adam learning rate (paper: 1e-4)
   double gamma = 0.99;            // discount γ
   int64_t batch = 256;            // minibatch (paper: 256)
@@ -37,6 +37,9 @@ struct AgentConfig {
   std::string td_loss = "squared";  // DQN TD loss: squared (paper) | huber (CEER)
   double init_temperature = 0.2;  // SAC-discrete initial α (paper: 0.2)
   double target_entropy_scale = 0.98;  // SAC-discrete target entropy = scale · log|A|
+  std::string preset = "cpu";     // continuous SAC/TD3 networks: cpu (256×2) | paper (1024×2)
+  int64_t hidden = 0;             // continuous: hidden width (0: the preset's)
+  double sac_lr = 0.0;            // continuous: actor/critic learning rate (0: the preset's)
 };
 
 // Preference learning (PEBBLE / SEER): budget, schedule, teacher, reward model.
@@ -67,6 +70,9 @@ struct SeerConfig {
   double temperature = 1.0;       // softmax temperature of π and π̂
   bool reverse_kl = false;        // KL(π̂ ‖ π) (CEER's direction)
   int64_t update_batch = 32;      // graph vertex updates per episode end (paper: 32)
+  bool q_xi = false;              // continuous: learn the conservative critic Q_ξ, V_ξ
+  double beta = 6.0;              // continuous: β of T^β (paper: 6)
+  double tau_reg = 1.0;           // continuous: π̂ ∝ exp(Q_ξ / τ_reg) (paper: 1)
 };
 
 struct RunConfig {
@@ -85,7 +91,8 @@ struct RunConfig {
 // Registers every field of `c` with `b`.
 void Bind(ConfigBinder& b, RunConfig& c);
 
-// Method presets available in `config_dir`/method (file stems, sorted).
+// Method presets available in `config_dir`/method (file stems, sorted); continuous tasks read
+// `config_dir`/method/continuous/<method>.yaml when it exists.
 std::vector<std::string> MethodPresets(const std::string& config_dir);
 
 // Composes a RunConfig from presets and overrides (see the file comment). Throws seer::Error

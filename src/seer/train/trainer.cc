@@ -17,7 +17,10 @@
 #include "seer/pref/teacher.h"
 #include "seer/qhat/graph_memory.h"
 #include "seer/rl/dqn.h"
+#include "seer/qhat/conservative_critic.h"
+#include "seer/rl/sac.h"
 #include "seer/rl/sac_discrete.h"
+#include "seer/rl/td3.h"
 #include "seer/replay/replay_buffer.h"
 #include "seer/report/report.h"
 #include "seer/train/state_entropy.h"
@@ -63,6 +66,8 @@ struct Trainer::Parts {
   StepLayout layout;
   std::unique_ptr<Agent> agent;
   Learner* learner = nullptr;  // agent as a Learner, when it learns
+  std::unique_ptr<Agent> random_agent;  // the seed steps' uniform actions
+  std::unique_ptr<ConservativeCritic> q_xi;  // SEER's continuous Q̂
   std::unique_ptr<ReplayBuffer> replay;
   std::unique_ptr<EpisodeStore> episodes;
   std::unique_ptr<PreferenceDataset> dataset;
@@ -125,8 +130,54 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
   // The agent.
   const auto& a = config_.agent;
   const auto& shape = spec.observation.shape();
+  p.random_agent = MakeAgent("random", spec);
+  const bool continuous_kind = a.kind == "sac" || a.kind == "td3";
   if (a.kind == "random") {
     p.agent = MakeAgent("random", spec);
+  } else if (continuous_kind) {
+    if (p.layout.num_actions > 0) {
+      throw Error("config key 'agent.kind': " + a.kind + " needs a continuous action space; task '" +
+                  config_.task + "' is discrete");
+    }
+    SacConfig s = a.preset == "paper" ? SacPaperPreset(config_.task) : SacCpuPreset(config_.task);
+    if (a.hidden > 0) s.hidden = a.hidden;
+    if (a.sac_lr > 0) s.actor_lr = s.critic_lr = a.sac_lr;
+    s.gamma = a.gamma;
+    s.batch = a.batch;
+    if (a.kind == "sac") {
+      auto sac = std::make_unique<SacAgent>(p.layout, s, init);
+      p.agent = std::move(sac);
+    } else {
+      Td3Config t;
+      t.hidden = s.hidden;
+      t.depth = s.depth;
+      t.gamma = a.gamma;
+      if (a.sac_lr > 0) t.actor_lr = t.critic_lr = a.sac_lr;
+      p.agent = std::make_unique<Td3Agent>(p.layout, t, init);
+    }
+    p.learner = dynamic_cast<Learner*>(p.agent.get());
+    p.replay = std::make_unique<ReplayBuffer>(p.layout, config_.train.replay_capacity);
+    if (config_.seer.q_xi) {
+      // SEER's conservative critic Q_ξ, V_ξ (a critic's shape), and the KL regulariser.
+      ConservativeCriticConfig q;
+      q.hidden = s.hidden;
+      q.depth = s.depth;
+      q.gamma = a.gamma;
+      q.beta = config_.seer.beta;
+      p.q_xi = std::make_unique<ConservativeCritic>(p.layout.obs_size, p.layout.act_size, q, init);
+      if (config_.seer.eta > 0) {
+        ConservativeCritic* q_xi = p.q_xi.get();
+        const ContinuousQ fn = [q_xi](const torch::Tensor& o, const torch::Tensor& act) {
+          return q_xi->Q(o, act);
+        };
+        if (auto* sac = dynamic_cast<SacAgent*>(p.agent.get())) {
+          sac->SetRegularizer(fn, config_.seer.eta, config_.seer.tau_reg);
+        } else {
+          dynamic_cast<Td3Agent*>(p.agent.get())->SetRegularizer(fn, config_.seer.eta,
+                                                                  config_.seer.tau_reg);
+        }
+      }
+    }
   } else {
     if (p.layout.num_actions == 0) {
       throw Error("config key 'agent.kind': " + a.kind + " needs a discrete action space; task '" +
@@ -203,6 +254,7 @@ std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> 
   auto t = std::unique_ptr<Trainer>(new Trainer(config, std::move(run_dir), ""));
   t->LoadCheckpoint(*ckpt);
   t->OpenMetrics(t->step_);
+  t->resumed_at_ = t->step_;
   t->Say("resumed from " + *ckpt + " at step " + std::to_string(t->step_) +
          "; steps after it are run again");
   return t;
@@ -214,7 +266,7 @@ void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   if (config_.pref.enabled) {
     feedback_csv_.Open(run_dir_.File("feedback.csv"), kFeedbackColumns, keep_through_step);
   }
-  if (parts_->learner) {
+  if (parts_->learner && parts_->layout.num_actions > 0) {
     // (Runs started before values.csv existed get a new one on resume.)
     const bool exists = std::filesystem::exists(run_dir_.File("values.csv"));
     values_csv_.Open(run_dir_.File("values.csv"), kValueColumns,
@@ -247,7 +299,7 @@ void Trainer::EnvStep() {
   if (p.learner) p.learner->OnStep(step_);
   Action action;
   if (p.learner && step_ < config_.train.seed_steps) {
-    action = Action::Discrete(static_cast<int64_t>(p.rng[kAct].Below(p.layout.num_actions)));
+    action = p.random_agent->Act(ts_.observation, ActMode::kExplore, p.rng[kAct]);
   } else {
     action = p.agent->Act(ts_.observation, ActMode::kExplore, p.rng[kAct]);
   }
@@ -326,7 +378,34 @@ void Trainer::UpdateAgent() {
     reg->temperature = config_.seer.temperature;
     reg->reverse = config_.seer.reverse_kl;
   }
-  p.learner->Update(batch, reg ? &*reg : nullptr, step_);
+  if (p.q_xi && !unsup) {  // Q_ξ, V_ξ on the same (s, a, r̂, s′)
+    for (const auto& [k, v] : p.q_xi->Update(batch)) update_sums_["q_xi_" + k] += v;
+  }
+  for (const auto& [k, v] : p.learner->Update(batch, reg ? &*reg : nullptr, step_)) {
+    update_sums_[k] += v;
+  }
+  ++update_count_;
+}
+
+void Trainer::WriteUpdateStats() {
+  // Means of the update statistics since the last evaluation (losses, α, policy entropy, KL).
+  if (update_count_ == 0) return;
+  if (update_columns_.empty()) {
+    update_columns_.push_back("step");
+    update_columns_.push_back("updates");
+    for (const auto& kv : update_sums_) update_columns_.push_back(kv.first);
+    const bool exists = std::filesystem::exists(run_dir_.File("updates.csv"));
+    updates_csv_.Open(run_dir_.File("updates.csv"), update_columns_,
+                      exists && resumed_at_ ? resumed_at_ : std::nullopt);
+  }
+  std::vector<double> row = {static_cast<double>(step_), static_cast<double>(update_count_)};
+  for (size_t i = 2; i < update_columns_.size(); ++i) {
+    const auto it = update_sums_.find(update_columns_[i]);
+    row.push_back(it == update_sums_.end() ? NAN : it->second / update_count_);
+  }
+  updates_csv_.Write(row);
+  update_sums_.clear();
+  update_count_ = 0;
 }
 
 bool Trainer::FeedbackDue() const {
@@ -489,8 +568,9 @@ void Trainer::ValueAccuracy(const EvalTrace& trace) {
 void Trainer::EvaluateNow() {
   Rng rng = EvalRng(config_.seed, step_);
   const EvalResult r = Evaluate(*eval_env_, *parts_->agent, config_.train.eval_episodes, rng);
-  if (parts_->learner) {
+  if (parts_->learner && parts_->layout.num_actions > 0) {
     // Value accuracy on the rooms of the last training episodes (Q̂ only knows training states).
+    // (Discrete agents; the continuous diagnostics, with Q(s, a) of sampled actions, are #8's.)
     EvalTrace trace;
     Rng trace_rng = EvalRng(config_.seed, step_).Derive("values");
     Evaluate(*eval_env_, *parts_->agent, 0, trace_rng, &trace, &recent_seeds_);
@@ -533,6 +613,17 @@ void Trainer::SaveCheckpoint() {
   if (p.dataset) a.Put("dataset", p.dataset->Serialize());
   if (p.reward_model) a.Put("reward_model", p.reward_model->Save());
   if (p.graph) a.Put("graph", p.graph->Save());
+  if (p.q_xi) p.q_xi->Save(a, "q_xi/");
+  {
+    ByteWriter u;
+    u.Put(update_count_);
+    u.Put<uint64_t>(update_sums_.size());
+    for (const auto& [k, v] : update_sums_) {
+      u.PutString(k);
+      u.Put(v);
+    }
+    a.Put("update_stats", u.Take());
+  }
   if (p.entropy) {
     ByteWriter e;
     e.Put(p.entropy->stats().state());
@@ -575,6 +666,19 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   if (p.dataset) p.dataset->Deserialize(a.Get("dataset"), "checkpoint '" + path + "' dataset");
   if (p.reward_model) p.reward_model->Load(a.Get("reward_model"));
   if (p.graph) p.graph->Load(a.Get("graph"));
+  if (p.q_xi) p.q_xi->Load(a, "q_xi/");
+  update_sums_.clear();
+  update_count_ = 0;
+  if (a.Has("update_stats")) {
+    ByteReader u(a.Get("update_stats"), "checkpoint '" + path + "' update stats");
+    update_count_ = u.Get<int64_t>();
+    const auto n = u.Get<uint64_t>();
+    for (uint64_t i = 0; i < n; ++i) {
+      std::string k = u.GetString();
+      update_sums_[k] = u.Get<double>();
+    }
+    u.ExpectEnd();
+  }
   if (p.teacher) p.teacher->set_sessions(static_cast<int>(sessions_done_));
   recent_seeds_.clear();
   if (a.Has("recent_seeds")) {  // (absent in checkpoints written before values.csv existed)
@@ -619,6 +723,7 @@ Trainer::Outcome Trainer::Run() {
       UpdateAgent();
     }
     if (step_ % config_.train.eval_every == 0 || step_ == total) {
+      WriteUpdateStats();
       EvaluateNow();
       SaveCheckpoint();
     }

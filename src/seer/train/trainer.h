@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,6 +78,7 @@ class Trainer {
   void FeedbackSession();
   void EvaluateNow();
   void ValueAccuracy(const EvalTrace& trace);
+  void WriteUpdateStats();
   void SaveCheckpoint();
   void LoadCheckpoint(const std::string& path);
   void Say(const std::string& line);
@@ -86,7 +88,12 @@ class Trainer {
   RunDir run_dir_;
   std::unique_ptr<Env> env_, eval_env_;
   std::unique_ptr<Parts> parts_;
-  CsvWriter train_csv_, eval_csv_, feedback_csv_, values_csv_;
+  CsvWriter train_csv_, eval_csv_, feedback_csv_, values_csv_, updates_csv_;
+  // Update statistics accumulated between evaluations (checkpointed).
+  std::map<std::string, double> update_sums_;
+  int64_t update_count_ = 0;
+  std::vector<std::string> update_columns_;
+  std::optional<int64_t> resumed_at_;
 
   // Counters and the current episode (all checkpointed).
   int64_t step_ = 0;

@@ -139,7 +139,7 @@ TEST(Trainer, SeerResumeEqualsUninterrupted) {
   auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
   EXPECT_EQ(r->step(), 555);
   ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
-  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "values.csv"}) {
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "values.csv", "updates.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
   }
   const std::string log = Read(base / "cut/log.txt");
@@ -172,6 +172,57 @@ TEST(Trainer, SeerSolvesChainWithFiftyOracleLabels) {
   EXPECT_LT(bad.rows.back()[sr], 1.0);
   std::printf("chain: oracle success %.2f, shuffled success %.2f\n", good.rows.back()[sr],
               bad.rows.back()[sr]);
+}
+
+// Continuous SEER (SAC + Q_ξ + KL) with an oracle teacher drives the point mass to its goal with
+// at most 100 labels; with each session's labels shuffled it does not.
+std::vector<std::string> PointMassSeer(const std::string& extra) {
+  return {"task=debug-pointmass", "method=seer", "train.steps=4000", "train.seed_steps=200",
+          "train.unsup_steps=0", "train.replay_capacity=10000", "pref.feedback_every=400",
+          "pref.budget=100", "pref.sessions=5", "pref.segment=10", "pref.reward_epochs=50",
+          "pref.heldout_pairs=50", "agent.batch=64", "agent.hidden=64", "agent.sac_lr=1e-3",
+          "train.eval_every=1000", "train.eval_episodes=5", extra};
+}
+
+TEST(Trainer, ContinuousSeerSolvesPointMassWithOracleLabels) {
+  const auto root = Root("pointmass");
+  NewRun(root, "oracle", PointMassSeer("pref.shuffle_labels=false"))->Run();
+  NewRun(root, "shuffled", PointMassSeer("pref.shuffle_labels=true"))->Run();
+  const fs::path base = root / "debug-pointmass" / "seer";
+  const CsvTable good = ReadCsv((base / "oracle/eval.csv").string());
+  const CsvTable bad = ReadCsv((base / "shuffled/eval.csv").string());
+  const int sr = good.Column("success_rate"), fb = good.Column("labeled_feedback");
+  const int ret = good.Column("true_episode_reward");
+  std::printf("pointmass: oracle success %.2f return %.2f, shuffled success %.2f return %.2f\n",
+              good.rows.back()[sr], good.rows.back()[ret], bad.rows.back()[sr],
+              bad.rows.back()[ret]);
+  EXPECT_LE(good.rows.back()[fb], 100);
+  EXPECT_EQ(good.rows.back()[sr], 1.0);
+  EXPECT_LT(bad.rows.back()[sr], 1.0);
+  // The conservative critic was part of the run (checkpointed with it).
+  EXPECT_NE(Read(base / "oracle/config.yaml").find("q_xi: true"), std::string::npos);
+}
+
+TEST(Trainer, ContinuousSeerResumeEqualsUninterrupted) {
+  const auto root = Root("pointmass_resume");
+  auto cfg = PointMassSeer("train.steps=1500");
+  NewRun(root, "full", cfg)->Run();
+  {
+    auto t = NewRun(root, "cut", cfg);
+    t->set_stop_at_step(777);
+    ASSERT_EQ(t->Run(), Trainer::Outcome::kInterrupted);
+  }
+  const fs::path base = root / "debug-pointmass" / "seer";
+  auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
+  ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "updates.csv"}) {
+    EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
+  }
+  // SAC's temperature and policy entropy, and the KL term, are logged per evaluation period.
+  const CsvTable u = ReadCsv((base / "full/updates.csv").string());
+  for (const char* col : {"alpha", "entropy", "kl", "critic_loss", "q_xi_v_loss"}) {
+    EXPECT_GE(u.Column(col), 0) << col;
+  }
 }
 
 TEST(Trainer, ExistingRunDirectoryIsNotOverwritten) {

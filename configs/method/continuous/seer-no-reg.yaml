@@ -1,0 +1,15 @@
+# Ablation: continuous SEER without the regularizer (η = 0; Q_ξ still learned).
+agent:
+  kind: sac
+  update_every: 1
+  batch: 256
+train:
+  seed_steps: 1000
+  unsup_steps: 9000
+pref:
+  enabled: true
+  label_smoothing: 0.05
+  reward_epochs: 50
+seer:
+  q_xi: true
+  eta: 0.0
