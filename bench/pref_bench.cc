@@ -127,6 +127,20 @@ void BM_Relabel1M(benchmark::State& state) {
 }
 BENCHMARK(BM_Relabel1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+void BM_RewardOneStep(benchmark::State& state) {
+  // r̂ of one new transition with the 3-member ensemble (every env step of a preference method).
+  SetThreads(1);
+  Rng init(9);
+  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
+  std::vector<float> obs(kObs, 0.5f), act(kAct, 0.1f);
+  float out = 0;
+  for (auto _ : state) {
+    model.Predict(reinterpret_cast<const uint8_t*>(obs.data()), act.data(), 1, &out);
+    benchmark::DoNotOptimize(out);
+  }
+}
+BENCHMARK(BM_RewardOneStep)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {

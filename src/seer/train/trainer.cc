@@ -712,7 +712,7 @@ Trainer::Outcome Trainer::Run() {
     if (StopSignal().load() != 0 || (stop_at_step_ && step_ >= *stop_at_step_)) {
       progress.Finish();
       SaveCheckpoint();
-      Say("stopped by signal at step " + std::to_string(step_) +
+      Say("stopped at step " + std::to_string(step_) +
           "; checkpoint written; continue with: seer train --resume " + run_dir_.path());
       return Outcome::kInterrupted;
     }
