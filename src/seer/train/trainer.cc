@@ -338,6 +338,10 @@ void Trainer::EnvStep() {
                       true_episode_reward_, static_cast<double>(episode_length_),
                       ts_.info.success ? 1.0 : 0.0, static_cast<double>(p.total_feedback),
                       static_cast<double>(p.labeled_feedback)});
+    if (!ts_.info.reason.empty()) {  // e.g. a MuJoCo warning ended the episode
+      run_dir_.Log("episode " + std::to_string(episode_) + " ended at step " +
+                   std::to_string(step_) + ": " + std::string(ts_.info.reason));
+    }
     if (p.episodes) p.episodes->EndEpisode();
     if (p.graph) p.graph->EndEpisode(p.rng[kGraph]);
     need_reset_ = true;
