@@ -1,5 +1,5 @@
 add_library(seer_pref teacher.cc dataset.cc query.cc preference_loss.cc reward_model.cc)
-target_link_libraries(seer_pref PUBLIC seer_replay seer_nn)
+target_link_libraries(seer_pref PUBLIC seer_replay seer_replay_buffer seer_nn)
 target_precompile_headers(seer_pref REUSE_FROM seer_torch_pch)
 
 seer_test(pref_test

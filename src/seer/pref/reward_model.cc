@@ -11,6 +11,7 @@
 #include "seer/nn/init.h"
 #include "seer/nn/mlp.h"
 #include "seer/pref/preference_loss.h"
+#include "seer/replay/replay_buffer.h"
 
 namespace seer {
 
@@ -65,13 +66,8 @@ struct RewardEnsemble::Impl {
   std::vector<int64_t> shape;
   mutable std::vector<Member> members;  // forward() is not const in libtorch
   std::unique_ptr<torch::optim::Adam> opt;
-  torch::Tensor obs_low, obs_scale;  // uint8 decoding: low + scale · byte
-
   // Observation rows [n, obs_bytes] as floats [n, obs_size].
-  torch::Tensor Obs(const torch::Tensor& rows) const {
-    if (layout.obs_dtype == DType::kUint8) return rows.to(torch::kFloat32) * obs_scale + obs_low;
-    return rows.view(torch::kFloat32);
-  }
+  torch::Tensor Obs(const torch::Tensor& rows) const { return DecodeObservations(rows, layout); }
   torch::Tensor ObsFromPtr(const uint8_t* obs, int64_t n) const {
     auto rows = torch::from_blob(const_cast<uint8_t*>(obs), {n, layout.obs_bytes()}, torch::kUInt8);
     return Obs(rows);
@@ -141,9 +137,6 @@ RewardEnsemble::RewardEnsemble(const StepLayout& layout, std::vector<int64_t> ob
     impl_->members.push_back(member);
   }
   impl_->opt = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(config.lr));
-  // uint8 observations of seer's image tasks decode as byte / 255 (Box(0, 1)).
-  impl_->obs_low = torch::zeros({layout.obs_size});
-  impl_->obs_scale = torch::full({layout.obs_size}, 1.0f / 255.0f);
 }
 
 RewardEnsemble::~RewardEnsemble() = default;
