@@ -6,10 +6,14 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=results/sokoban/runs
 steps=300000
+# Optional filters: METHODS="seer pebble-dqn" and SEEDS="1 2" restrict the set; JOBS sets the
+# number of runs side by side (default 2).
+methods=${METHODS:-"seer pebble pebble-dqn sac seer-no-smoothing seer-no-reg"}
+seeds=${SEEDS:-"1 2 3 4 5"}
 jobs=()
-for seed in 1 2 3 4 5; do
+for seed in $seeds; do
   for task in sokoban-push-5x5-1 sokoban-push-5x5-2; do
-    for method in seer pebble pebble-dqn sac seer-no-smoothing seer-no-reg; do
+    for method in $methods; do
       jobs+=("$task $method $seed")
     done
   done
@@ -34,4 +38,4 @@ run_one() {
 export -f run_one
 export root steps
 mkdir -p "$root"
-printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 bash -c 'run_one $0 $1 $2'
+printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-2}" -L 1 bash -c 'run_one $0 $1 $2'
