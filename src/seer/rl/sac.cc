@@ -204,6 +204,45 @@ Action SacAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
   return Action::Continuous(act_buf_);
 }
 
+std::vector<double> SoftMonteCarloReturns(const std::vector<float>& reward,
+                                          const std::vector<double>& logp,
+                                          const std::vector<int64_t>& episode_end, double gamma,
+                                          double alpha) {
+  SEER_CHECK(reward.size() == logp.size()) << "SoftMonteCarloReturns: reward and logp differ in size";
+  std::vector<double> g(reward.size());
+  int64_t start = 0;
+  for (const int64_t end : episode_end) {
+    SEER_CHECK(end >= start && end <= static_cast<int64_t>(reward.size()))
+        << "SoftMonteCarloReturns: episode ends must increase within the steps";
+    for (int64_t t = end - 1; t >= start; --t) {
+      g[t] = reward[t] + (t == end - 1 ? 0.0 : gamma * (g[t + 1] - alpha * logp[t + 1]));
+    }
+    start = end;
+  }
+  return g;
+}
+
+Action SacAgent::ActWithLogProb(const ObsView& obs, Rng& rng, double* log_prob) {
+  torch::InferenceMode guard;
+  ObservationToTensor(obs, layout_, obs_buf_);
+  auto [mu, log_std] = actor_->forward(obs_buf_);
+  const auto m = mu.contiguous(), ls = log_std.contiguous();
+  const float* pm = m.data_ptr<float>();
+  const float* pl = ls.data_ptr<float>();
+  // log N(u; μ, σ) − log(1 − tanh(u)²) per dimension, in the stable form of TanhGaussianLogProb.
+  const double kHalfLog2Pi = 0.5 * std::log(2.0 * M_PI);
+  double lp = 0;
+  for (int64_t i = 0; i < layout_.act_size; ++i) {
+    const double eps = rng.Normal();
+    const double u = pm[i] + std::exp(static_cast<double>(pl[i])) * eps;
+    act_buf_[i] = static_cast<float>(std::tanh(u));
+    const double softplus = std::log1p(std::exp(-std::fabs(2 * u))) + std::max(-2 * u, 0.0);
+    lp += -0.5 * eps * eps - pl[i] - kHalfLog2Pi - 2 * (std::log(2.0) - u - softplus);
+  }
+  *log_prob = lp;
+  return Action::Continuous(act_buf_);
+}
+
 std::pair<torch::Tensor, torch::Tensor> SacAgent::Sample(const torch::Tensor& obs,
                                                          at::Generator& gen) {
   auto [mu, log_std] = actor_->forward(obs);

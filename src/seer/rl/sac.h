@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "seer/nn/mlp.h"
 #include "seer/rl/learner.h"
@@ -75,6 +76,14 @@ torch::Tensor SacActorLoss(const torch::Tensor& logp, const torch::Tensor& min_q
 // E[α · (−logp − H̄)], logp detached; its gradient in log α is α · E[−logp − H̄].
 torch::Tensor TemperatureLoss(const torch::Tensor& log_alpha, const torch::Tensor& logp,
                               double target_entropy);
+// The soft Monte-Carlo return the critic target estimates, for every step of consecutive
+// episodes (`episode_end` = one past each episode's last step, increasing):
+//   G_t = r_t + γ (G_{t+1} − α logp_{t+1}),  G = r at an episode's last step.
+// α = 0 gives the plain discounted return.
+std::vector<double> SoftMonteCarloReturns(const std::vector<float>& reward,
+                                          const std::vector<double>& logp,
+                                          const std::vector<int64_t>& episode_end, double gamma,
+                                          double alpha);
 // SEER's KL term less log Z: E[logp − q_xi / τ_reg] (decisions.md item 7).
 torch::Tensor ContinuousKlTerm(const torch::Tensor& logp, const torch::Tensor& q_xi, double tau_reg);
 
@@ -130,6 +139,9 @@ class SacAgent : public Learner {
 
   // kExplore: tanh(μ + σ ε), ε ∼ N(0, I) drawn from `rng`; kEvaluate: tanh(μ).
   Action Act(const ObsView& obs, ActMode mode, Rng& rng) override;
+  // kExplore's draw (the same draws from `rng`) and its log-probability log π(a|s), the term the
+  // critic's target subtracts (value diagnostics).
+  Action ActWithLogProb(const ObsView& obs, Rng& rng, double* log_prob);
   // One SAC update. `reg` (discrete) must be null; the continuous regularizer is SetRegularizer's.
   // The reparameterisation noise of the update comes from the agent's own stream (seeded from the
   // constructor's Rng, saved with the agent). Stats: critic_loss, actor_loss, alpha, entropy

@@ -36,6 +36,22 @@ TEST(Sac, ActorTemperatureAndKlLossesOnHandComputedNumbers) {
   EXPECT_NEAR(ContinuousKlTerm(logp, torch::tensor({3.0f, 1.0f}), 2.0).item<float>(), -0.5, 1e-6);
 }
 
+TEST(Sac, SoftMonteCarloReturnsByHand) {
+  // Two episodes: [1, 2, 3] and [4]; γ = 0.5, α = 0.1, log π = [−1, −2, −3, −4].
+  const std::vector<float> r = {1, 2, 3, 4};
+  const std::vector<double> logp = {-1, -2, -3, -4};
+  const auto g = SoftMonteCarloReturns(r, logp, {3, 4}, 0.5, 0.1);
+  // G_2 = 3; G_1 = 2 + 0.5 (3 + 0.3) = 3.65; G_0 = 1 + 0.5 (3.65 + 0.2) = 2.925; G_3 = 4.
+  ASSERT_EQ(g.size(), 4u);
+  EXPECT_DOUBLE_EQ(g[2], 3.0);
+  EXPECT_DOUBLE_EQ(g[1], 3.65);
+  EXPECT_DOUBLE_EQ(g[0], 2.925);
+  EXPECT_DOUBLE_EQ(g[3], 4.0);
+  const auto plain = SoftMonteCarloReturns(r, logp, {3, 4}, 0.5, 0.0);
+  EXPECT_DOUBLE_EQ(plain[0], 1 + 0.5 * (2 + 0.5 * 3));
+  EXPECT_THROW(SoftMonteCarloReturns(r, logp, {5}, 0.5, 0.1), std::exception);
+}
+
 TEST(Sac, LogStdBounds) {
   EXPECT_NEAR(BoundLogStd(torch::tensor({0.0f}), -5, 2).item<float>(), -1.5, 1e-6);
   EXPECT_NEAR(BoundLogStd(torch::tensor({50.0f}), -5, 2).item<float>(), 2.0, 1e-6);
@@ -343,6 +359,32 @@ void ExpectSaveLoadEquivalence(const Config& c, const std::string& path) {
   Rng e1(9), e2(9);
   const ObsView o{DType::kFloat32, &x, nullptr, 1};
   EXPECT_EQ(a.Act(o, ActMode::kEvaluate, e1).values[0], b.Act(o, ActMode::kEvaluate, e2).values[0]);
+}
+
+TEST(Sac, ActWithLogProbMatchesActAndTheDensity) {
+  SetThreads(1);
+  Rng rng(61), data(62);
+  SacAgent agent(kPointLayout, SmallSac(), rng);
+  for (int i = 0; i < 20; ++i) agent.Update(ZeroRewardBatch(32, data), nullptr, i);
+  for (const float x : {-0.6f, 0.1f, 0.7f}) {
+    const ObsView o{DType::kFloat32, &x, nullptr, 1};
+    Rng e1(5), e2(5), e3(5), ev(0);
+    const float a = agent.Act(o, ActMode::kExplore, e1).values[0];
+    double lp = 0;
+    EXPECT_EQ(agent.ActWithLogProb(o, e2, &lp).values[0], a);  // the same draw
+    EXPECT_EQ(e1.Next(), e2.Next());                           // and the same use of the stream
+    // Rebuild u = μ + σ ε from the mean action and the stream's ε, then compare with the batched
+    // density TanhGaussianLogProb.
+    const double mu = std::atanh(static_cast<double>(agent.Act(o, ActMode::kEvaluate, ev).values[0]));
+    const double eps = e3.Normal();
+    const double u = std::atanh(static_cast<double>(a));
+    const double log_std = std::log((u - mu) / eps);
+    const double expected = TanhGaussianLogProb(torch::tensor({{u}}, torch::kFloat64),
+                                                torch::tensor({{mu}}, torch::kFloat64),
+                                                torch::tensor({{log_std}}, torch::kFloat64))
+                                .item<double>();
+    EXPECT_NEAR(lp, expected, 1e-3) << "at x = " << x;
+  }
 }
 
 TEST(Sac, SaveLoadGivesIdenticalOutputsAndNextUpdate) {

@@ -34,6 +34,12 @@ void Bind(ConfigBinder& b, RunConfig& c) {
       .Range(0.1, 86400);
   b.Add("train.replay_capacity", &c.train.replay_capacity, "replay (and graph) capacity")
       .Range(1, 1.0e9);
+  b.Add("train.value_states", &c.train.value_states,
+        "continuous SAC: visited states per value-accuracy check (0: none)")
+      .Range(0, 1.0e7);
+  b.Add("train.value_tail", &c.train.value_tail,
+        "last steps of an episode not counted in the value check")
+      .Range(0, 1.0e9);
   b.Add("agent.kind", &c.agent.kind, "agent that acts")
       .Choices({"random", "dqn", "sac_discrete", "sac", "td3"});
   b.Add("agent.lr", &c.agent.lr, "Adam learning rate").Range(1e-8, 1);

@@ -22,6 +22,10 @@ struct TrainSchedule {
   int checkpoint_keep = 2;        // newest checkpoints kept in checkpoints/
   double progress_seconds = 30;   // seconds between plain progress lines when not on a terminal
   int64_t replay_capacity = 1000000;  // transitions kept (paper: 1e6); the graph holds the same
+  int64_t value_states = 10000;   // continuous SAC: visited states per value-accuracy check at
+                                  // each evaluation (paper's value figure: 10,000); 0 = none
+  int64_t value_tail = 500;       // last steps of each such episode left out, so the Monte-Carlo
+                                  // return's cut-off tail weighs at most γ^500 (0.7% at 0.99)
 };
 
 struct AgentConfig {

@@ -43,6 +43,10 @@ const std::vector<std::string> kEvalColumns = {
 const std::vector<std::string> kValueColumns = {
     "step", "states", "mc_return", "q_theta", "q_theta_relative_bias", "graph_states",
     "graph_mc_return", "q_hat", "q_hat_relative_bias", "graph_q_theta"};
+// Continuous SAC runs: the critic against the soft Monte-Carlo return (ContinuousValueAccuracy).
+const std::vector<std::string> kContinuousValueColumns = {
+    "step", "states", "alpha", "soft_mc_return", "q_min", "q_min_relative_bias", "q_mean",
+    "q_mean_relative_bias", "mc_return", "q_xi"};
 const std::vector<std::string> kFeedbackColumns = {
     "step",  "session", "queries", "labels", "skipped", "first", "second", "equal",
     "epochs", "loss", "train_accuracy", "heldout_accuracy", "heldout_pairs",
@@ -266,12 +270,19 @@ void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   if (config_.pref.enabled) {
     feedback_csv_.Open(run_dir_.File("feedback.csv"), kFeedbackColumns, keep_through_step);
   }
-  if (parts_->learner && parts_->layout.num_actions > 0) {
+  if (WritesValues()) {
     // (Runs started before values.csv existed get a new one on resume.)
     const bool exists = std::filesystem::exists(run_dir_.File("values.csv"));
-    values_csv_.Open(run_dir_.File("values.csv"), kValueColumns,
+    values_csv_.Open(run_dir_.File("values.csv"),
+                     parts_->layout.num_actions > 0 ? kValueColumns : kContinuousValueColumns,
                      exists ? keep_through_step : std::nullopt);
   }
+}
+
+bool Trainer::WritesValues() const {
+  if (!parts_->learner) return false;
+  if (parts_->layout.num_actions > 0) return true;
+  return config_.train.value_states > 0 && dynamic_cast<SacAgent*>(parts_->agent.get());
 }
 
 void Trainer::Say(const std::string& line) {
@@ -569,6 +580,80 @@ void Trainer::ValueAccuracy(const EvalTrace& trace) {
                      mgg, mqh, bias(mqh, mgg), mqt});
 }
 
+void Trainer::ContinuousValueAccuracy() {
+  // The paper's value-estimation figure: SAC's Q_θ(s_t, a_t) against the soft Monte-Carlo return
+  // that its target y = r + γ (min Q̄(s′, a′) − α log π(a′|s′)) estimates,
+  //   G_t = r_t + Σ_{k≥1} γ^k (r_{t+k} − α log π(a_{t+k}|s_{t+k})),
+  // on states visited by the current policy with sampled actions, α the current temperature and
+  // r the reward the critic learns on (r̂; the true reward without preferences). Only the first
+  // len − train.value_tail states of an episode count, so the cut-off tail weighs at most
+  // γ^value_tail.
+  const int64_t tail = config_.train.value_tail;
+  constexpr int kMaxEpisodes = 1000;
+  Parts& p = *parts_;
+  auto* sac = dynamic_cast<SacAgent*>(p.agent.get());
+  if (p.reward_model && !p.reward_trained) return;  // the critic learns the entropy reward then
+  const int64_t want = config_.train.value_states;
+  const int64_t obs_bytes = p.layout.obs_bytes(), act_size = p.layout.act_size;
+  Rng rng = EvalRng(config_.seed, step_).Derive("values");
+  std::vector<uint8_t> obs;
+  std::vector<float> acts, reward;
+  std::vector<double> logp;
+  std::vector<int64_t> keep, episode_end;
+  for (int ep = 0; static_cast<int64_t>(keep.size()) < want && ep < kMaxEpisodes; ++ep) {
+    const int64_t start = static_cast<int64_t>(reward.size());
+    // Training-distribution start states (the top bit marks held-out episodes).
+    TimeStep ts = eval_env_->ResetToEpisode(rng.Next() >> 1);
+    while (!ts.done()) {
+      double lp = 0;
+      const Action a = sac->ActWithLogProb(ts.observation, rng, &lp);
+      const auto bytes = ts.observation.bytes();
+      obs.insert(obs.end(), bytes.begin(), bytes.end());
+      acts.insert(acts.end(), a.values.begin(), a.values.end());
+      logp.push_back(lp);
+      ts = eval_env_->Step(a);
+      reward.push_back(static_cast<float>(ts.reward));
+    }
+    const int64_t end = static_cast<int64_t>(reward.size());
+    episode_end.push_back(end);
+    for (int64_t t = start; t < end - tail && static_cast<int64_t>(keep.size()) < want; ++t) {
+      keep.push_back(t);
+    }
+  }
+  const int64_t n = static_cast<int64_t>(reward.size());
+  if (keep.empty()) return;
+  std::vector<float> r(n);
+  if (p.reward_model) {
+    p.reward_model->Predict(obs.data(), acts.data(), n, r.data());
+  } else {
+    r = reward;
+  }
+  const double gamma = config_.agent.gamma, alpha = sac->alpha();
+  const auto soft = SoftMonteCarloReturns(r, logp, episode_end, gamma, alpha);
+  const auto plain = SoftMonteCarloReturns(r, logp, episode_end, gamma, 0.0);
+  torch::NoGradGuard no_grad;
+  const auto index = torch::tensor(keep);
+  const auto rows =
+      torch::from_blob(obs.data(), {n, obs_bytes}, torch::kUInt8).index_select(0, index);
+  const auto o = DecodeObservations(rows, p.layout);
+  const auto act = torch::from_blob(acts.data(), {n, act_size}, torch::kFloat32).index_select(0, index);
+  const auto [q1, q2] = sac->Critic(o, act);
+  const double q_min = torch::min(q1, q2).mean().item<double>();
+  const double q_mean = (0.5 * (q1 + q2)).mean().item<double>();
+  const double q_xi = p.q_xi ? p.q_xi->Q(o, act).mean().item<double>() : NAN;
+  double g_soft = 0, g_plain = 0;
+  for (const int64_t t : keep) {
+    g_soft += soft[t];
+    g_plain += plain[t];
+  }
+  const double m = static_cast<double>(keep.size());
+  g_soft /= m;
+  g_plain /= m;
+  const auto bias = [](double q, double g) { return g != 0 ? (q - g) / std::fabs(g) : NAN; };
+  values_csv_.Write({static_cast<double>(step_), m, alpha, g_soft, q_min, bias(q_min, g_soft),
+                     q_mean, bias(q_mean, g_soft), g_plain, q_xi});
+}
+
 void Trainer::EvaluateNow() {
   Rng rng = EvalRng(config_.seed, step_);
   const EvalResult r = Evaluate(*eval_env_, *parts_->agent, config_.train.eval_episodes, rng);
@@ -579,6 +664,8 @@ void Trainer::EvaluateNow() {
     Rng trace_rng = EvalRng(config_.seed, step_).Derive("values");
     Evaluate(*eval_env_, *parts_->agent, 0, trace_rng, &trace, &recent_seeds_);
     ValueAccuracy(trace);
+  } else if (WritesValues()) {
+    ContinuousValueAccuracy();
   }
   last_eval_return_ = r.mean_return;
   eval_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_), r.mean_return,

@@ -78,6 +78,9 @@ class Trainer {
   void FeedbackSession();
   void EvaluateNow();
   void ValueAccuracy(const EvalTrace& trace);
+  // SAC's critic against the soft Monte-Carlo return its target estimates (continuous tasks).
+  void ContinuousValueAccuracy();
+  bool WritesValues() const;
   void WriteUpdateStats();
   void SaveCheckpoint();
   void LoadCheckpoint(const std::string& path);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -206,6 +207,8 @@ TEST(Trainer, ContinuousSeerSolvesPointMassWithOracleLabels) {
 TEST(Trainer, ContinuousSeerResumeEqualsUninterrupted) {
   const auto root = Root("pointmass_resume");
   auto cfg = PointMassSeer("train.steps=1500");
+  cfg.push_back("train.value_states=200");
+  cfg.push_back("train.value_tail=5");
   NewRun(root, "full", cfg)->Run();
   {
     auto t = NewRun(root, "cut", cfg);
@@ -215,8 +218,19 @@ TEST(Trainer, ContinuousSeerResumeEqualsUninterrupted) {
   const fs::path base = root / "debug-pointmass" / "seer";
   auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
   ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
-  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "updates.csv"}) {
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "updates.csv", "values.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
+  }
+  // The critic against the soft Monte-Carlo return, at every evaluation after the first session.
+  const CsvTable v = ReadCsv((base / "full/values.csv").string());
+  ASSERT_GE(v.rows.size(), 1u);
+  for (const auto& row : v.rows) {
+    EXPECT_EQ(row[v.Column("states")], 200);
+    EXPECT_GT(row[v.Column("alpha")], 0);
+    for (const char* col : {"soft_mc_return", "q_min", "q_mean", "mc_return", "q_xi"}) {
+      EXPECT_TRUE(std::isfinite(row[v.Column(col)])) << col;
+    }
+    EXPECT_LE(row[v.Column("q_min")], row[v.Column("q_mean")]);
   }
   // SAC's temperature and policy entropy, and the KL term, are logged per evaluation period.
   const CsvTable u = ReadCsv((base / "full/updates.csv").string());
