@@ -168,16 +168,16 @@ int EnvVideo(const std::string& task, VideoOptions options, const std::string& s
 
 // `seer plot` / `seer report`: learning curves and result tables from finished run directories.
 int PlotCommand(const std::vector<std::string>& runs, const std::string& metric,
-                const std::string& out) {
+                const std::vector<std::string>& by, const std::string& out) {
   PlotOptions options;
   options.metric = metric;
-  PlotCurves(LoadRuns(runs), options, out);
+  PlotCurves(LoadRuns(runs, by), options, out);
   std::printf("wrote %s (data and gnuplot script next to it)\n", out.c_str());
   return 0;
 }
 
-int ReportCommand(const std::vector<std::string>& runs, ReportOptions options,
-                  const std::string& out, int argc, char** argv) {
+int ReportCommand(const std::vector<std::string>& runs, const std::vector<std::string>& by,
+                  ReportOptions options, const std::string& out, int argc, char** argv) {
   // The exact command line, quoted where needed, goes into the report.
   for (int i = 0; i < argc; ++i) {
     std::string a = argv[i];
@@ -188,7 +188,7 @@ int ReportCommand(const std::vector<std::string>& runs, ReportOptions options,
     }
     options.command_line += (i ? " " : "") + a;
   }
-  std::printf("%s", WriteReport(LoadRuns(runs), options, out).c_str());
+  std::printf("%s", WriteReport(LoadRuns(runs, by), options, out).c_str());
   std::printf("wrote %s (and its .csv / _pairs.csv)\n", out.c_str());
   return 0;
 }
@@ -242,6 +242,7 @@ int Main(int argc, char** argv) {
   auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
   std::vector<std::string> result_runs;
   std::string result_out, result_metric = "true_episode_reward";
+  std::vector<std::string> result_by;
   ReportOptions report_options;
   auto* plot = app.add_subcommand("plot", "learning curves of runs (PNG drawn by gnuplot)");
   auto* report = app.add_subcommand("report", "final scores, seed statistics, bootstrap CIs");
@@ -251,18 +252,24 @@ int Main(int argc, char** argv) {
         ->required();
     c->add_option("--metric", result_metric, "eval.csv column (e.g. success_rate)")
         ->default_val("true_episode_reward");
+    c->add_option("--by", result_by,
+                  "config key whose value splits a method's runs into groups (e.g. seer.eta); "
+                  "repeatable");
   }
   report->add_option("--last", report_options.last, "evaluations averaged for a final score")
       ->default_val(5)
       ->check(CLI::PositiveNumber);
   report->add_option("--seed", report_options.bootstrap.seed, "bootstrap seed")->default_val(0);
+  report->add_option("--values-from", report_options.values_from,
+                     "value-accuracy section: evaluations from this step on")
+      ->default_val(0);
 
   CLI11_PARSE(app, argc, argv);
   if (train->parsed()) return Train(overrides, resume, ConfigDir(config_dir), print_config);
-  if (plot->parsed()) return PlotCommand(result_runs, result_metric, result_out);
+  if (plot->parsed()) return PlotCommand(result_runs, result_metric, result_by, result_out);
   if (report->parsed()) {
     report_options.metric = result_metric;
-    return ReportCommand(result_runs, report_options, result_out, argc, argv);
+    return ReportCommand(result_runs, result_by, report_options, result_out, argc, argv);
   }
   if (version->parsed()) {
     SetThreads(1);

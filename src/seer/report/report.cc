@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -29,7 +30,22 @@ std::string ScalarKey(const YAML::Node& root, const char* key) {
   return n && n.IsScalar() ? n.as<std::string>() : std::string();
 }
 
-RunData LoadRun(const fs::path& dir) {
+// A dotted key ("seer.eta") of config.yaml as text; throws naming the file when absent.
+std::string NestedKey(const YAML::Node& root, const std::string& key, const fs::path& config) {
+  YAML::Node n = YAML::Clone(root);
+  std::stringstream parts(key);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    if (!n.IsMap() || !n[part]) {
+      throw Error("'" + config.string() + "': no key '" + key + "' (asked for by --by)");
+    }
+    n = n[part];
+  }
+  if (!n.IsScalar()) throw Error("'" + config.string() + "': key '" + key + "' is not a value");
+  return n.as<std::string>();
+}
+
+RunData LoadRun(const fs::path& dir, const std::vector<std::string>& by) {
   RunData run;
   run.dir = dir.string();
   const std::string eval_path = (dir / "eval.csv").string();
@@ -46,10 +62,18 @@ RunData LoadRun(const fs::path& dir) {
         run.task = ScalarKey(root, "task");
         run.method = ScalarKey(root, "method");
         run.seed = ScalarKey(root, "seed");
+        for (const auto& key : by) run.method += " " + key + "=" + NestedKey(root, key, config);
       }
     } catch (const YAML::Exception& e) {
       throw Error("'" + config.string() + "': " + e.what());
     }
+  }
+  if (!by.empty() && !fs::is_regular_file(config)) {
+    throw Error("'" + config.string() + "': no such file (--by reads the run's config)");
+  }
+  if (fs::is_regular_file(dir / "values.csv")) run.values = ReadCsv((dir / "values.csv").string());
+  if (fs::is_regular_file(dir / "log.txt")) {
+    run.wall_seconds = WallSecondsFromLog(ReadTextFile((dir / "log.txt").string()));
   }
   const fs::path norm = fs::absolute(dir).lexically_normal();
   const fs::path parent = (norm.has_filename() ? norm : norm.parent_path()).parent_path();
@@ -160,7 +184,8 @@ std::string FindProgram(const std::string& name) {
 
 }  // namespace
 
-std::vector<RunData> LoadRuns(const std::vector<std::string>& paths) {
+std::vector<RunData> LoadRuns(const std::vector<std::string>& paths,
+                              const std::vector<std::string>& by) {
   // Each path is a run directory, an eval.csv, or a folder searched for eval.csv files.
   std::vector<fs::path> dirs;
   for (const auto& p : paths) {
@@ -194,9 +219,77 @@ std::vector<RunData> LoadRuns(const std::vector<std::string>& paths) {
   std::set<fs::path> seen;
   for (const auto& d : dirs) {
     if (!seen.insert(fs::weakly_canonical(d)).second) continue;
-    runs.push_back(LoadRun(d));
+    runs.push_back(LoadRun(d, by));
   }
   return runs;
+}
+
+double ParseDuration(const std::string& text) {
+  // [<h>h][<m>m]<s>s, as FormatDuration writes it.
+  double total = 0;
+  size_t i = 0;
+  bool any = false;
+  while (i < text.size()) {
+    size_t j = i;
+    while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+    if (j == i || j == text.size()) return NAN;
+    const double v = std::stod(text.substr(i, j - i));
+    const char unit = text[j];
+    if (unit == 'h') {
+      total += 3600 * v;
+    } else if (unit == 'm') {
+      total += 60 * v;
+    } else if (unit == 's') {
+      total += v;
+    } else {
+      return NAN;
+    }
+    any = true;
+    i = j + 1;
+  }
+  return any ? total : NAN;
+}
+
+double WallSecondsFromLog(const std::string& log) {
+  // Every "train … steps a..b" line opens a session; "finished … in D" or "stopped … after D"
+  // closes it with its duration.
+  std::stringstream lines(log);
+  std::string line;
+  int open = 0, closed = 0;
+  double total = 0;
+  const auto duration_after = [&](const std::string& l, const std::string& word) {
+    const size_t at = l.find(word);
+    if (at == std::string::npos) return static_cast<double>(NAN);
+    const size_t from = at + word.size();
+    return ParseDuration(l.substr(from, l.find_first_of(" ;", from) - from));
+  };
+  while (std::getline(lines, line)) {
+    if (line.rfind("train ", 0) == 0 && line.find(": steps ") != std::string::npos) ++open;
+    double d = NAN;
+    if (line.rfind("finished ", 0) == 0) d = duration_after(line, " this session) in ");
+    if (line.rfind("stopped at step ", 0) == 0) d = duration_after(line, " after ");
+    if (std::isfinite(d)) {
+      total += d;
+      ++closed;
+    }
+  }
+  return open > 0 && open == closed ? total : NAN;
+}
+
+double RelativeBias(const RunData& run, const std::string& q_column, const std::string& g_column,
+                    double from) {
+  const int q = run.values.Column(q_column), g = run.values.Column(g_column);
+  const int step = run.values.Column("step");
+  if (q < 0 || g < 0 || step < 0) return NAN;
+  double sq = 0, sg = 0;
+  int n = 0;
+  for (const auto& row : run.values.rows) {
+    if (row[step] < from || !std::isfinite(row[q]) || !std::isfinite(row[g])) continue;
+    sq += row[q];
+    sg += row[g];
+    ++n;
+  }
+  return n > 0 && sg != 0 ? (sq - sg) / std::fabs(sg) : NAN;
 }
 
 double FinalScore(const RunData& run, const std::string& metric, int last) {
@@ -309,12 +402,66 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
          << " | " << Cell(verdict(c)) << " |\n";
     }
   }
-  md << "\n## Runs\n\n| task | method | seed | evaluations | final score | run |\n"
-     << "|---|---|---|---:|---:|---|\n";
+  // Value accuracy: the relative bias of each estimate a run's values.csv holds.
+  struct Estimate {
+    const char* q;
+    const char* g;
+    const char* label;
+  };
+  const Estimate estimates[] = {
+      {"q_theta", "mc_return", "Q_θ vs MC return of r̂ (greedy policy)"},
+      {"q_hat", "graph_mc_return", "Q̂ vs MC return of r̂ (graph states)"},
+      {"graph_q_theta", "graph_mc_return", "Q_θ vs MC return of r̂ (graph states)"},
+      {"q_min", "soft_mc_return", "min(Q_1, Q_2) vs soft MC return of r̂"}};
+  std::ostringstream vmd;
+  for (const auto& g : groups) {
+    for (const auto& e : estimates) {
+      std::vector<double> biases;
+      for (const auto& r : runs) {
+        if (r.task != g.task || r.method != g.method) continue;
+        const double b = RelativeBias(r, e.q, e.g, options.values_from);
+        if (std::isfinite(b)) biases.push_back(b);
+      }
+      if (biases.empty()) continue;
+      vmd << "| " << Cell(g.task) << " | " << Cell(g.method) << " | " << e.label << " | "
+          << biases.size() << " | " << Fmt(100 * Mean(biases)) << "% | "
+          << Fmt(100 * SampleStd(biases)) << "% |\n";
+    }
+  }
+  if (!vmd.str().empty()) {
+    md << "\n## Value accuracy\n\nFrom each run's values.csv, evaluations at steps ≥ "
+       << CsvNumber(options.values_from) << ": relative bias (Σ Q − Σ G) / |Σ G| over the "
+       << "evaluations (positive: overestimation); mean and sample std over runs.\n\n"
+       << "| task | method | estimate | runs | relative bias | std |\n"
+       << "|---|---|---|---:|---:|---:|\n"
+       << vmd.str();
+  }
+  // Wall time of the runs whose every session logged a duration.
+  std::ostringstream wmd;
+  for (const auto& g : groups) {
+    std::vector<double> w;
+    for (const auto& r : runs) {
+      if (r.task == g.task && r.method == g.method && std::isfinite(r.wall_seconds)) {
+        w.push_back(r.wall_seconds / 3600);
+      }
+    }
+    if (w.empty()) continue;
+    wmd << "| " << Cell(g.task) << " | " << Cell(g.method) << " | " << w.size() << " of " << g.n()
+        << " | " << Fmt(Mean(w)) << " | " << Fmt(SampleStd(w)) << " |\n";
+  }
+  if (!wmd.str().empty()) {
+    md << "\n## Wall time\n\nHours per run, the sum of its training sessions' durations in "
+       << "log.txt (runs with a session that logged none are left out).\n\n"
+       << "| task | method | runs | hours | std |\n|---|---|---|---:|---:|\n"
+       << wmd.str();
+  }
+  md << "\n## Runs\n\n| task | method | seed | evaluations | final score | hours | run |\n"
+     << "|---|---|---|---:|---:|---:|---|\n";
   for (const auto& r : runs) {
     md << "| " << Cell(r.task) << " | " << Cell(r.method) << " | " << Cell(r.seed) << " | "
        << r.eval.rows.size() << " | " << Fmt(FinalScore(r, options.metric, options.last)) << " | "
-       << Cell(r.dir) << " |\n";
+       << (std::isfinite(r.wall_seconds) ? Fmt(r.wall_seconds / 3600) : std::string("—"))
+       << " | " << Cell(r.dir) << " |\n";
   }
 
   // The same numbers at full precision: one CSV for the groups, one for the pairs.

@@ -10,6 +10,7 @@
 // when that CI lies above 0.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,12 +25,24 @@ struct RunData {
   std::string method;
   std::string seed;  // from config.yaml ("" if absent), for display only
   CsvTable eval;     // eval.csv
+  CsvTable values;   // values.csv (value accuracy); no columns when the run has none
+  // Wall time of all its training sessions from log.txt ("finished … in D", "stopped … after D");
+  // NaN when a session has no duration (killed, or logged before durations were written).
+  double wall_seconds = NAN;
 };
+
+// Parses FormatDuration's text ("1h02m03s", "5m34s", "26s"); NaN when it is not one.
+double ParseDuration(const std::string& text);
+// The wall time of the sessions logged in a run's log.txt text (RunData::wall_seconds).
+double WallSecondsFromLog(const std::string& log);
 
 // Loads runs from run directories or from folders searched recursively for eval.csv (sorted by
 // path). Throws seer::Error naming the path when a path does not exist, a folder holds no
-// eval.csv, or a run's files are malformed.
-std::vector<RunData> LoadRuns(const std::vector<std::string>& paths);
+// eval.csv, or a run's files are malformed. Each key of `by` (a config.yaml key, dotted for
+// nested ones, e.g. "seer.eta") is appended to the method's name as " key=value", so runs of one
+// preset with different settings form separate groups; a run without the key is an error.
+std::vector<RunData> LoadRuns(const std::vector<std::string>& paths,
+                              const std::vector<std::string>& by = {});
 
 // Mean of `metric` over the last `last` rows of eval.csv (all rows when there are fewer). Throws
 // seer::Error naming the file when the column is missing or there are no rows.
@@ -80,9 +93,17 @@ struct Comparison {
 std::vector<Comparison> CompareMethods(const std::vector<GroupSummary>& groups,
                                        const BootstrapOptions& options);
 
+// Value accuracy of one run (values.csv): the relative bias of an estimate against the return it
+// estimates, over the evaluations at steps ≥ `from`, as a ratio of means,
+// (Σ Q − Σ G) / |Σ G| (robust where single returns are near 0). Rows with a NaN are skipped;
+// NaN when no row counts or the columns are missing.
+double RelativeBias(const RunData& run, const std::string& q_column, const std::string& g_column,
+                    double from);
+
 struct ReportOptions {
   std::string metric = "true_episode_reward";
   int last = 5;
+  double values_from = 0;  // value-accuracy section: evaluations from this step on
   BootstrapOptions bootstrap;
   std::string command_line;  // printed in the report as the command that produced it
 };

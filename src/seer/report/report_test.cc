@@ -217,5 +217,76 @@ TEST_F(ReportTest, BadInputNamesTheFile) {
   ExpectErrorNaming([&] { FinalScore(runs[0], "no_such_metric", 5); }, dir3 + "/eval.csv");
 }
 
+TEST(Report, ParsesDurationsAndSessionsFromTheLog) {
+  EXPECT_EQ(ParseDuration("1h02m03s"), 3723);
+  EXPECT_EQ(ParseDuration("5m34s"), 334);
+  EXPECT_EQ(ParseDuration("26s"), 26);
+  EXPECT_TRUE(std::isnan(ParseDuration("")));
+  EXPECT_TRUE(std::isnan(ParseDuration("5 m")));
+  EXPECT_TRUE(std::isnan(ParseDuration("?")));
+  const std::string two_sessions =
+      "train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n"
+      "stopped at step 120 after 1m10s; checkpoint written; continue with: ...\n"
+      "train t with m (agent dqn): steps 120..300, seed 1, feedback budget 0\n"
+      "finished 300 steps (180 this session) in 2m05s (1 steps/s); feedback ...\n";
+  EXPECT_EQ(WallSecondsFromLog(two_sessions), 70 + 125);
+  // A session that logged no duration (an older stop line, a kill) makes the total unknown.
+  EXPECT_TRUE(std::isnan(WallSecondsFromLog(
+      "train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n"
+      "stopped at step 120; checkpoint written\n"
+      "train t with m (agent dqn): steps 120..300, seed 1, feedback budget 0\n"
+      "finished 300 steps (180 this session) in 2m05s (1 steps/s)\n")));
+  EXPECT_TRUE(std::isnan(WallSecondsFromLog(
+      "train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n")));
+}
+
+TEST_F(ReportTest, ValueAccuracyAndWallTimeSections) {
+  const std::string a = MakeRun("sokoban", "seer", "s1", {1, 2, 3});
+  const std::string b = MakeRun("sokoban", "seer", "s2", {1, 2, 3});
+  WriteFileAtomic(a + "/values.csv", "step,states,mc_return,q_theta\n10,5,10,11\n20,5,10,9\n30,5,10,14\n");
+  WriteFileAtomic(b + "/values.csv", "step,states,mc_return,q_theta\n10,5,-4,-2\n20,5,nan,1\n30,5,-4,-6\n");
+  WriteFileAtomic(a + "/log.txt",
+                  "train sokoban with seer (agent dqn): steps 0..30, seed 1, feedback budget 0\n"
+                  "finished 30 steps (30 this session) in 1h00m00s (0 steps/s)\n");
+  const auto runs = LoadRuns({(root_ / "runs").string()});
+  ASSERT_EQ(runs.size(), 2u);
+  // (34 − 30) / 30 over all rows; (23 − 20) / 20 from step 20; the nan row is skipped.
+  EXPECT_NEAR(RelativeBias(runs[0], "q_theta", "mc_return", 0), 4.0 / 30, 1e-12);
+  EXPECT_NEAR(RelativeBias(runs[0], "q_theta", "mc_return", 20), 3.0 / 20, 1e-12);
+  EXPECT_NEAR(RelativeBias(runs[1], "q_theta", "mc_return", 0), (-8.0 + 8.0) / 8, 1e-12);
+  EXPECT_TRUE(std::isnan(RelativeBias(runs[0], "q_hat", "graph_mc_return", 0)));
+  EXPECT_EQ(runs[0].wall_seconds, 3600);
+  EXPECT_TRUE(std::isnan(runs[1].wall_seconds));  // no log
+  ReportOptions o;
+  o.last = 1;
+  const std::string md = WriteReport(runs, o, (root_ / "summary.md").string());
+  // Mean of 13.3% and 0%, sample std 9.43%.
+  EXPECT_NE(md.find("| sokoban | seer | Q_θ vs MC return of r̂ (greedy policy) | 2 | 6.67% | 9.43% |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| sokoban | seer | 1 of 2 | 1.00 | 0.00 |"), std::string::npos) << md;
+}
+
+TEST_F(ReportTest, ByKeySplitsAMethodIntoGroups) {
+  for (const char* eta : {"0.1", "6"}) {
+    for (int s = 0; s < 2; ++s) {
+      const std::string dir = MakeRun("cheetah", "seer", std::string("eta") + eta + "_" +
+                                      std::to_string(s), {1.0 + s, 2.0 + s});
+      WriteFileAtomic(dir + "/config.yaml", std::string("task: cheetah\nmethod: seer\nseed: ") +
+                                                std::to_string(s) + "\nseer:\n  eta: " + eta + "\n");
+    }
+  }
+  const auto runs = LoadRuns({(root_ / "runs").string()}, {"seer.eta"});
+  const auto groups = Summarize(runs, "true_episode_reward", 1);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].method, "seer seer.eta=0.1");
+  EXPECT_EQ(groups[1].method, "seer seer.eta=6");
+  EXPECT_EQ(groups[1].n(), 2);
+  // A key the config does not have is an error naming the file and the key.
+  const std::string other = MakeRun("cheetah", "pebble", "p", {1, 2});
+  ExpectErrorNaming([&] { LoadRuns({other}, {"seer.eta"}); }, "no key 'seer.eta'");
+  ExpectErrorNaming([&] { LoadRuns({other}, {"seer.eta"}); }, other + "/config.yaml");
+}
+
 }  // namespace
 }  // namespace seer

@@ -803,7 +803,9 @@ Trainer::Outcome Trainer::Run() {
     if (StopSignal().load() != 0 || (stop_at_step_ && step_ >= *stop_at_step_)) {
       progress.Finish();
       SaveCheckpoint();
-      Say("stopped at step " + std::to_string(step_) +
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      Say("stopped at step " + std::to_string(step_) + " after " + FormatDuration(wall) +
           "; checkpoint written; continue with: seer train --resume " + run_dir_.path());
       return Outcome::kInterrupted;
     }
