@@ -74,4 +74,29 @@ void LoadModules(std::span<const uint8_t> data, const std::string& what,
   }
 }
 
+void InitOrthogonal(torch::nn::Module& module, Rng& rng) {
+  auto gen = at::detail::createCPUGenerator(rng.Next());
+  torch::NoGradGuard no_grad;
+  for (auto& m : module.modules(/*include_self=*/true)) {
+    auto* l = m->as<torch::nn::Linear>();
+    if (!l) continue;
+    const int64_t rows = l->weight.size(0), cols = l->weight.size(1);
+    auto a = torch::empty({rows, cols}).normal_(0.0, 1.0, gen);
+    if (rows < cols) a = a.t();
+    auto [q, r] = torch::linalg_qr(a);  // reduced: q [max, min] with orthonormal columns
+    q = q * torch::sign(r.diagonal()).unsqueeze(0);
+    if (rows < cols) q = q.t();
+    l->weight.copy_(q);
+    if (l->bias.defined()) l->bias.zero_();
+  }
+}
+
+void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
+  torch::NoGradGuard no_grad;
+  const auto src = source.parameters();
+  auto dst = target.parameters();
+  SEER_CHECK(src.size() == dst.size()) << "SoftUpdate: modules differ";
+  for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - tau).add_(src[i], tau);
+}
+
 }  // namespace seer

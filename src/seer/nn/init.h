@@ -18,6 +18,13 @@ void InitFanInUniform(torch::nn::Module& module, Rng& rng);
 
 // Copies every parameter and buffer of `from` into `to` (hard target update).
 void HardUpdate(torch::nn::Module& to, const torch::nn::Module& from);
+// target ← (1 − τ) target + τ source, parameter by parameter (soft target update).
+void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau);
+
+// Orthogonal weights (gain 1) and zero biases for every Linear layer of `module` (B_Pref's
+// weight_init), drawn from a torch generator seeded from `rng`: QR of a standard normal matrix,
+// columns sign-corrected by diag(R) so the result is Haar-distributed.
+void InitOrthogonal(torch::nn::Module& module, Rng& rng);
 
 // Serializes a module's parameters, or modules + optimizers, to bytes (torch archives).
 std::vector<uint8_t> SaveModules(const std::vector<std::pair<std::string, torch::nn::Module*>>& m,

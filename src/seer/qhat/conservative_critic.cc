@@ -69,12 +69,7 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
     q_opt_->zero_grad();
     q_loss.backward();
     q_opt_->step();
-    {
-      torch::NoGradGuard ng;
-      const auto src = v_->parameters();
-      auto dst = v_target_->parameters();
-      for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - config_.tau).add_(src[i], config_.tau);
-    }
+    SoftUpdate(*v_target_, *v_, config_.tau);
     s["v_loss"] = v_loss.item<double>();
     s["q_loss"] = q_loss.item<double>();
     s["q_mean"] = q_sa_fixed.mean().item<double>();

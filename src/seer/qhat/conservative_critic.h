@@ -48,7 +48,7 @@ using ModuleInit = std::function<void(torch::nn::Module&, Rng&)>;
 class ConservativeCritic {
  public:
   // Parameters drawn by `init` from `rng` (default: PyTorch's fan-in uniform, InitFanInUniform;
-  // pass seer::InitOrthogonal from rl/sac.h for SAC's initialisation).
+  // pass seer::InitOrthogonal from nn/init.h for SAC's initialisation).
   ConservativeCritic(int64_t obs_size, int64_t act_size, ConservativeCriticConfig config, Rng& rng,
                      const ModuleInit& init = {});
 

@@ -54,31 +54,6 @@ class FrozenParameters {
 SacConfig SacPaperPreset(const std::string& task) { return Preset(task, 1024); }
 SacConfig SacCpuPreset(const std::string& task) { return Preset(task, 256); }
 
-void InitOrthogonal(torch::nn::Module& module, Rng& rng) {
-  auto gen = at::detail::createCPUGenerator(rng.Next());
-  torch::NoGradGuard no_grad;
-  for (auto& m : module.modules(/*include_self=*/true)) {
-    auto* l = m->as<torch::nn::Linear>();
-    if (!l) continue;
-    const int64_t rows = l->weight.size(0), cols = l->weight.size(1);
-    auto a = torch::empty({rows, cols}).normal_(0.0, 1.0, gen);
-    if (rows < cols) a = a.t();
-    auto [q, r] = torch::linalg_qr(a);  // reduced: q [max, min] with orthonormal columns
-    q = q * torch::sign(r.diagonal()).unsqueeze(0);
-    if (rows < cols) q = q.t();
-    l->weight.copy_(q);
-    if (l->bias.defined()) l->bias.zero_();
-  }
-}
-
-void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
-  torch::NoGradGuard no_grad;
-  const auto src = source.parameters();
-  auto dst = target.parameters();
-  SEER_CHECK(src.size() == dst.size()) << "SoftUpdate: modules differ";
-  for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - tau).add_(src[i], tau);
-}
-
 torch::Tensor BoundLogStd(const torch::Tensor& raw, double lo, double hi) {
   return lo + 0.5 * (hi - lo) * (torch::tanh(raw) + 1.0);
 }
@@ -174,19 +149,34 @@ SacAgent::SacAgent(const StepLayout& layout, SacConfig config, Rng& rng)
   BuildCritic(rng);
 }
 
+TwinCritic MakeTwinCritic(const StepLayout& layout, int64_t hidden, int depth, double lr,
+                          double beta1, double beta2, OptimizerKind kind, double weight_decay,
+                          Rng& rng) {
+  TwinCritic t;
+  t.critic = DoubleQCritic(layout.obs_size, layout.act_size, hidden, depth);
+  t.target = DoubleQCritic(layout.obs_size, layout.act_size, hidden, depth);
+  InitOrthogonal(*t.critic, rng);
+  HardUpdate(*t.target, *t.critic);
+  for (auto& p : t.target->parameters()) p.requires_grad_(false);
+  t.optimizer = MakeOptimizer(t.critic->parameters(), lr, beta1, beta2, kind, weight_decay);
+  return t;
+}
+
+ContinuousRegularizer MakeContinuousRegularizer(ContinuousQ q_xi, double eta, double tau_reg) {
+  SEER_CHECK(tau_reg > 0) << "continuous regularizer: τ_reg must be positive, got " << tau_reg;
+  return ContinuousRegularizer{std::move(q_xi), eta, tau_reg};
+}
+
 void SacAgent::BuildCritic(Rng& rng) {
-  critic_ = DoubleQCritic(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth);
-  critic_target_ = DoubleQCritic(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth);
-  InitOrthogonal(*critic_, rng);
-  HardUpdate(*critic_target_, *critic_);
-  for (auto& p : critic_target_->parameters()) p.requires_grad_(false);
-  critic_opt_ = MakeOptimizer(critic_->parameters(), config_.critic_lr, config_.beta1, config_.beta2,
-                              config_.optimizer, config_.weight_decay);
+  auto t = MakeTwinCritic(layout_, config_.hidden, config_.depth, config_.critic_lr, config_.beta1,
+                          config_.beta2, config_.optimizer, config_.weight_decay, rng);
+  critic_ = t.critic;
+  critic_target_ = t.target;
+  critic_opt_ = std::move(t.optimizer);
 }
 
 void SacAgent::SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg) {
-  SEER_CHECK(tau_reg > 0) << "SAC regularizer: τ_reg must be positive";
-  reg_ = ContinuousRegularizer{std::move(q_xi), eta, tau_reg};
+  reg_ = MakeContinuousRegularizer(std::move(q_xi), eta, tau_reg);
 }
 
 Action SacAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "seer/nn/init.h"
 #include "seer/nn/mlp.h"
 #include "seer/rl/learner.h"
 
@@ -52,12 +53,7 @@ struct SacConfig {
 SacConfig SacPaperPreset(const std::string& task);  // 1024 × 2, batch 1024
 SacConfig SacCpuPreset(const std::string& task);    // 256 × 2, batch 256
 
-// Orthogonal weights (gain 1) and zero biases for every Linear layer of `module` (B_Pref's
-// weight_init), drawn from a torch generator seeded from `rng`: QR of a standard normal matrix,
-// columns sign-corrected by diag(R) so the result is Haar-distributed.
-void InitOrthogonal(torch::nn::Module& module, Rng& rng);
-// target ← (1 − τ) target + τ source, parameter by parameter.
-void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau);
+// (InitOrthogonal and SoftUpdate live in nn/init.h.)
 
 // ---- Pure pieces, testable on hand-made numbers. ----
 // B_Pref's log σ bound: log σ = lo + ½ (hi − lo)(tanh(raw) + 1).
@@ -132,6 +128,18 @@ std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(std::vector<torch::Tensor
                                                        OptimizerKind kind, double weight_decay);
 // Re-sets the learning rate of every group (libtorch 1.13 does not restore it on load).
 void SetLearningRate(torch::optim::Optimizer& opt, double lr, OptimizerKind kind);
+
+// A twin critic, its frozen target copy (equal at the start) and the critic's optimizer, the
+// critic orthogonally initialised from `rng` (shared by SAC and TD3, and by their ResetCritic).
+struct TwinCritic {
+  DoubleQCritic critic{nullptr}, target{nullptr};
+  std::unique_ptr<torch::optim::Optimizer> optimizer;
+};
+TwinCritic MakeTwinCritic(const StepLayout& layout, int64_t hidden, int depth, double lr,
+                          double beta1, double beta2, OptimizerKind kind, double weight_decay,
+                          Rng& rng);
+// SEER's continuous regularizer with its arguments checked (τ_reg > 0).
+ContinuousRegularizer MakeContinuousRegularizer(ContinuousQ q_xi, double eta, double tau_reg);
 
 class SacAgent : public Learner {
  public:

@@ -42,18 +42,15 @@ Td3Agent::Td3Agent(const StepLayout& layout, Td3Config config, Rng& rng)
 }
 
 void Td3Agent::BuildCritic(Rng& rng) {
-  critic_ = DoubleQCritic(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth);
-  critic_target_ = DoubleQCritic(layout_.obs_size, layout_.act_size, config_.hidden, config_.depth);
-  InitOrthogonal(*critic_, rng);
-  HardUpdate(*critic_target_, *critic_);
-  for (auto& p : critic_target_->parameters()) p.requires_grad_(false);
-  critic_opt_ = MakeOptimizer(critic_->parameters(), config_.critic_lr, config_.beta1, config_.beta2,
-                              config_.optimizer, config_.weight_decay);
+  auto t = MakeTwinCritic(layout_, config_.hidden, config_.depth, config_.critic_lr, config_.beta1,
+                          config_.beta2, config_.optimizer, config_.weight_decay, rng);
+  critic_ = t.critic;
+  critic_target_ = t.target;
+  critic_opt_ = std::move(t.optimizer);
 }
 
 void Td3Agent::SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg) {
-  SEER_CHECK(tau_reg > 0) << "TD3 regularizer: τ_reg must be positive";
-  reg_ = ContinuousRegularizer{std::move(q_xi), eta, tau_reg};
+  reg_ = MakeContinuousRegularizer(std::move(q_xi), eta, tau_reg);
 }
 
 Action Td3Agent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
