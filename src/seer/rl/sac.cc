@@ -180,18 +180,7 @@ void SacAgent::SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg) {
 }
 
 Action SacAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
-  torch::InferenceMode guard;
-  ObservationToTensor(obs, layout_, obs_buf_);
-  auto [mu, log_std] = actor_->forward(obs_buf_);
-  const auto m = mu.contiguous(), ls = log_std.contiguous();
-  const float* pm = m.data_ptr<float>();
-  const float* pl = ls.data_ptr<float>();
-  for (int64_t i = 0; i < layout_.act_size; ++i) {
-    double u = pm[i];
-    if (mode == ActMode::kExplore) u += std::exp(static_cast<double>(pl[i])) * rng.Normal();
-    act_buf_[i] = static_cast<float>(std::tanh(u));
-  }
-  return Action::Continuous(act_buf_);
+  return Draw(obs, mode, rng, nullptr);
 }
 
 std::vector<double> SoftMonteCarloReturns(const std::vector<float>& reward,
@@ -213,23 +202,33 @@ std::vector<double> SoftMonteCarloReturns(const std::vector<float>& reward,
 }
 
 Action SacAgent::ActWithLogProb(const ObsView& obs, Rng& rng, double* log_prob) {
+  return Draw(obs, ActMode::kExplore, rng, log_prob);
+}
+
+Action SacAgent::Draw(const ObsView& obs, ActMode mode, Rng& rng, double* log_prob) {
   torch::InferenceMode guard;
   ObservationToTensor(obs, layout_, obs_buf_);
   auto [mu, log_std] = actor_->forward(obs_buf_);
   const auto m = mu.contiguous(), ls = log_std.contiguous();
   const float* pm = m.data_ptr<float>();
   const float* pl = ls.data_ptr<float>();
-  // log N(u; μ, σ) − log(1 − tanh(u)²) per dimension, in the stable form of TanhGaussianLogProb.
+  // log π: log N(u; μ, σ) − log(1 − tanh(u)²) per dimension, in the stable form of
+  // TanhGaussianLogProb.
   const double kHalfLog2Pi = 0.5 * std::log(2.0 * M_PI);
   double lp = 0;
   for (int64_t i = 0; i < layout_.act_size; ++i) {
-    const double eps = rng.Normal();
-    const double u = pm[i] + std::exp(static_cast<double>(pl[i])) * eps;
+    double u = pm[i];
+    if (mode == ActMode::kExplore) {
+      const double eps = rng.Normal();
+      u += std::exp(static_cast<double>(pl[i])) * eps;
+      if (log_prob) {
+        const double softplus = std::log1p(std::exp(-std::fabs(2 * u))) + std::max(-2 * u, 0.0);
+        lp += -0.5 * eps * eps - pl[i] - kHalfLog2Pi - 2 * (std::log(2.0) - u - softplus);
+      }
+    }
     act_buf_[i] = static_cast<float>(std::tanh(u));
-    const double softplus = std::log1p(std::exp(-std::fabs(2 * u))) + std::max(-2 * u, 0.0);
-    lp += -0.5 * eps * eps - pl[i] - kHalfLog2Pi - 2 * (std::log(2.0) - u - softplus);
   }
-  *log_prob = lp;
+  if (log_prob) *log_prob = lp;
   return Action::Continuous(act_buf_);
 }
 

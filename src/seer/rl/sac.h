@@ -175,6 +175,8 @@ class SacAgent : public Learner {
  private:
   void BuildCritic(Rng& rng);
   void SetLearningRates();
+  // Act's draw; with `log_prob`, also log π(a|s) of the explored action.
+  Action Draw(const ObsView& obs, ActMode mode, Rng& rng, double* log_prob);
   // A draw of tanh-Gaussian actions and their log-probabilities, noise from `gen`.
   std::pair<torch::Tensor, torch::Tensor> Sample(const torch::Tensor& obs, at::Generator& gen);
 
