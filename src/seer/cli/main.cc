@@ -168,9 +168,11 @@ int EnvVideo(const std::string& task, VideoOptions options, const std::string& s
 
 // `seer plot` / `seer report`: learning curves and result tables from finished run directories.
 int PlotCommand(const std::vector<std::string>& runs, const std::string& metric,
-                const std::vector<std::string>& by, const std::string& out) {
+                const std::vector<std::string>& by, const std::string& table,
+                const std::string& out) {
   PlotOptions options;
   options.metric = metric;
+  options.table = table;
   PlotCurves(LoadRuns(runs, by), options, out);
   std::printf("wrote %s (data and gnuplot script next to it)\n", out.c_str());
   return 0;
@@ -260,13 +262,21 @@ int Main(int argc, char** argv) {
       ->default_val(5)
       ->check(CLI::PositiveNumber);
   report->add_option("--seed", report_options.bootstrap.seed, "bootstrap seed")->default_val(0);
+  std::string plot_table = "eval.csv";
+  plot->add_option("--table", plot_table, "run file the metric comes from")
+      ->check(CLI::IsMember({"eval.csv", "values.csv"}))
+      ->default_val("eval.csv");
+  report->add_option("--normalize-by", report_options.normalize_by,
+                     "method whose mean is 100% (e.g. sac): adds a column per group");
   report->add_option("--values-from", report_options.values_from,
                      "value-accuracy section: evaluations from this step on")
       ->default_val(0);
 
   CLI11_PARSE(app, argc, argv);
   if (train->parsed()) return Train(overrides, resume, ConfigDir(config_dir), print_config);
-  if (plot->parsed()) return PlotCommand(result_runs, result_metric, result_by, result_out);
+  if (plot->parsed()) {
+    return PlotCommand(result_runs, result_metric, result_by, plot_table, result_out);
+  }
   if (report->parsed()) {
     report_options.metric = result_metric;
     return ReportCommand(result_runs, result_by, report_options, result_out, argc, argv);

@@ -384,10 +384,28 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
   md << "Metric `" << options.metric << "`. A run's final score is the mean of its last "
      << options.last << " evaluations; each group shows the mean and the sample std (n − 1) of "
      << "its runs' final scores.\n\n";
-  md << "| task | method | n | final mean | std |\n|---|---|---:|---:|---:|\n";
+  // Optionally each group's mean as a share of a reference method's mean on the same task.
+  std::map<std::string, double> reference;
+  if (!options.normalize_by.empty()) {
+    for (const auto& g : groups) {
+      if (g.method == options.normalize_by) reference[g.task] = g.mean;
+    }
+  }
+  const bool norm = !options.normalize_by.empty();
+  md << "| task | method | n | final mean | std |"
+     << (norm ? " / " + Cell(options.normalize_by) + " |" : std::string()) << "\n"
+     << "|---|---|---:|---:|---:|" << (norm ? "---:|" : "") << "\n";
   for (const auto& g : groups) {
     md << "| " << Cell(g.task) << " | " << Cell(g.method) << " | " << g.n() << " | " << Fmt(g.mean)
-       << " | " << Fmt(g.std) << " |\n";
+       << " | " << Fmt(g.std) << " |";
+    if (norm) {
+      const auto it = reference.find(g.task);
+      md << " " << (it != reference.end() && it->second != 0
+                        ? Fmt(100 * g.mean / it->second) + "%"
+                        : std::string("—"))
+         << " |";
+    }
+    md << "\n";
   }
   if (!pairs.empty()) {
     md << "\n## Differences between methods\n\n"
@@ -489,6 +507,9 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
 void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                 const std::string& out_png) {
   SEER_CHECK(!runs.empty()) << "no runs to plot";
+  if (options.table != "eval.csv" && options.table != "values.csv") {
+    throw Error("--table: '" + options.table + "' is not eval.csv or values.csv");
+  }
   const std::string gnuplot = FindProgram(options.gnuplot);
   if (gnuplot.empty()) {
     throw Error("gnuplot not found ('" + options.gnuplot + "'): install the Debian package " +
@@ -512,9 +533,18 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
     for (const auto& [method, group] : methods) {
       std::map<double, std::vector<double>> by_step;  // step → one value per run
       for (const RunData* r : group) {
-        const int col = MetricColumn(*r, options.metric), step_col = r->eval.Column("step");
+        const bool from_values = options.table == "values.csv";
+        const CsvTable& table = from_values ? r->values : r->eval;
+        const int col = from_values ? table.Column(options.metric) : MetricColumn(*r, options.metric);
+        const int step_col = table.Column("step");
+        if (col < 0 || step_col < 0) {
+          throw Error("'" + r->dir + "/" + options.table + "': no column '" + options.metric +
+                      "' (or no such file)");
+        }
         std::map<double, double> values;  // a step evaluated twice: the last row counts
-        for (const auto& row : r->eval.rows) values[row[step_col]] = row[col];
+        for (const auto& row : table.rows) {
+          if (std::isfinite(row[col])) values[row[step_col]] = row[col];
+        }
         for (const auto& [step, v] : values) by_step[step].push_back(v);
       }
       dat << "# " << task << " / " << method << " (" << group.size() << " runs)\n";

@@ -104,6 +104,7 @@ struct ReportOptions {
   std::string metric = "true_episode_reward";
   int last = 5;
   double values_from = 0;  // value-accuracy section: evaluations from this step on
+  std::string normalize_by;  // a method: each group's mean also as a % of its mean on the task
   BootstrapOptions bootstrap;
   std::string command_line;  // printed in the report as the command that produced it
 };
@@ -116,6 +117,7 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
 
 struct PlotOptions {
   std::string metric = "true_episode_reward";
+  std::string table = "eval.csv";   // the run file the metric comes from: eval.csv | values.csv
   std::string gnuplot = "gnuplot";  // program name (searched in PATH) or path
   int width = 640;                  // pixels per task panel
   int height = 420;

@@ -267,6 +267,35 @@ TEST_F(ReportTest, ValueAccuracyAndWallTimeSections) {
   EXPECT_NE(md.find("| sokoban | seer | 1 of 2 | 1.00 | 0.00 |"), std::string::npos) << md;
 }
 
+TEST_F(ReportTest, NormalizeByAMethodAndPlotValues) {
+  for (int s = 0; s < 2; ++s) {
+    const std::string sac = MakeRun("cheetah", "sac", "s" + std::to_string(s), {100, 200});
+    MakeRun("cheetah", "seer", "s" + std::to_string(s), {50, 150 + 10.0 * s});
+    WriteFileAtomic(sac + "/values.csv", "step,q_min_relative_bias\n10,0.5\n20,nan\n");
+  }
+  const auto runs = LoadRuns({(root_ / "runs").string()});
+  ReportOptions o;
+  o.last = 1;
+  o.normalize_by = "sac";
+  const std::string md = WriteReport(runs, o, (root_ / "summary.md").string());
+  EXPECT_NE(md.find("| task | method | n | final mean | std | / sac |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cheetah | seer | 2 | 155.00 | 7.07 | 77.50% |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cheetah | sac | 2 | 200.00 | 0.00 | 100.00% |"), std::string::npos) << md;
+  // Curves from values.csv (nan rows skipped); a run without the file is an error naming it.
+  PlotOptions p;
+  p.table = "other.csv";
+  ExpectErrorNaming([&] { PlotCurves(runs, p, (root_ / "v.png").string()); }, "--table");
+  if (FindProgramForTest("gnuplot").empty()) GTEST_SKIP() << "gnuplot is not installed";
+  p.table = "values.csv";
+  p.metric = "q_min_relative_bias";
+  std::vector<RunData> sac_only, seer_only;
+  for (const auto& r : runs) (r.method == "sac" ? sac_only : seer_only).push_back(r);
+  PlotCurves(sac_only, p, (root_ / "v.png").string());
+  EXPECT_GT(fs::file_size(root_ / "v.png"), 0u);
+  EXPECT_NE(ReadTextFile((root_ / "v.dat").string()).find("10 0.5 0.5 0.5 2"), std::string::npos);
+  ExpectErrorNaming([&] { PlotCurves(seer_only, p, (root_ / "w.png").string()); }, "/values.csv");
+}
+
 TEST_F(ReportTest, ByKeySplitsAMethodIntoGroups) {
   for (const char* eta : {"0.1", "6"}) {
     for (int s = 0; s < 2; ++s) {
