@@ -516,8 +516,15 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                 "gnuplot-nox (scripts/setup.sh does)");
   }
   // task → method → runs.
+  // From values.csv, runs without one (started before it existed) are left out.
   std::map<std::string, std::map<std::string, std::vector<const RunData*>>> tasks;
-  for (const auto& r : runs) tasks[r.task][r.method].push_back(&r);
+  const bool from_values = options.table == "values.csv";
+  for (const auto& r : runs) {
+    if (!from_values || !r.values.columns.empty()) tasks[r.task][r.method].push_back(&r);
+  }
+  if (tasks.empty()) {
+    throw Error("no run has a values.csv (first: '" + runs.front().dir + "/values.csv')");
+  }
 
   // The data file: one gnuplot index block per (task, method), rows "step mean low high n" over
   // the steps that all of the group's runs evaluated.
@@ -533,7 +540,6 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
     for (const auto& [method, group] : methods) {
       std::map<double, std::vector<double>> by_step;  // step → one value per run
       for (const RunData* r : group) {
-        const bool from_values = options.table == "values.csv";
         const CsvTable& table = from_values ? r->values : r->eval;
         const int col = from_values ? table.Column(options.metric) : MetricColumn(*r, options.metric);
         const int step_col = table.Column("step");

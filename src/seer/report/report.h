@@ -127,7 +127,8 @@ struct PlotOptions {
 // sample std as a band). A group's runs are aligned on the evaluation steps they all share.
 // Writes <stem>.dat (the curves) and <stem>.gp (the gnuplot script) next to `out_png`, then runs
 // gnuplot (pngcairo terminal). Throws seer::Error when gnuplot is missing or fails, or when a
-// group's runs share no evaluation step.
+// group's runs share no evaluation step. With table values.csv, runs without that file are left
+// out (an error when none has it).
 void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                 const std::string& out_png);
 

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Tables and plots of results/dmc/ from the committed raw outputs (results/dmc/PLAN.md).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+runs=results/dmc/runs
+out=results/dmc
+./build/seer report $runs --values-from 20000 --normalize-by sac --out $out/summary.md > /dev/null
+./build/seer report $runs --last 3 --normalize-by sac --out $out/summary_last3.md > /dev/null
+./build/seer plot $runs --out $out/curves.png > /dev/null
+./build/seer plot $runs --table values.csv --metric q_min_relative_bias --out $out/value_bias.png > /dev/null
+if [ -d results/dmc/eta ]; then
+  # η = 6 is the main runs' seer, seeds 1-3.
+  main=()
+  for s in 1 2 3; do
+    d=$runs/dmc-cheetah-run/seer/seed$s
+    [ -f "$d/eval.csv" ] && main+=("$d")
+  done
+  ./build/seer report results/dmc/eta "${main[@]}" --by seer.eta --out $out/eta.md > /dev/null
+  ./build/seer plot results/dmc/eta "${main[@]}" --by seer.eta --out $out/eta.png > /dev/null
+fi
+echo "wrote the tables and plots under $out/"
