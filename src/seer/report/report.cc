@@ -71,7 +71,15 @@ RunData LoadRun(const fs::path& dir, const std::vector<std::string>& by) {
   if (!by.empty() && !fs::is_regular_file(config)) {
     throw Error("'" + config.string() + "': no such file (--by reads the run's config)");
   }
-  if (fs::is_regular_file(dir / "values.csv")) run.values = ReadCsv((dir / "values.csv").string());
+  // A values.csv that cannot be read (e.g. cut by a kill mid-line) leaves the run's learning
+  // curves usable; the report names it.
+  if (fs::is_regular_file(dir / "values.csv")) {
+    try {
+      run.values = ReadCsv((dir / "values.csv").string());
+    } catch (const Error& e) {
+      run.values_error = e.what();
+    }
+  }
   if (fs::is_regular_file(dir / "log.txt")) {
     run.wall_seconds = WallSecondsFromLog(ReadTextFile((dir / "log.txt").string()));
   }
@@ -229,21 +237,18 @@ double ParseDuration(const std::string& text) {
   double total = 0;
   size_t i = 0;
   bool any = false;
+  int last_unit = -1;
   while (i < text.size()) {
     size_t j = i;
     while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
     if (j == i || j == text.size()) return NAN;
     const double v = std::stod(text.substr(i, j - i));
-    const char unit = text[j];
-    if (unit == 'h') {
-      total += 3600 * v;
-    } else if (unit == 'm') {
-      total += 60 * v;
-    } else if (unit == 's') {
-      total += v;
-    } else {
-      return NAN;
-    }
+    // Units in the order h, m, s, each at most once.
+    const std::string units = "hms";
+    const size_t u = units.find(text[j]);
+    if (u == std::string::npos || static_cast<int>(u) <= last_unit) return NAN;
+    last_unit = static_cast<int>(u);
+    total += (u == 0 ? 3600 : u == 1 ? 60 : 1) * v;
     any = true;
     i = j + 1;
   }
@@ -385,10 +390,14 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
      << options.last << " evaluations; each group shows the mean and the sample std (n − 1) of "
      << "its runs' final scores.\n\n";
   // Optionally each group's mean as a share of a reference method's mean on the same task.
+  // The reference is the group whose method is the named one (its name before any --by suffix).
   std::map<std::string, double> reference;
   if (!options.normalize_by.empty()) {
     for (const auto& g : groups) {
-      if (g.method == options.normalize_by) reference[g.task] = g.mean;
+      if (g.method.substr(0, g.method.find(' ')) == options.normalize_by) reference[g.task] = g.mean;
+    }
+    if (reference.empty()) {
+      throw Error("--normalize-by: no runs of method '" + options.normalize_by + "'");
     }
   }
   const bool norm = !options.normalize_by.empty();
@@ -400,7 +409,7 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
        << " | " << Fmt(g.std) << " |";
     if (norm) {
       const auto it = reference.find(g.task);
-      md << " " << (it != reference.end() && it->second != 0
+      md << " " << (it != reference.end() && it->second > 0
                         ? Fmt(100 * g.mean / it->second) + "%"
                         : std::string("—"))
          << " |";
@@ -427,10 +436,10 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
     const char* label;
   };
   const Estimate estimates[] = {
-      {"q_theta", "mc_return", "Q_θ vs MC return of r̂ (greedy policy)"},
+      {"q_theta", "mc_return", "Q_θ vs MC return of r̂ or true r (greedy policy)"},
       {"q_hat", "graph_mc_return", "Q̂ vs MC return of r̂ (graph states)"},
       {"graph_q_theta", "graph_mc_return", "Q_θ vs MC return of r̂ (graph states)"},
-      {"q_min", "soft_mc_return", "min(Q_1, Q_2) vs soft MC return of r̂"}};
+      {"q_min", "soft_mc_return", "min(Q_1, Q_2) vs soft MC return (r̂, or true r)"}};
   std::ostringstream vmd;
   for (const auto& g : groups) {
     for (const auto& e : estimates) {
@@ -443,8 +452,12 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
       if (biases.empty()) continue;
       vmd << "| " << Cell(g.task) << " | " << Cell(g.method) << " | " << e.label << " | "
           << biases.size() << " | " << Fmt(100 * Mean(biases)) << "% | "
-          << Fmt(100 * SampleStd(biases)) << "% |\n";
+          << (biases.size() > 1 ? Fmt(100 * SampleStd(biases)) + "%" : std::string("—")) << " |\n";
     }
+  }
+  for (const auto& r : runs) {
+    if (!r.values_error.empty()) vmd << "| " << Cell(r.task) << " | " << Cell(r.method)
+                                     << " | unreadable: " << Cell(r.values_error) << " | | | |\n";
   }
   if (!vmd.str().empty()) {
     md << "\n## Value accuracy\n\nFrom each run's values.csv, evaluations at steps ≥ "
@@ -465,7 +478,8 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
     }
     if (w.empty()) continue;
     wmd << "| " << Cell(g.task) << " | " << Cell(g.method) << " | " << w.size() << " of " << g.n()
-        << " | " << Fmt(Mean(w)) << " | " << Fmt(SampleStd(w)) << " |\n";
+        << " | " << Fmt(Mean(w)) << " | " << (w.size() > 1 ? Fmt(SampleStd(w)) : std::string("—"))
+        << " |\n";
   }
   if (!wmd.str().empty()) {
     md << "\n## Wall time\n\nHours per run, the sum of its training sessions' durations in "

@@ -224,6 +224,8 @@ TEST(Report, ParsesDurationsAndSessionsFromTheLog) {
   EXPECT_TRUE(std::isnan(ParseDuration("")));
   EXPECT_TRUE(std::isnan(ParseDuration("5 m")));
   EXPECT_TRUE(std::isnan(ParseDuration("?")));
+  EXPECT_TRUE(std::isnan(ParseDuration("5s3m")));
+  EXPECT_TRUE(std::isnan(ParseDuration("3m3m")));
   const std::string two_sessions =
       "train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n"
       "stopped at step 120 after 1m10s; checkpoint written; continue with: ...\n"
@@ -261,10 +263,16 @@ TEST_F(ReportTest, ValueAccuracyAndWallTimeSections) {
   o.last = 1;
   const std::string md = WriteReport(runs, o, (root_ / "summary.md").string());
   // Mean of 13.3% and 0%, sample std 9.43%.
-  EXPECT_NE(md.find("| sokoban | seer | Q_θ vs MC return of r̂ (greedy policy) | 2 | 6.67% | 9.43% |"),
+  EXPECT_NE(md.find("| sokoban | seer | Q_θ vs MC return of r̂ or true r (greedy policy) | 2 | 6.67% | 9.43% |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| sokoban | seer | 1 of 2 | 1.00 | 0.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| sokoban | seer | 1 of 2 | 1.00 | — |"), std::string::npos) << md;
+  // A values.csv cut mid-line leaves the run usable and is named in the report.
+  WriteFileAtomic(b + "/values.csv", "step,states,mc_return,q_theta\n10,5,-4,-2\n20,5,");
+  const auto cut = LoadRuns({(root_ / "runs").string()});
+  EXPECT_FALSE(cut[1].values_error.empty());
+  EXPECT_NE(WriteReport(cut, o, (root_ / "summary.md").string()).find("unreadable: "),
+            std::string::npos);
 }
 
 TEST_F(ReportTest, NormalizeByAMethodAndPlotValues) {
@@ -281,6 +289,8 @@ TEST_F(ReportTest, NormalizeByAMethodAndPlotValues) {
   EXPECT_NE(md.find("| task | method | n | final mean | std | / sac |"), std::string::npos) << md;
   EXPECT_NE(md.find("| cheetah | seer | 2 | 155.00 | 7.07 | 77.50% |"), std::string::npos) << md;
   EXPECT_NE(md.find("| cheetah | sac | 2 | 200.00 | 0.00 | 100.00% |"), std::string::npos) << md;
+  o.normalize_by = "sacc";
+  ExpectErrorNaming([&] { WriteReport(runs, o, (root_ / "s2.md").string()); }, "'sacc'");
   // Curves from values.csv (nan rows skipped); a run without the file is an error naming it.
   PlotOptions p;
   p.table = "other.csv";

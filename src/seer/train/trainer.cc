@@ -282,7 +282,9 @@ void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
 bool Trainer::WritesValues() const {
   if (!parts_->learner) return false;
   if (parts_->layout.num_actions > 0) return true;
-  return config_.train.value_states > 0 && dynamic_cast<SacAgent*>(parts_->agent.get());
+  // Continuous: SAC, and episodes long enough to leave states before the cut-off tail.
+  return config_.train.value_states > 0 && dynamic_cast<SacAgent*>(parts_->agent.get()) &&
+         env_->spec().max_episode_steps > config_.train.value_tail;
 }
 
 void Trainer::Say(const std::string& line) {
@@ -534,7 +536,7 @@ void Trainer::ValueAccuracy(const EvalTrace& trace) {
     std::vector<float> acts(trace.actions.begin(), trace.actions.end());
     p.reward_model->Predict(trace.obs.data(), acts.data(), n, r.data());
   } else if (p.reward_model) {
-    std::fill(r.begin(), r.end(), 0.0f);  // what the agent is trained on before the first session
+    return;  // before the first session the agent learns r̂ ≡ 0: nothing to compare
   } else {
     r = trace.reward;
   }
@@ -592,7 +594,10 @@ void Trainer::ContinuousValueAccuracy() {
   constexpr int kMaxEpisodes = 1000;
   Parts& p = *parts_;
   auto* sac = dynamic_cast<SacAgent*>(p.agent.get());
-  if (p.reward_model && !p.reward_trained) return;  // the critic learns the entropy reward then
+  // Before the unsupervised phase ends the critic learns the entropy reward; before the first
+  // session (with preferences) it learns r̂ ≡ 0.
+  if (step_ <= config_.train.seed_steps + config_.train.unsup_steps) return;
+  if (p.reward_model && !p.reward_trained) return;
   const int64_t want = config_.train.value_states;
   const int64_t obs_bytes = p.layout.obs_bytes(), act_size = p.layout.act_size;
   Rng rng = EvalRng(config_.seed, step_).Derive("values");
@@ -616,9 +621,11 @@ void Trainer::ContinuousValueAccuracy() {
     }
     const int64_t end = static_cast<int64_t>(reward.size());
     episode_end.push_back(end);
+    const size_t kept_before = keep.size();
     for (int64_t t = start; t < end - tail && static_cast<int64_t>(keep.size()) < want; ++t) {
       keep.push_back(t);
     }
+    if (keep.size() == kept_before) break;  // an episode that ended within the tail: give up
   }
   const int64_t n = static_cast<int64_t>(reward.size());
   if (keep.empty()) return;
@@ -659,7 +666,6 @@ void Trainer::EvaluateNow() {
   const EvalResult r = Evaluate(*eval_env_, *parts_->agent, config_.train.eval_episodes, rng);
   if (parts_->learner && parts_->layout.num_actions > 0) {
     // Value accuracy on the rooms of the last training episodes (Q̂ only knows training states).
-    // (Discrete agents; the continuous diagnostics, with Q(s, a) of sampled actions, are #8's.)
     EvalTrace trace;
     Rng trace_rng = EvalRng(config_.seed, step_).Derive("values");
     Evaluate(*eval_env_, *parts_->agent, 0, trace_rng, &trace, &recent_seeds_);
