@@ -202,6 +202,8 @@ TEST(Trainer, ContinuousSeerSolvesPointMassWithOracleLabels) {
   EXPECT_LT(bad.rows.back()[sr], 1.0);
   // The conservative critic was part of the run (checkpointed with it).
   EXPECT_NE(Read(base / "oracle/config.yaml").find("q_xi: true"), std::string::npos);
+  // 20-step episodes leave no state before the value check's 500-step tail: no values.csv.
+  EXPECT_FALSE(fs::exists(base / "oracle/values.csv"));
 }
 
 TEST(Trainer, ContinuousSeerResumeEqualsUninterrupted) {
