@@ -8,6 +8,7 @@ out=results/dmc
 ./build/seer report $runs --last 3 --normalize-by sac --out $out/summary_last3.md > /dev/null
 ./build/seer plot $runs --out $out/curves.png > /dev/null
 ./build/seer plot $runs --table values.csv --metric q_min_relative_bias --out $out/value_bias.png > /dev/null
+./build/seer plot $runs --table updates.csv --metric entropy --out $out/entropy.png > /dev/null
 if [ -d results/dmc/eta ]; then
   # η = 6 is the main runs' seer, seeds 1-3.
   main=()

@@ -264,7 +264,7 @@ int Main(int argc, char** argv) {
   report->add_option("--seed", report_options.bootstrap.seed, "bootstrap seed")->default_val(0);
   std::string plot_table = "eval.csv";
   plot->add_option("--table", plot_table, "run file the metric comes from")
-      ->check(CLI::IsMember({"eval.csv", "values.csv"}))
+      ->check(CLI::IsMember({"eval.csv", "values.csv", "updates.csv"}))
       ->default_val("eval.csv");
   report->add_option("--normalize-by", report_options.normalize_by,
                      "method whose mean is 100% (e.g. sac): adds a column per group");

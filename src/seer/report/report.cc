@@ -80,6 +80,13 @@ RunData LoadRun(const fs::path& dir, const std::vector<std::string>& by) {
       run.values_error = e.what();
     }
   }
+  if (fs::is_regular_file(dir / "updates.csv")) {
+    try {
+      run.updates = ReadCsv((dir / "updates.csv").string());
+    } catch (const Error& e) {
+      run.updates_error = e.what();
+    }
+  }
   if (fs::is_regular_file(dir / "log.txt")) {
     run.wall_seconds = WallSecondsFromLog(ReadTextFile((dir / "log.txt").string()));
   }
@@ -521,8 +528,9 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
 void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                 const std::string& out_png) {
   SEER_CHECK(!runs.empty()) << "no runs to plot";
-  if (options.table != "eval.csv" && options.table != "values.csv") {
-    throw Error("--table: '" + options.table + "' is not eval.csv or values.csv");
+  if (options.table != "eval.csv" && options.table != "values.csv" &&
+      options.table != "updates.csv") {
+    throw Error("--table: '" + options.table + "' is not eval.csv, values.csv or updates.csv");
   }
   const std::string gnuplot = FindProgram(options.gnuplot);
   if (gnuplot.empty()) {
@@ -530,14 +538,19 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                 "gnuplot-nox (scripts/setup.sh does)");
   }
   // task → method → runs.
-  // From values.csv, runs without one (started before it existed) are left out.
+  // From values.csv or updates.csv, runs without one (started before it existed, or with no
+  // learner updates logged) are left out.
   std::map<std::string, std::map<std::string, std::vector<const RunData*>>> tasks;
-  const bool from_values = options.table == "values.csv";
+  const bool from_eval = options.table == "eval.csv";
+  auto table_of = [&](const RunData& r) -> const CsvTable& {
+    return options.table == "values.csv" ? r.values : options.table == "updates.csv" ? r.updates : r.eval;
+  };
   for (const auto& r : runs) {
-    if (!from_values || !r.values.columns.empty()) tasks[r.task][r.method].push_back(&r);
+    if (from_eval || !table_of(r).columns.empty()) tasks[r.task][r.method].push_back(&r);
   }
   if (tasks.empty()) {
-    throw Error("no run has a values.csv (first: '" + runs.front().dir + "/values.csv')");
+    throw Error("no run has a " + options.table + " (first: '" + runs.front().dir + "/" +
+                options.table + "')");
   }
 
   // The data file: one gnuplot index block per (task, method), rows "step mean low high n" over
@@ -554,8 +567,8 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
     for (const auto& [method, group] : methods) {
       std::map<double, std::vector<double>> by_step;  // step → one value per run
       for (const RunData* r : group) {
-        const CsvTable& table = from_values ? r->values : r->eval;
-        const int col = from_values ? table.Column(options.metric) : MetricColumn(*r, options.metric);
+        const CsvTable& table = table_of(*r);
+        const int col = from_eval ? MetricColumn(*r, options.metric) : table.Column(options.metric);
         const int step_col = table.Column("step");
         if (col < 0 || step_col < 0) {
           throw Error("'" + r->dir + "/" + options.table + "': no column '" + options.metric +

@@ -27,6 +27,8 @@ struct RunData {
   CsvTable eval;     // eval.csv
   CsvTable values;   // values.csv (value accuracy); no columns when the run has none
   std::string values_error;  // why values.csv could not be read ("" when it could, or is absent)
+  CsvTable updates;  // updates.csv (losses, α, policy entropy, KL); no columns when absent
+  std::string updates_error;  // why updates.csv could not be read ("" when it could, or is absent)
   // Wall time of all its training sessions from log.txt ("finished … in D", "stopped … after D");
   // NaN when a session has no duration (killed, or logged before durations were written).
   double wall_seconds = NAN;

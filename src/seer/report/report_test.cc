@@ -306,6 +306,31 @@ TEST_F(ReportTest, NormalizeByAMethodAndPlotValues) {
   ExpectErrorNaming([&] { PlotCurves(seer_only, p, (root_ / "w.png").string()); }, "/values.csv");
 }
 
+TEST_F(ReportTest, PlotFromUpdates) {
+  // Curves of a learner statistic (the policy entropy) from updates.csv; runs without the file
+  // are left out, and a missing column names the file.
+  const std::string a = MakeRun("cheetah", "seer", "s0", {1, 2});
+  const std::string b = MakeRun("cheetah", "seer", "s1", {1, 2});
+  MakeRun("cheetah", "sac", "s0", {3, 4});
+  WriteFileAtomic(a + "/updates.csv", "step,updates,entropy\n10,9,4.0\n20,10,3.0\n");
+  WriteFileAtomic(b + "/updates.csv", "step,updates,entropy\n10,9,2.0\n20,10,nan\n");
+  const auto runs = LoadRuns({(root_ / "runs").string()});
+  ASSERT_EQ(runs.size(), 3u);
+  if (FindProgramForTest("gnuplot").empty()) GTEST_SKIP() << "gnuplot is not installed";
+  PlotOptions p;
+  p.table = "updates.csv";
+  p.metric = "entropy";
+  PlotCurves(runs, p, (root_ / "e.png").string());
+  EXPECT_GT(fs::file_size(root_ / "e.png"), 0u);
+  const std::string dat = ReadTextFile((root_ / "e.dat").string());
+  // Step 10 is common to both seer runs (mean 3, std √2); step 20 is not (one nan).
+  EXPECT_NE(dat.find("# cheetah / seer (2 runs)\n10 3 "), std::string::npos) << dat;
+  EXPECT_EQ(dat.find("\n20 "), std::string::npos) << dat;
+  EXPECT_EQ(dat.find("sac"), std::string::npos) << dat;
+  p.metric = "kl";
+  ExpectErrorNaming([&] { PlotCurves(runs, p, (root_ / "k.png").string()); }, "/updates.csv");
+}
+
 TEST_F(ReportTest, ByKeySplitsAMethodIntoGroups) {
   for (const char* eta : {"0.1", "6"}) {
     for (int s = 0; s < 2; ++s) {
