@@ -56,6 +56,11 @@ class ConservativeCritic {
   // batch's reward column is r̂. Stats: v_loss, q_loss, q_mean, v_mean, z_clipped (the share of
   // the batch whose z reached the clip).
   std::map<std::string, double> Update(const ReplayBatch& batch);
+  // The names of Update's stats, known before the first update (the trainer's updates.csv
+  // columns).
+  static std::vector<std::string> StatNames() {
+    return {"q_loss", "q_mean", "v_loss", "v_mean", "z_clipped"};
+  }
   // Q_ξ(obs [B, S], act [B, A]) → [B]. Differentiable in act; Q_ξ's own parameters take no
   // gradient outside Update (the regularizer treats ξ as constant).
   torch::Tensor Q(const torch::Tensor& obs, const torch::Tensor& act);

@@ -98,6 +98,9 @@ TEST(ConservativeCritic, QIsDifferentiableInTheActionOnly) {
   EXPECT_TRUE(act.grad().defined());
   // A later update works as usual (parameters are trainable inside Update only).
   const auto stats = critic.Update(OneStateBatch());
+  std::vector<std::string> names;
+  for (const auto& kv : stats) names.push_back(kv.first);
+  EXPECT_EQ(names, ConservativeCritic::StatNames());  // both sorted
   EXPECT_TRUE(stats.count("v_loss") && stats.count("q_loss"));
 }
 

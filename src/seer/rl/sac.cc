@@ -273,7 +273,7 @@ UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
       if (reg_.active()) {
         const auto kl = ContinuousKlTerm(logp, reg_.q_xi(b.obs, a), reg_.tau_reg);
         actor_loss = actor_loss + reg_.eta * kl;
-        s["kl"] = kl.item<double>();
+        s[kRegularizerStat] = kl.item<double>();
       }
       actor_opt_->zero_grad();
       actor_loss.backward();

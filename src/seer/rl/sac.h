@@ -88,11 +88,14 @@ torch::Tensor ContinuousKlTerm(const torch::Tensor& logp, const torch::Tensor& q
 using ContinuousQ = std::function<torch::Tensor(const torch::Tensor& obs, const torch::Tensor& act)>;
 
 // SEER's continuous regularizer: weight η and the reference temperature τ_reg (paper: 1).
+// `enabled` lets the trainer switch it off for PEBBLE's unsupervised pre-training, which comes
+// before Algorithm 1's loop (the paper regularizes only there, once r̂ and Q_ξ are trained).
 struct ContinuousRegularizer {
   ContinuousQ q_xi;
   double eta = 6.0;
   double tau_reg = 1.0;
-  bool active() const { return q_xi && eta > 0; }
+  bool enabled = true;
+  bool active() const { return q_xi && eta > 0 && enabled; }
 };
 
 // Twin critics, each an Mlp on [s, a] → 1.
@@ -165,6 +168,11 @@ class SacAgent : public Learner {
   // SEER's regularizer (decisions.md item 7); an empty q_xi or η = 0 turns it off.
   void SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg = 1.0);
   void ClearRegularizer() { reg_ = ContinuousRegularizer{}; }
+  // Switches a set regularizer off (the unsupervised phase) or on again; no state is saved.
+  void EnableRegularizer(bool on) { reg_.enabled = on; }
+  bool regularizer_active() const { return reg_.active(); }
+  // The update stat holding the KL term (logged when the regularizer is active).
+  static constexpr const char* kRegularizerStat = "kl";
 
   // The critic's pair (Q_1, Q_2) on a batch (no gradient).
   std::pair<torch::Tensor, torch::Tensor> Critic(const torch::Tensor& obs, const torch::Tensor& act);

@@ -96,7 +96,7 @@ UpdateStats Td3Agent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
       const auto a = (mu + config_.exploration_noise * eps).clamp(-1.0, 1.0);
       const auto r = Td3RegularizerTerm(reg_.q_xi(b.obs, a), reg_.eta, reg_.tau_reg);
       actor_loss = actor_loss + r;
-      s["reg"] = r.item<double>();
+      s[kRegularizerStat] = r.item<double>();
     }
     actor_opt_->zero_grad();
     actor_loss.backward();

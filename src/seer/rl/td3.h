@@ -66,6 +66,11 @@ class Td3Agent : public Learner {
 
   void SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg = 1.0);
   void ClearRegularizer() { reg_ = ContinuousRegularizer{}; }
+  // As SacAgent::EnableRegularizer.
+  void EnableRegularizer(bool on) { reg_.enabled = on; }
+  bool regularizer_active() const { return reg_.active(); }
+  // The update stat holding the regularizer's surrogate (logged when it is active).
+  static constexpr const char* kRegularizerStat = "reg";
   int64_t updates() const { return updates_; }
 
  private:

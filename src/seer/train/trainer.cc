@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "seer/core/archive.h"
 #include "seer/core/bytes.h"
@@ -361,6 +362,11 @@ void Trainer::EnvStep() {
   }
 }
 
+void Trainer::AddUpdateStat(const std::string& key, double value) {
+  update_sums_[key] += value;
+  ++update_stat_counts_[key];
+}
+
 void Trainer::UpdateAgent() {
   Parts& p = *parts_;
   ReplayBatch batch = p.replay->Sample(config_.agent.batch, p.rng[kUpdate]);
@@ -396,10 +402,19 @@ void Trainer::UpdateAgent() {
     reg->reverse = config_.seer.reverse_kl;
   }
   if (p.q_xi && !unsup) {  // Q_ξ, V_ξ on the same (s, a, r̂, s′)
-    for (const auto& [k, v] : p.q_xi->Update(batch)) update_sums_["q_xi_" + k] += v;
+    for (const auto& [k, v] : p.q_xi->Update(batch)) AddUpdateStat("q_xi_" + k, v);
+  }
+  // The continuous KL toward π̂ ∝ exp(Q_ξ) waits, like the discrete one, for the end of the
+  // unsupervised phase: Q_ξ learns nothing before it.
+  if (p.q_xi) {
+    if (auto* sac = dynamic_cast<SacAgent*>(p.agent.get())) {
+      sac->EnableRegularizer(!unsup);
+    } else if (auto* td3 = dynamic_cast<Td3Agent*>(p.agent.get())) {
+      td3->EnableRegularizer(!unsup);
+    }
   }
   for (const auto& [k, v] : p.learner->Update(batch, reg ? &*reg : nullptr, step_)) {
-    update_sums_[k] += v;
+    AddUpdateStat(k, v);
   }
   ++update_count_;
 }
@@ -408,9 +423,21 @@ void Trainer::WriteUpdateStats() {
   // Means of the update statistics since the last evaluation (losses, α, policy entropy, KL).
   if (update_count_ == 0) return;
   if (update_columns_.empty()) {
+    // The stats of this period and those known to come later (Q_ξ's and the KL start only after
+    // the unsupervised phase), sorted.
+    std::set<std::string> keys;
+    for (const auto& kv : update_sums_) keys.insert(kv.first);
+    const Parts& p = *parts_;
+    if (p.q_xi) {
+      for (const auto& k : ConservativeCritic::StatNames()) keys.insert("q_xi_" + k);
+      if (config_.seer.eta > 0) {
+        if (dynamic_cast<const SacAgent*>(p.agent.get())) keys.insert(SacAgent::kRegularizerStat);
+        if (dynamic_cast<const Td3Agent*>(p.agent.get())) keys.insert(Td3Agent::kRegularizerStat);
+      }
+    }
     update_columns_.push_back("step");
     update_columns_.push_back("updates");
-    for (const auto& kv : update_sums_) update_columns_.push_back(kv.first);
+    update_columns_.insert(update_columns_.end(), keys.begin(), keys.end());
     const bool exists = std::filesystem::exists(run_dir_.File("updates.csv"));
     updates_csv_.Open(run_dir_.File("updates.csv"), update_columns_,
                       exists && resumed_at_ ? resumed_at_ : std::nullopt);
@@ -418,10 +445,12 @@ void Trainer::WriteUpdateStats() {
   std::vector<double> row = {static_cast<double>(step_), static_cast<double>(update_count_)};
   for (size_t i = 2; i < update_columns_.size(); ++i) {
     const auto it = update_sums_.find(update_columns_[i]);
-    row.push_back(it == update_sums_.end() ? NAN : it->second / update_count_);
+    row.push_back(it == update_sums_.end() ? NAN
+                                           : it->second / update_stat_counts_.at(it->first));
   }
   updates_csv_.Write(row);
   update_sums_.clear();
+  update_stat_counts_.clear();
   update_count_ = 0;
 }
 
@@ -720,6 +749,13 @@ void Trainer::SaveCheckpoint() {
       u.Put(v);
     }
     a.Put("update_stats", u.Take());
+    ByteWriter c;
+    c.Put<uint64_t>(update_stat_counts_.size());
+    for (const auto& [k, n] : update_stat_counts_) {
+      c.PutString(k);
+      c.Put(n);
+    }
+    a.Put("update_stat_counts", c.Take());
   }
   if (p.entropy) {
     ByteWriter e;
@@ -765,6 +801,7 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   if (p.graph) p.graph->Load(a.Get("graph"));
   if (p.q_xi) p.q_xi->Load(a, "q_xi/");
   update_sums_.clear();
+  update_stat_counts_.clear();
   update_count_ = 0;
   if (a.Has("update_stats")) {
     ByteReader u(a.Get("update_stats"), "checkpoint '" + path + "' update stats");
@@ -773,8 +810,18 @@ void Trainer::LoadCheckpoint(const std::string& path) {
     for (uint64_t i = 0; i < n; ++i) {
       std::string k = u.GetString();
       update_sums_[k] = u.Get<double>();
+      update_stat_counts_[k] = update_count_;  // checkpoints before per-stat counts
     }
     u.ExpectEnd();
+  }
+  if (a.Has("update_stat_counts")) {
+    ByteReader c(a.Get("update_stat_counts"), "checkpoint '" + path + "' update stat counts");
+    const auto n = c.Get<uint64_t>();
+    for (uint64_t i = 0; i < n; ++i) {
+      std::string k = c.GetString();
+      update_stat_counts_[k] = c.Get<int64_t>();
+    }
+    c.ExpectEnd();
   }
   if (p.teacher) p.teacher->set_sessions(static_cast<int>(sessions_done_));
   recent_seeds_.clear();

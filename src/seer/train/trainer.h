@@ -75,6 +75,7 @@ class Trainer {
   void StartEpisode();
   void EnvStep();
   void UpdateAgent();
+  void AddUpdateStat(const std::string& key, double value);
   void FeedbackSession();
   void EvaluateNow();
   void ValueAccuracy(const EvalTrace& trace);
@@ -94,6 +95,9 @@ class Trainer {
   CsvWriter train_csv_, eval_csv_, feedback_csv_, values_csv_, updates_csv_;
   // Update statistics accumulated between evaluations (checkpointed).
   std::map<std::string, double> update_sums_;
+  // Updates that reported each stat this period (Q_ξ's and the KL skip the unsupervised phase,
+  // TD3's actor loss its delayed steps): the logged mean is sum / count.
+  std::map<std::string, int64_t> update_stat_counts_;
   int64_t update_count_ = 0;
   std::vector<std::string> update_columns_;
   std::optional<int64_t> resumed_at_;

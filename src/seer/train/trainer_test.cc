@@ -241,6 +241,26 @@ TEST(Trainer, ContinuousSeerResumeEqualsUninterrupted) {
   }
 }
 
+TEST(Trainer, ContinuousSeerRegularizesOnlyAfterTheUnsupervisedPhase) {
+  // PEBBLE's unsupervised phase (steps 200-1200) comes before Algorithm 1's loop: neither Q_ξ nor
+  // the KL toward π̂ takes part in it, yet their columns exist from the first row on.
+  const auto root = Root("pointmass_unsup");
+  auto cfg = PointMassSeer("train.steps=2000");
+  cfg.push_back("train.unsup_steps=1000");
+  NewRun(root, "a", cfg)->Run();
+  const CsvTable u = ReadCsv((root / "debug-pointmass/seer/a/updates.csv").string());
+  ASSERT_EQ(u.rows.size(), 2u);
+  const int step = u.Column("step"), kl = u.Column("kl"), q = u.Column("q_xi_q_loss");
+  ASSERT_GE(kl, 0);
+  ASSERT_GE(q, 0);
+  EXPECT_EQ(u.rows[0][step], 1000);
+  EXPECT_TRUE(std::isnan(u.rows[0][kl]));
+  EXPECT_TRUE(std::isnan(u.rows[0][q]));
+  EXPECT_TRUE(std::isfinite(u.rows[1][kl]));
+  EXPECT_TRUE(std::isfinite(u.rows[1][q]));
+  EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("entropy")]));
+}
+
 TEST(Trainer, ExistingRunDirectoryIsNotOverwritten) {
   const auto root = Root("exists");
   NewRun(root, "a")->Run();
