@@ -1,31 +1,38 @@
 #!/usr/bin/env bash
 # The DMC experiment of results/dmc/PLAN.md: cheetah run (100 labels) and walker walk (200
-# labels) × seer, pebble, sac × 5 seeds, then the η sweep on cheetah run (η 0, 0.1, 1, 5, 10 ×
+# labels) × seer, pebble, sac × 5 seeds, and the η sweep on cheetah run (η 0, 0.1, 1, 5, 10 ×
 # seeds 1–3); 100k steps each, two single-thread runs side by side. Resumable: a finished run is
 # skipped, a stopped one continues from its last checkpoint, a run without a checkpoint starts
 # again. PHASE=main or PHASE=eta runs one part only; JOBS sets the runs side by side (default 2).
+# Do not start a second driver while one runs: two processes would share a run directory.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 steps=100000
 common="threads=1 train.steps=$steps train.checkpoint_keep=1 pref.feedback_every=8000 train.progress_seconds=600"
 phase=${PHASE:-all}
+mkdir -p results/dmc
+exec 9> results/dmc/.driver.lock
+flock -n 9 || { echo "dmc.sh: another driver is running (results/dmc/.driver.lock)" >&2; exit 1; }
 jobs=()
-if [ "$phase" = all ] || [ "$phase" = main ]; then
-  for seed in 1 2 3 4 5; do
-    for task in dmc-cheetah-run dmc-walker-walk; do
-      for method in seer pebble sac; do
-        jobs+=("results/dmc/runs $task $method $seed -")
-      done
+main_seed() {
+  for task in dmc-cheetah-run dmc-walker-walk; do
+    for method in seer pebble sac; do
+      jobs+=("results/dmc/runs $task $method $1 -")
     done
   done
-fi
-if [ "$phase" = all ] || [ "$phase" = eta ]; then
-  for seed in 1 2 3; do
-    for eta in 0 0.1 1 5 10; do
-      jobs+=("results/dmc/eta/eta$eta dmc-cheetah-run seer $seed $eta")
-    done
+}
+eta_seed() {
+  for eta in 0 0.1 1 5 10; do
+    jobs+=("results/dmc/eta/eta$eta dmc-cheetah-run seer $1 $eta")
   done
-fi
+}
+# Order (PLAN.md change 2): main seed 1, η seed 1, main seeds 2-5, η seeds 2-3.
+case "$phase" in
+  all) main_seed 1; eta_seed 1; for s in 2 3 4 5; do main_seed $s; done; eta_seed 2; eta_seed 3 ;;
+  main) for s in 1 2 3 4 5; do main_seed $s; done ;;
+  eta) for s in 1 2 3; do eta_seed $s; done ;;
+  *) echo "PHASE must be all, main or eta, got '$phase'" >&2; exit 2 ;;
+esac
 
 run_one() {
   local root=$1 task=$2 method=$3 seed=$4 eta=$5
