@@ -160,6 +160,34 @@ TEST(Cli, TrainWritesRunDirectoryAndResumes) {
   EXPECT_NE(r.out.find("is not a directory"), std::string::npos) << r.out;
 }
 
+TEST(Cli, ReportFinishedAtLeavesOutUnfinishedRuns) {
+  // Two runs of one method, one stopped at step 10 of 20: with --finished-at 20 only the
+  // finished one counts, and the other is named on stderr and in the report.
+  const fs::path root = Temp("report");
+  for (const auto& [name, rows] : {std::pair<std::string, std::string>{"s1", "10,1\n20,3\n"},
+                                   std::pair<std::string, std::string>{"s2", "10,100\n"}}) {
+    const fs::path d = root / "runs" / "cheetah" / "seer" / name;
+    fs::create_directories(d);
+    std::FILE* f = std::fopen((d / "eval.csv").c_str(), "w");
+    std::fprintf(f, "step,true_episode_reward\n%s", rows.c_str());
+    std::fclose(f);
+  }
+  const std::string out = (root / "r.md").string();
+  const Result r = RunSeer("report " + (root / "runs").string() + " --last 1 --finished-at 20 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("left out (eval.csv not at step 20): "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| cheetah | seer | 1 | 3.00 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Left out as unfinished (1): `"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/seer/s2`"), std::string::npos) << r.out;
+  // Without the option both count; with a step no run reached it is an error naming the flag.
+  EXPECT_NE(RunSeer("report " + (root / "runs").string() + " --last 1 --out " + out).out.find(
+                "| cheetah | seer | 2 | 51.50 |"),
+            std::string::npos);
+  const Result none = RunSeer("report " + (root / "runs").string() + " --finished-at 30 --out " + out);
+  EXPECT_NE(none.code, 0);
+  EXPECT_NE(none.out.find("--finished-at"), std::string::npos) << none.out;
+}
+
 TEST(Cli, LiveProgressLineOnATerminal) {
   // `script` (util-linux) runs the program on a pseudo-terminal.
   if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";

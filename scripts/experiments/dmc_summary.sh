@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Tables and plots of results/dmc/ from the committed raw outputs (results/dmc/PLAN.md).
+# Tables and plots of results/dmc/ from the raw outputs (results/dmc/PLAN.md); runs not yet at
+# 100k steps are left out (and named), so it can run while the experiment goes on.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs=results/dmc/runs
 out=results/dmc
-./build/seer report $runs --values-from 20000 --normalize-by sac --out $out/summary.md > /dev/null
-./build/seer report $runs --last 3 --normalize-by sac --out $out/summary_last3.md > /dev/null
-./build/seer plot $runs --out $out/curves.png > /dev/null
-./build/seer plot $runs --table values.csv --metric q_min_relative_bias --out $out/value_bias.png > /dev/null
-./build/seer plot $runs --table updates.csv --metric entropy --out $out/entropy.png > /dev/null
+./build/seer report $runs --finished-at 100000 --values-from 20000 --normalize-by sac --out $out/summary.md > /dev/null
+./build/seer report $runs --finished-at 100000 --last 3 --normalize-by sac --out $out/summary_last3.md > /dev/null
+./build/seer plot $runs --finished-at 100000 --out $out/curves.png > /dev/null
+./build/seer plot $runs --finished-at 100000 --table values.csv --metric q_min_relative_bias --out $out/value_bias.png > /dev/null
+./build/seer plot $runs --finished-at 100000 --table updates.csv --metric entropy --out $out/entropy.png > /dev/null
 if [ -d results/dmc/eta ]; then
   # η = 6 is the main runs' seer, seeds 1-3.
   main=()
@@ -16,7 +17,7 @@ if [ -d results/dmc/eta ]; then
     d=$runs/dmc-cheetah-run/seer/seed$s
     [ -f "$d/eval.csv" ] && main+=("$d")
   done
-  ./build/seer report results/dmc/eta "${main[@]}" --by seer.eta --out $out/eta.md > /dev/null
-  ./build/seer plot results/dmc/eta "${main[@]}" --by seer.eta --out $out/eta.png > /dev/null
+  ./build/seer report results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --out $out/eta.md > /dev/null
+  ./build/seer plot results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --out $out/eta.png > /dev/null
 fi
 echo "wrote the tables and plots under $out/"

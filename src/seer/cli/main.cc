@@ -167,19 +167,35 @@ int EnvVideo(const std::string& task, VideoOptions options, const std::string& s
 }
 
 // `seer plot` / `seer report`: learning curves and result tables from finished run directories.
+// LoadRuns, less the runs not at `finished_at` (0: all), which are named on stderr.
+std::vector<RunData> LoadFinishedRuns(const std::vector<std::string>& paths,
+                                      const std::vector<std::string>& by, double finished_at,
+                                      std::vector<std::string>* left_out) {
+  auto runs = LoadRuns(paths, by);
+  if (finished_at <= 0) return runs;
+  runs = KeepFinished(std::move(runs), finished_at, left_out);
+  for (const auto& d : *left_out) {
+    std::fprintf(stderr, "left out (eval.csv not at step %g): %s\n", finished_at, d.c_str());
+  }
+  if (runs.empty()) throw Error("--finished-at: no run reached step " + CsvNumber(finished_at));
+  return runs;
+}
+
 int PlotCommand(const std::vector<std::string>& runs, const std::string& metric,
                 const std::vector<std::string>& by, const std::string& table,
-                const std::string& out) {
+                double finished_at, const std::string& out) {
   PlotOptions options;
   options.metric = metric;
   options.table = table;
-  PlotCurves(LoadRuns(runs, by), options, out);
+  std::vector<std::string> left_out;
+  PlotCurves(LoadFinishedRuns(runs, by, finished_at, &left_out), options, out);
   std::printf("wrote %s (data and gnuplot script next to it)\n", out.c_str());
   return 0;
 }
 
 int ReportCommand(const std::vector<std::string>& runs, const std::vector<std::string>& by,
-                  ReportOptions options, const std::string& out, int argc, char** argv) {
+                  double finished_at, ReportOptions options, const std::string& out, int argc,
+                  char** argv) {
   // The exact command line, quoted where needed, goes into the report.
   for (int i = 0; i < argc; ++i) {
     std::string a = argv[i];
@@ -190,7 +206,8 @@ int ReportCommand(const std::vector<std::string>& runs, const std::vector<std::s
     }
     options.command_line += (i ? " " : "") + a;
   }
-  std::printf("%s", WriteReport(LoadRuns(runs, by), options, out).c_str());
+  const auto loaded = LoadFinishedRuns(runs, by, finished_at, &options.left_out);
+  std::printf("%s", WriteReport(loaded, options, out).c_str());
   std::printf("wrote %s (and its .csv / _pairs.csv)\n", out.c_str());
   return 0;
 }
@@ -245,6 +262,7 @@ int Main(int argc, char** argv) {
   std::vector<std::string> result_runs;
   std::string result_out, result_metric = "true_episode_reward";
   std::vector<std::string> result_by;
+  double result_finished_at = 0;
   ReportOptions report_options;
   auto* plot = app.add_subcommand("plot", "learning curves of runs (PNG drawn by gnuplot)");
   auto* report = app.add_subcommand("report", "final scores, seed statistics, bootstrap CIs");
@@ -254,6 +272,10 @@ int Main(int argc, char** argv) {
         ->required();
     c->add_option("--metric", result_metric, "eval.csv column (e.g. success_rate)")
         ->default_val("true_episode_reward");
+    c->add_option("--finished-at", result_finished_at,
+                  "leave out runs whose eval.csv has not reached this step (named on stderr)")
+        ->default_val(0)
+        ->check(CLI::NonNegativeNumber);
     c->add_option("--by", result_by,
                   "config key whose value splits a method's runs into groups (e.g. seer.eta); "
                   "repeatable");
@@ -275,11 +297,13 @@ int Main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (train->parsed()) return Train(overrides, resume, ConfigDir(config_dir), print_config);
   if (plot->parsed()) {
-    return PlotCommand(result_runs, result_metric, result_by, plot_table, result_out);
+    return PlotCommand(result_runs, result_metric, result_by, plot_table, result_finished_at,
+                       result_out);
   }
   if (report->parsed()) {
     report_options.metric = result_metric;
-    return ReportCommand(result_runs, result_by, report_options, result_out, argc, argv);
+    return ReportCommand(result_runs, result_by, result_finished_at, report_options, result_out,
+                         argc, argv);
   }
   if (version->parsed()) {
     SetThreads(1);

@@ -304,6 +304,21 @@ double RelativeBias(const RunData& run, const std::string& q_column, const std::
   return n > 0 && sg != 0 ? (sq - sg) / std::fabs(sg) : NAN;
 }
 
+std::vector<RunData> KeepFinished(std::vector<RunData> runs, double step,
+                                  std::vector<std::string>* left_out) {
+  std::vector<RunData> kept;
+  for (auto& r : runs) {
+    const int col = r.eval.Column("step");
+    const bool done = col >= 0 && !r.eval.rows.empty() && r.eval.rows.back()[col] >= step;
+    if (done) {
+      kept.push_back(std::move(r));
+    } else if (left_out) {
+      left_out->push_back(r.dir);
+    }
+  }
+  return kept;
+}
+
 double FinalScore(const RunData& run, const std::string& metric, int last) {
   SEER_CHECK(last >= 1) << "--last must be >= 1, got " << last;
   const int col = MetricColumn(run, metric);
@@ -393,6 +408,11 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
   std::ostringstream md;
   md << "# seer report\n\n";
   if (!options.command_line.empty()) md << "Command: `" << options.command_line << "`\n\n";
+  if (!options.left_out.empty()) {
+    md << "Left out as unfinished (" << options.left_out.size() << "):";
+    for (const auto& d : options.left_out) md << " `" << d << "`";
+    md << "\n\n";
+  }
   md << "Metric `" << options.metric << "`. A run's final score is the mean of its last "
      << options.last << " evaluations; each group shows the mean and the sample std (n − 1) of "
      << "its runs' final scores.\n\n";

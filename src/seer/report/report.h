@@ -47,6 +47,12 @@ double WallSecondsFromLog(const std::string& log);
 std::vector<RunData> LoadRuns(const std::vector<std::string>& paths,
                               const std::vector<std::string>& by = {});
 
+// The runs whose eval.csv reaches `step` (its last row's step ≥ step); the others' directories go
+// to `left_out` (when given). For reports during an experiment: unfinished runs would otherwise
+// count with the scores of their early evaluations.
+std::vector<RunData> KeepFinished(std::vector<RunData> runs, double step,
+                                  std::vector<std::string>* left_out);
+
 // Mean of `metric` over the last `last` rows of eval.csv (all rows when there are fewer). Throws
 // seer::Error naming the file when the column is missing or there are no rows.
 double FinalScore(const RunData& run, const std::string& metric, int last);
@@ -110,6 +116,7 @@ struct ReportOptions {
   std::string normalize_by;  // a method: each group's mean also as a % of its mean on the task
   BootstrapOptions bootstrap;
   std::string command_line;  // printed in the report as the command that produced it
+  std::vector<std::string> left_out;  // runs left out as unfinished (KeepFinished), listed
 };
 
 // Writes the Markdown report to `out_md`, and next to it <stem>.csv (one row per group:
@@ -120,7 +127,7 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
 
 struct PlotOptions {
   std::string metric = "true_episode_reward";
-  std::string table = "eval.csv";   // the run file the metric comes from: eval.csv | values.csv
+  std::string table = "eval.csv";   // the run file: eval.csv | values.csv | updates.csv
   std::string gnuplot = "gnuplot";  // program name (searched in PATH) or path
   int width = 640;                  // pixels per task panel
   int height = 420;
