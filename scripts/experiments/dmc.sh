@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The DMC experiment of results/dmc/PLAN.md: cheetah run (100 labels) and walker walk (200
-# labels) × seer, pebble, sac × 5 seeds, and the η sweep on cheetah run (η 0, 0.1, 1, 5, 10 ×
-# seeds 1–3); 100k steps each, two single-thread runs side by side. Resumable: a finished run is
+# labels) × seer, pebble, sac × 5 seeds, the η sweep on cheetah run (η 0, 0.1, 1, 5, 10 ×
+# seeds 1–3), and the exploratory seer-alpha-kl × both tasks × 5 seeds; 100k steps each, two single-thread runs side by side. Resumable: a finished run is
 # skipped, a stopped one continues from its last checkpoint, a run without a checkpoint starts
 # again. PHASE=main or PHASE=eta runs one part only; JOBS sets the runs side by side (default 2).
 # Do not start a second driver while one runs: two processes would share a run directory.
@@ -21,14 +21,24 @@ main_seed() {
     done
   done
 }
+alpha_seed() {  # the exploratory arm of PLAN.md change 3
+  for task in dmc-cheetah-run dmc-walker-walk; do
+    jobs+=("results/dmc/runs $task seer-alpha-kl $1 -")
+  done
+}
 eta_seed() {
   for eta in 0 0.1 1 5 10; do
     jobs+=("results/dmc/eta/eta$eta dmc-cheetah-run seer $1 $eta")
   done
 }
-# Order (PLAN.md change 2): main seed 1, η seed 1, main seeds 2-5, η seeds 2-3.
+# Order (PLAN.md changes 2, 3): main seed 1, η seed 1, seer-alpha-kl seed 1, main seeds 2-5,
+# η seeds 2-3, seer-alpha-kl seeds 2-5.
 case "$phase" in
-  all) main_seed 1; eta_seed 1; for s in 2 3 4 5; do main_seed $s; done; eta_seed 2; eta_seed 3 ;;
+  all)
+    main_seed 1; eta_seed 1; alpha_seed 1
+    for s in 2 3 4 5; do main_seed $s; done
+    eta_seed 2; eta_seed 3
+    for s in 2 3 4 5; do alpha_seed $s; done ;;
   main) for s in 1 2 3 4 5; do main_seed $s; done ;;
   eta) for s in 1 2 3; do eta_seed $s; done ;;
   *) echo "PHASE must be all, main or eta, got '$phase'" >&2; exit 2 ;;

@@ -86,6 +86,13 @@ torch::Tensor ContinuousKlTerm(const torch::Tensor& logp, const torch::Tensor& q
   return (logp - q_xi / tau_reg).mean();
 }
 
+torch::Tensor ContinuousRegularizerLoss(const torch::Tensor& logp, const torch::Tensor& q_xi,
+                                        double eta, double tau_reg, bool alpha_temperature,
+                                        double alpha) {
+  if (alpha_temperature) return eta * (alpha * logp - q_xi).mean();
+  return eta * ContinuousKlTerm(logp, q_xi, tau_reg);
+}
+
 DoubleQCriticImpl::DoubleQCriticImpl(int64_t obs, int64_t act, int64_t hidden, int depth) {
   const MlpOptions o{.input = obs + act, .output = 1, .hidden = hidden, .depth = depth};
   q1_ = register_module("q1", Mlp(o));
@@ -175,8 +182,10 @@ void SacAgent::BuildCritic(Rng& rng) {
   critic_opt_ = std::move(t.optimizer);
 }
 
-void SacAgent::SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg) {
+void SacAgent::SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg,
+                              bool alpha_temperature) {
   reg_ = MakeContinuousRegularizer(std::move(q_xi), eta, tau_reg);
+  reg_.alpha_temperature = alpha_temperature;
 }
 
 Action SacAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
@@ -271,9 +280,13 @@ UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
       const auto [aq1, aq2] = critic_->forward(b.obs, a);
       actor_loss = SacActorLoss(logp, torch::min(aq1, aq2), alpha);
       if (reg_.active()) {
-        const auto kl = ContinuousKlTerm(logp, reg_.q_xi(b.obs, a), reg_.tau_reg);
-        actor_loss = actor_loss + reg_.eta * kl;
-        s[kRegularizerStat] = kl.item<double>();
+        const auto q_xi = reg_.q_xi(b.obs, a);
+        actor_loss = actor_loss + ContinuousRegularizerLoss(logp, q_xi, reg_.eta, reg_.tau_reg,
+                                                            reg_.alpha_temperature, alpha);
+        // The KL (less log Z) at the temperature in use.
+        s[kRegularizerStat] =
+            ContinuousKlTerm(logp.detach(), q_xi.detach(), reg_.alpha_temperature ? alpha : reg_.tau_reg)
+                .item<double>();
       }
       actor_opt_->zero_grad();
       actor_loss.backward();

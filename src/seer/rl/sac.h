@@ -82,6 +82,11 @@ std::vector<double> SoftMonteCarloReturns(const std::vector<float>& reward,
                                           double alpha);
 // SEER's KL term less log Z: E[logp − q_xi / τ_reg] (decisions.md item 7).
 torch::Tensor ContinuousKlTerm(const torch::Tensor& logp, const torch::Tensor& q_xi, double tau_reg);
+// The actor loss's regularizer term: η · ContinuousKlTerm(logp, q_xi, τ_reg), or with
+// `alpha_temperature` η · α · ContinuousKlTerm(logp, q_xi, α) = η · E[α logp − q_xi].
+torch::Tensor ContinuousRegularizerLoss(const torch::Tensor& logp, const torch::Tensor& q_xi,
+                                        double eta, double tau_reg, bool alpha_temperature,
+                                        double alpha);
 
 // Q_ξ(obs [B, S], act [B, A]) → [B], differentiable in act (the regularizer's reference critic;
 // ConservativeCritic::Q fits, see qhat/conservative_critic.h). rl does not depend on qhat's class.
@@ -90,10 +95,15 @@ using ContinuousQ = std::function<torch::Tensor(const torch::Tensor& obs, const 
 // SEER's continuous regularizer: weight η and the reference temperature τ_reg (paper: 1).
 // `enabled` lets the trainer switch it off for PEBBLE's unsupervised pre-training, which comes
 // before Algorithm 1's loop (the paper regularizes only there, once r̂ and Q_ξ are trained).
+// `alpha_temperature` (SAC only; not the paper's printed form, results/dmc/PLAN.md change 3):
+// π̂ ∝ exp(Q_ξ/α) with SAC's current α in place of τ_reg, and the KL weighted by α as SAC's own
+// actor loss α·KL(π ‖ exp(Q_θ/α)/Z) is, so the term is η·E[α log π − Q_ξ] and the policy's
+// entropy stays under SAC's temperature tuning.
 struct ContinuousRegularizer {
   ContinuousQ q_xi;
   double eta = 6.0;
   double tau_reg = 1.0;
+  bool alpha_temperature = false;
   bool enabled = true;
   bool active() const { return q_xi && eta > 0 && enabled; }
 };
@@ -166,7 +176,8 @@ class SacAgent : public Learner {
   void Load(const ArchiveReader& archive, const std::string& prefix) override;
 
   // SEER's regularizer (decisions.md item 7); an empty q_xi or η = 0 turns it off.
-  void SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg = 1.0);
+  void SetRegularizer(ContinuousQ q_xi, double eta, double tau_reg = 1.0,
+                      bool alpha_temperature = false);
   void ClearRegularizer() { reg_ = ContinuousRegularizer{}; }
   // Switches a set regularizer off (the unsupervised phase) or on again; no state is saved.
   void EnableRegularizer(bool on) { reg_.enabled = on; }

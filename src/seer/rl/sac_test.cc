@@ -34,6 +34,11 @@ TEST(Sac, ActorTemperatureAndKlLossesOnHandComputedNumbers) {
   EXPECT_NEAR(log_alpha.grad().item<float>(), 0.05, 1e-6);
   // KL less log Z: mean(logp − q_ξ/τ) with τ = 2: mean(−1 − 1.5, 2 − 0.5) = −0.5.
   EXPECT_NEAR(ContinuousKlTerm(logp, torch::tensor({3.0f, 1.0f}), 2.0).item<float>(), -0.5, 1e-6);
+  // The actor loss's term, η = 2: with τ_reg = 2, 2 · ContinuousKlTerm; with α = 0.5 in place of
+  // τ_reg and the KL weighted by α, 2 · mean(0.5 · logp − q_xi).
+  const auto lp = torch::tensor({1.0f, 3.0f}), q = torch::tensor({3.0f, 1.0f});
+  EXPECT_NEAR(ContinuousRegularizerLoss(lp, q, 2.0, 2.0, false, 0.5).item<float>(), 2.0, 1e-6);
+  EXPECT_NEAR(ContinuousRegularizerLoss(lp, q, 2.0, 2.0, true, 0.5).item<float>(), -2.0, 1e-6);
 }
 
 TEST(Sac, SoftMonteCarloReturnsByHand) {
@@ -293,6 +298,29 @@ TEST(Sac, RegularizerPullsThePolicyToTheReferenceMode) {
   }
   const auto obs = torch::tensor({{0.1f}, {-0.4f}});
   EXPECT_TRUE(torch::equal(a.QValues(obs), b.QValues(obs)));
+}
+
+TEST(Sac, AlphaTemperatureRegularizerKeepsTheEntropyUnderSacsTuning) {
+  // η · E[α log π − Q_ξ] with η = 6: the policy still moves to π̂'s mode, and its entropy falls
+  // below that of the τ_reg = 1 form, whose η log π keeps the policy wide.
+  SetThreads(1);
+  SacConfig c = SmallSac();
+  double entropy[2];
+  for (int alpha_units = 0; alpha_units < 2; ++alpha_units) {
+    Rng rng(21), data(22);
+    SacAgent agent(kPointLayout, c, rng);
+    agent.SetRegularizer(QuadraticQxi, 6.0, 1.0, alpha_units == 1);
+    UpdateStats s;
+    for (int i = 0; i < 400; ++i) s = agent.Update(ZeroRewardBatch(128, data), nullptr, i);
+    entropy[alpha_units] = s.at("entropy");
+    const float x = 0.3f;
+    Rng r(0);
+    const float a = agent.Act(ObsView{DType::kFloat32, &x, nullptr, 1}, ActMode::kEvaluate, r).values[0];
+    EXPECT_NEAR(a, 0.7, 0.1) << "alpha units " << alpha_units;
+  }
+  std::printf("entropy after 400 updates: tau_reg = 1 %.3f, alpha units %.3f\n", entropy[0],
+              entropy[1]);
+  EXPECT_LT(entropy[1], entropy[0] - 0.5);
 }
 
 TEST(Sac, RegularizerWithTheConservativeCritic) {

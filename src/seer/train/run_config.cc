@@ -91,6 +91,8 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("seer.q_xi", &c.seer.q_xi, "continuous: learn the conservative critic Q_xi");
   b.Add("seer.beta", &c.seer.beta, "continuous: beta of T^beta").Range(1e-6, 1e6);
   b.Add("seer.tau_reg", &c.seer.tau_reg, "continuous: temperature of pi_hat").Range(1e-6, 1e6);
+  b.Add("seer.tau_reg_alpha", &c.seer.tau_reg_alpha,
+        "continuous SAC: pi_hat temperature alpha and the KL weighted by alpha");
 }
 
 std::vector<std::string> MethodPresets(const std::string& config_dir) {

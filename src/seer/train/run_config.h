@@ -77,6 +77,9 @@ struct SeerConfig {
   bool q_xi = false;              // continuous: learn the conservative critic Q_ξ, V_ξ
   double beta = 6.0;              // continuous: β of T^β (paper: 6)
   double tau_reg = 1.0;           // continuous: π̂ ∝ exp(Q_ξ / τ_reg) (paper: 1)
+  // Continuous SAC: π̂ ∝ exp(Q_ξ / α) and the KL weighted by α (SAC's units) instead of τ_reg;
+  // not the paper's printed form (results/dmc/PLAN.md change 3). Default off.
+  bool tau_reg_alpha = false;
 };
 
 struct RunConfig {

@@ -176,8 +176,13 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
           return q_xi->Q(o, act);
         };
         if (auto* sac = dynamic_cast<SacAgent*>(p.agent.get())) {
-          sac->SetRegularizer(fn, config_.seer.eta, config_.seer.tau_reg);
+          sac->SetRegularizer(fn, config_.seer.eta, config_.seer.tau_reg,
+                              config_.seer.tau_reg_alpha);
         } else {
+          if (config_.seer.tau_reg_alpha) {
+            throw Error("config key 'seer.tau_reg_alpha': needs SAC's temperature α; agent.kind '" +
+                        a.kind + "' has none");
+          }
           dynamic_cast<Td3Agent*>(p.agent.get())->SetRegularizer(fn, config_.seer.eta,
                                                                   config_.seer.tau_reg);
         }

@@ -261,6 +261,24 @@ TEST(Trainer, ContinuousSeerRegularizesOnlyAfterTheUnsupervisedPhase) {
   EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("entropy")]));
 }
 
+TEST(Trainer, AlphaTemperatureRegularizerNeedsSac) {
+  const auto root = Root("tau_reg_alpha");
+  auto cfg = PointMassSeer("method=seer-td3");
+  cfg.push_back("seer.tau_reg_alpha=true");
+  try {
+    NewRun(root, "td3", cfg);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("seer.tau_reg_alpha"), std::string::npos) << e.what();
+  }
+  // With SAC it runs, and logs the KL.
+  cfg = PointMassSeer("train.steps=700");
+  cfg.push_back("seer.tau_reg_alpha=true");
+  NewRun(root, "sac", cfg)->Run();
+  const CsvTable u = ReadCsv((root / "debug-pointmass/seer/sac/updates.csv").string());
+  EXPECT_TRUE(std::isfinite(u.rows.back()[u.Column("kl")]));
+}
+
 TEST(Trainer, ExistingRunDirectoryIsNotOverwritten) {
   const auto root = Root("exists");
   NewRun(root, "a")->Run();
