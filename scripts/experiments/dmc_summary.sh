@@ -19,5 +19,6 @@ if [ -d results/dmc/eta ]; then
   done
   ./build/seer report results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --out $out/eta.md > /dev/null
   ./build/seer plot results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --out $out/eta.png > /dev/null
+  ./build/seer plot results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --table updates.csv --metric entropy --out $out/eta_entropy.png > /dev/null
 fi
 echo "wrote the tables and plots under $out/"

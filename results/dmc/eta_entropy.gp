@@ -1,0 +1,22 @@
+# Learning curves written by seer plot; run: gnuplot results/dmc/eta_entropy.gp
+set terminal pngcairo size 640,420 font ',10'
+set output 'results/dmc/eta_entropy.png'
+set multiplot layout 1,1
+set key top left noenhanced
+set grid
+set xlabel 'step'
+set ylabel 'entropy' noenhanced
+set style fill transparent solid 0.2 noborder
+set title 'dmc-cheetah-run' noenhanced
+plot \
+  'results/dmc/eta_entropy.dat' index 0 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/dmc/eta_entropy.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'seer seer.eta=0.0', \
+  'results/dmc/eta_entropy.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/dmc/eta_entropy.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'seer seer.eta=0.1', \
+  'results/dmc/eta_entropy.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/dmc/eta_entropy.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer seer.eta=1.0', \
+  'results/dmc/eta_entropy.dat' index 3 using 1:3:4 with filledcurves lc 4 notitle, \
+  'results/dmc/eta_entropy.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer seer.eta=5.0', \
+  'results/dmc/eta_entropy.dat' index 4 using 1:3:4 with filledcurves lc 5 notitle, \
+  'results/dmc/eta_entropy.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer seer.eta=6.0'
+unset multiplot

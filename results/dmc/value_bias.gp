@@ -1,0 +1,26 @@
+# Learning curves written by seer plot; run: gnuplot results/dmc/value_bias.gp
+set terminal pngcairo size 1280,420 font ',10'
+set output 'results/dmc/value_bias.png'
+set multiplot layout 1,2
+set key top left noenhanced
+set grid
+set xlabel 'step'
+set ylabel 'q_min_relative_bias' noenhanced
+set style fill transparent solid 0.2 noborder
+set title 'dmc-cheetah-run' noenhanced
+plot \
+  'results/dmc/value_bias.dat' index 0 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/dmc/value_bias.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
+  'results/dmc/value_bias.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/dmc/value_bias.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
+  'results/dmc/value_bias.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/dmc/value_bias.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
+set title 'dmc-walker-walk' noenhanced
+plot \
+  'results/dmc/value_bias.dat' index 3 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/dmc/value_bias.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
+  'results/dmc/value_bias.dat' index 4 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/dmc/value_bias.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
+  'results/dmc/value_bias.dat' index 5 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/dmc/value_bias.dat' index 5 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
+unset multiplot
