@@ -173,17 +173,18 @@ TEST(Cli, ReportFinishedAtLeavesOutUnfinishedRuns) {
     std::fclose(f);
   }
   const std::string out = (root / "r.md").string();
-  const Result r = RunSeer("report " + (root / "runs").string() + " --last 1 --finished-at 20 --out " + out);
+  const std::string runs = (root / "runs").string();
+  const Result r = RunSeer("report " + runs + " --last 1 --finished-at 20 --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("left out (eval.csv not at step 20): "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| cheetah | seer | 1 | 3.00 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Left out as unfinished (1): `"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("/seer/s2`"), std::string::npos) << r.out;
   // Without the option both count; with a step no run reached it is an error naming the flag.
-  EXPECT_NE(RunSeer("report " + (root / "runs").string() + " --last 1 --out " + out).out.find(
+  EXPECT_NE(RunSeer("report " + runs + " --last 1 --out " + out).out.find(
                 "| cheetah | seer | 2 | 51.50 |"),
             std::string::npos);
-  const Result none = RunSeer("report " + (root / "runs").string() + " --finished-at 30 --out " + out);
+  const Result none = RunSeer("report " + runs + " --finished-at 30 --out " + out);
   EXPECT_NE(none.code, 0);
   EXPECT_NE(none.out.find("--finished-at"), std::string::npos) << none.out;
 }

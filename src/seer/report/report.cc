@@ -563,7 +563,8 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
   std::map<std::string, std::map<std::string, std::vector<const RunData*>>> tasks;
   const bool from_eval = options.table == "eval.csv";
   auto table_of = [&](const RunData& r) -> const CsvTable& {
-    return options.table == "values.csv" ? r.values : options.table == "updates.csv" ? r.updates : r.eval;
+    if (options.table == "values.csv") return r.values;
+    return options.table == "updates.csv" ? r.updates : r.eval;
   };
   for (const auto& r : runs) {
     if (from_eval || !table_of(r).columns.empty()) tasks[r.task][r.method].push_back(&r);

@@ -284,9 +284,8 @@ UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
         actor_loss = actor_loss + ContinuousRegularizerLoss(logp, q_xi, reg_.eta, reg_.tau_reg,
                                                             reg_.alpha_temperature, alpha);
         // The KL (less log Z) at the temperature in use.
-        s[kRegularizerStat] =
-            ContinuousKlTerm(logp.detach(), q_xi.detach(), reg_.alpha_temperature ? alpha : reg_.tau_reg)
-                .item<double>();
+        const double tau = reg_.alpha_temperature ? alpha : reg_.tau_reg;
+        s[kRegularizerStat] = ContinuousKlTerm(logp.detach(), q_xi.detach(), tau).item<double>();
       }
       actor_opt_->zero_grad();
       actor_loss.backward();

@@ -315,7 +315,8 @@ TEST(Sac, AlphaTemperatureRegularizerKeepsTheEntropyUnderSacsTuning) {
     entropy[alpha_units] = s.at("entropy");
     const float x = 0.3f;
     Rng r(0);
-    const float a = agent.Act(ObsView{DType::kFloat32, &x, nullptr, 1}, ActMode::kEvaluate, r).values[0];
+    const ObsView obs{DType::kFloat32, &x, nullptr, 1};
+    const float a = agent.Act(obs, ActMode::kEvaluate, r).values[0];
     EXPECT_NEAR(a, 0.7, 0.1) << "alpha units " << alpha_units;
   }
   std::printf("entropy after 400 updates: tau_reg = 1 %.3f, alpha units %.3f\n", entropy[0],

@@ -180,8 +180,8 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
                               config_.seer.tau_reg_alpha);
         } else {
           if (config_.seer.tau_reg_alpha) {
-            throw Error("config key 'seer.tau_reg_alpha': needs SAC's temperature α; agent.kind '" +
-                        a.kind + "' has none");
+            throw Error("config key 'seer.tau_reg_alpha': needs SAC's temperature α; " +
+                        std::string("agent.kind '") + a.kind + "' has none");
           }
           dynamic_cast<Td3Agent*>(p.agent.get())->SetRegularizer(fn, config_.seer.eta,
                                                                   config_.seer.tau_reg);
