@@ -94,7 +94,8 @@ using ContinuousQ = std::function<torch::Tensor(const torch::Tensor& obs, const 
 
 // SEER's continuous regularizer: weight η and the reference temperature τ_reg (paper: 1).
 // `enabled` lets the trainer switch it off for PEBBLE's unsupervised pre-training, which comes
-// before Algorithm 1's loop (the paper regularizes only there, once r̂ and Q_ξ are trained).
+// before Algorithm 1's loop (the paper regularizes only there: from the first r̂ on, with Q_ξ
+// untrained at that step and learning alongside the actor, as Algorithm 1 updates them).
 // `alpha_temperature` (SAC only; not the paper's printed form, results/dmc/PLAN.md change 3):
 // π̂ ∝ exp(Q_ξ/α) with SAC's current α in place of τ_reg, and the KL weighted by α as SAC's own
 // actor loss α·KL(π ‖ exp(Q_θ/α)/Z) is, so the term is η·E[α log π − Q_ξ] and the policy's
