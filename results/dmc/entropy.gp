@@ -14,13 +14,17 @@ plot \
   'results/dmc/entropy.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
   'results/dmc/entropy.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
   'results/dmc/entropy.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
-  'results/dmc/entropy.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
+  'results/dmc/entropy.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer', \
+  'results/dmc/entropy.dat' index 3 using 1:3:4 with filledcurves lc 4 notitle, \
+  'results/dmc/entropy.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer-alpha-kl'
 set title 'dmc-walker-walk' noenhanced
 plot \
-  'results/dmc/entropy.dat' index 3 using 1:3:4 with filledcurves lc 1 notitle, \
-  'results/dmc/entropy.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
-  'results/dmc/entropy.dat' index 4 using 1:3:4 with filledcurves lc 2 notitle, \
-  'results/dmc/entropy.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
-  'results/dmc/entropy.dat' index 5 using 1:3:4 with filledcurves lc 3 notitle, \
-  'results/dmc/entropy.dat' index 5 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
+  'results/dmc/entropy.dat' index 4 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/dmc/entropy.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
+  'results/dmc/entropy.dat' index 5 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/dmc/entropy.dat' index 5 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
+  'results/dmc/entropy.dat' index 6 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/dmc/entropy.dat' index 6 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer', \
+  'results/dmc/entropy.dat' index 7 using 1:3:4 with filledcurves lc 4 notitle, \
+  'results/dmc/entropy.dat' index 7 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer-alpha-kl'
 unset multiplot
