@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -330,9 +331,57 @@ double FinalScore(const RunData& run, const std::string& metric, int last) {
   return s / static_cast<double>(rows.size() - from);
 }
 
+namespace {
+
+// The number starting at s[i] (a digit): digits, then optionally '.' and more digits.
+size_t NumberEnd(const std::string& s, size_t i) {
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+  if (i + 1 < s.size() && s[i] == '.' && std::isdigit(static_cast<unsigned char>(s[i + 1]))) {
+    ++i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+  }
+  return i;
+}
+
+struct NaturalStringLess {
+  bool operator()(const std::string& x, const std::string& y) const { return NaturalLess(x, y); }
+};
+
+struct NaturalPairLess {
+  bool operator()(const std::pair<std::string, std::string>& x,
+                  const std::pair<std::string, std::string>& y) const {
+    if (x.first != y.first) return NaturalLess(x.first, y.first);
+    return NaturalLess(x.second, y.second);
+  }
+};
+
+}  // namespace
+
+bool NaturalLess(const std::string& a, const std::string& b) {
+  auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      // Two numbers side by side: compare their values.
+      const size_t ei = NumberEnd(a, i), ej = NumberEnd(b, j);
+      const double va = std::strtod(a.substr(i, ei - i).c_str(), nullptr);
+      const double vb = std::strtod(b.substr(j, ej - j).c_str(), nullptr);
+      if (va != vb) return va < vb;
+      i = ei;
+      j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  if (i < a.size() || j < b.size()) return j < b.size() && i >= a.size();  // prefix first
+  return a < b;  // equal by value ("5" and "5.0"): keep a strict order
+}
+
 std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
                                     int last) {
-  std::map<std::pair<std::string, std::string>, GroupSummary> groups;
+  std::map<std::pair<std::string, std::string>, GroupSummary, NaturalPairLess> groups;
   for (const auto& r : runs) {
     GroupSummary& g = groups[{r.task, r.method}];
     g.task = r.task;
@@ -421,7 +470,8 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
   std::map<std::string, double> reference;
   if (!options.normalize_by.empty()) {
     for (const auto& g : groups) {
-      if (g.method.substr(0, g.method.find(' ')) == options.normalize_by) reference[g.task] = g.mean;
+      if (g.method.substr(0, g.method.find(' ')) == options.normalize_by)
+        reference[g.task] = g.mean;
     }
     if (reference.empty()) {
       throw Error("--normalize-by: no runs of method '" + options.normalize_by + "'");
@@ -436,9 +486,9 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
        << " | " << Fmt(g.std) << " |";
     if (norm) {
       const auto it = reference.find(g.task);
-      md << " " << (it != reference.end() && it->second > 0
-                        ? Fmt(100 * g.mean / it->second) + "%"
-                        : std::string("—"))
+      md << " "
+         << (it != reference.end() && it->second > 0 ? Fmt(100 * g.mean / it->second) + "%"
+                                                     : std::string("—"))
          << " |";
     }
     md << "\n";
@@ -483,8 +533,9 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
     }
   }
   for (const auto& r : runs) {
-    if (!r.values_error.empty()) vmd << "| " << Cell(r.task) << " | " << Cell(r.method)
-                                     << " | unreadable: " << Cell(r.values_error) << " | | | |\n";
+    if (!r.values_error.empty())
+      vmd << "| " << Cell(r.task) << " | " << Cell(r.method)
+          << " | unreadable: " << Cell(r.values_error) << " | | | |\n";
   }
   if (!vmd.str().empty()) {
     md << "\n## Value accuracy\n\nFrom each run's values.csv, evaluations at steps ≥ "
@@ -519,8 +570,8 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
   for (const auto& r : runs) {
     md << "| " << Cell(r.task) << " | " << Cell(r.method) << " | " << Cell(r.seed) << " | "
        << r.eval.rows.size() << " | " << Fmt(FinalScore(r, options.metric, options.last)) << " | "
-       << (std::isfinite(r.wall_seconds) ? Fmt(r.wall_seconds / 3600) : std::string("—"))
-       << " | " << Cell(r.dir) << " |\n";
+       << (std::isfinite(r.wall_seconds) ? Fmt(r.wall_seconds / 3600) : std::string("—")) << " | "
+       << Cell(r.dir) << " |\n";
   }
 
   // The same numbers at full precision: one CSV for the groups, one for the pairs.
@@ -560,7 +611,9 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
   // task → method → runs.
   // From values.csv or updates.csv, runs without one (started before it existed, or with no
   // learner updates logged) are left out.
-  std::map<std::string, std::map<std::string, std::vector<const RunData*>>> tasks;
+  std::map<std::string, std::map<std::string, std::vector<const RunData*>, NaturalStringLess>,
+           NaturalStringLess>
+      tasks;
   const bool from_eval = options.table == "eval.csv";
   auto table_of = [&](const RunData& r) -> const CsvTable& {
     if (options.table == "values.csv") return r.values;

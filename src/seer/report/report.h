@@ -23,11 +23,11 @@ struct RunData {
   std::string dir;  // the run directory
   std::string task;
   std::string method;
-  std::string seed;  // from config.yaml ("" if absent), for display only
-  CsvTable eval;     // eval.csv
-  CsvTable values;   // values.csv (value accuracy); no columns when the run has none
+  std::string seed;          // from config.yaml ("" if absent), for display only
+  CsvTable eval;             // eval.csv
+  CsvTable values;           // values.csv (value accuracy); no columns when the run has none
   std::string values_error;  // why values.csv could not be read ("" when it could, or is absent)
-  CsvTable updates;  // updates.csv (losses, α, policy entropy, KL); no columns when absent
+  CsvTable updates;          // updates.csv (losses, α, policy entropy, KL); no columns when absent
   std::string updates_error;  // why updates.csv could not be read ("" when it could, or is absent)
   // Wall time of all its training sessions from log.txt ("finished … in D", "stopped … after D");
   // NaN when a session has no duration (killed, or logged before durations were written).
@@ -67,7 +67,11 @@ struct GroupSummary {
   int n() const { return static_cast<int>(scores.size()); }
 };
 
-// Groups by (task, method), sorted by task then method.
+// Text order with numbers compared by value: "eta=5" < "eta=10", "0.25" < "0.3" < "1". A number
+// is a run of digits with at most one '.' between digits; ties fall back to plain text order.
+bool NaturalLess(const std::string& a, const std::string& b);
+
+// Groups by (task, method), sorted by task then method in NaturalLess order.
 std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
                                     int last);
 
@@ -92,7 +96,7 @@ DiffCi BootstrapDiff(const std::vector<double>& a, const std::vector<double>& b,
 
 struct Comparison {
   std::string task;
-  std::string a, b;    // methods, a < b by name
+  std::string a, b;    // methods, a before b in NaturalLess order
   DiffCi ci;           // of mean(a) − mean(b); meaningful only when valid
   bool valid = false;  // both methods have at least 2 seeds
 };
@@ -112,10 +116,10 @@ double RelativeBias(const RunData& run, const std::string& q_column, const std::
 struct ReportOptions {
   std::string metric = "true_episode_reward";
   int last = 5;
-  double values_from = 0;  // value-accuracy section: evaluations from this step on
+  double values_from = 0;    // value-accuracy section: evaluations from this step on
   std::string normalize_by;  // a method: each group's mean also as a % of its mean on the task
   BootstrapOptions bootstrap;
-  std::string command_line;  // printed in the report as the command that produced it
+  std::string command_line;           // printed in the report as the command that produced it
   std::vector<std::string> left_out;  // runs left out as unfinished (KeepFinished), listed
 };
 

@@ -102,6 +102,20 @@ TEST_F(ReportTest, GroupsBySeedWithSampleStd) {
   EXPECT_EQ(LoadRuns({(root_ / "runs").string(), runs[0].dir}).size(), 5u);
 }
 
+TEST(NaturalLess, ComparesNumbersByValue) {
+  EXPECT_TRUE(NaturalLess("eta=5", "eta=10"));
+  EXPECT_FALSE(NaturalLess("eta=10", "eta=5"));
+  EXPECT_TRUE(NaturalLess("eta=0.25", "eta=0.3"));
+  EXPECT_TRUE(NaturalLess("eta=0", "eta=0.1"));
+  EXPECT_TRUE(NaturalLess("eta=0.1", "eta=1"));
+  EXPECT_TRUE(NaturalLess("pebble", "seer"));         // plain text where there are no numbers
+  EXPECT_TRUE(NaturalLess("seer", "seer-alpha-kl"));  // a prefix first
+  EXPECT_FALSE(NaturalLess("seer", "seer"));
+  // Equal by value, different text: still a strict order, one way only.
+  EXPECT_NE(NaturalLess("eta=5", "eta=5.0"), NaturalLess("eta=5.0", "eta=5"));
+  EXPECT_TRUE(NaturalLess("run2.", "run10"));  // a '.' not followed by a digit ends the number
+}
+
 TEST(Bootstrap, ContainsTrueDifferenceAndIsReproducible) {
   // a ≈ 10 ± 1, b ≈ 5 ± 1 (5 seeds each): the CI of the difference holds 5 and excludes 0.
   const std::vector<double> a = {9.1, 10.4, 9.8, 10.9, 9.7}, b = {5.2, 4.1, 5.9, 4.8, 5.3};
@@ -233,20 +247,22 @@ TEST(Report, ParsesDurationsAndSessionsFromTheLog) {
       "finished 300 steps (180 this session) in 2m05s (1 steps/s); feedback ...\n";
   EXPECT_EQ(WallSecondsFromLog(two_sessions), 70 + 125);
   // A session that logged no duration (an older stop line, a kill) makes the total unknown.
-  EXPECT_TRUE(std::isnan(WallSecondsFromLog(
-      "train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n"
-      "stopped at step 120; checkpoint written\n"
-      "train t with m (agent dqn): steps 120..300, seed 1, feedback budget 0\n"
-      "finished 300 steps (180 this session) in 2m05s (1 steps/s)\n")));
-  EXPECT_TRUE(std::isnan(WallSecondsFromLog(
-      "train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n")));
+  EXPECT_TRUE(std::isnan(
+      WallSecondsFromLog("train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n"
+                         "stopped at step 120; checkpoint written\n"
+                         "train t with m (agent dqn): steps 120..300, seed 1, feedback budget 0\n"
+                         "finished 300 steps (180 this session) in 2m05s (1 steps/s)\n")));
+  EXPECT_TRUE(std::isnan(
+      WallSecondsFromLog("train t with m (agent dqn): steps 0..300, seed 1, feedback budget 0\n")));
 }
 
 TEST_F(ReportTest, ValueAccuracyAndWallTimeSections) {
   const std::string a = MakeRun("sokoban", "seer", "s1", {1, 2, 3});
   const std::string b = MakeRun("sokoban", "seer", "s2", {1, 2, 3});
-  WriteFileAtomic(a + "/values.csv", "step,states,mc_return,q_theta\n10,5,10,11\n20,5,10,9\n30,5,10,14\n");
-  WriteFileAtomic(b + "/values.csv", "step,states,mc_return,q_theta\n10,5,-4,-2\n20,5,nan,1\n30,5,-4,-6\n");
+  WriteFileAtomic(a + "/values.csv",
+                  "step,states,mc_return,q_theta\n10,5,10,11\n20,5,10,9\n30,5,10,14\n");
+  WriteFileAtomic(b + "/values.csv",
+                  "step,states,mc_return,q_theta\n10,5,-4,-2\n20,5,nan,1\n30,5,-4,-6\n");
   WriteFileAtomic(a + "/log.txt",
                   "train sokoban with seer (agent dqn): steps 0..30, seed 1, feedback budget 0\n"
                   "finished 30 steps (30 this session) in 1h00m00s (0 steps/s)\n");
@@ -263,7 +279,8 @@ TEST_F(ReportTest, ValueAccuracyAndWallTimeSections) {
   o.last = 1;
   const std::string md = WriteReport(runs, o, (root_ / "summary.md").string());
   // Mean of 13.3% and 0%, sample std 9.43%.
-  EXPECT_NE(md.find("| sokoban | seer | Q_θ vs MC return of r̂ or true r (greedy policy) | 2 | 6.67% | 9.43% |"),
+  EXPECT_NE(md.find("| sokoban | seer | Q_θ vs MC return of r̂ or true r (greedy policy) | 2 | "
+                    "6.67% | 9.43% |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| sokoban | seer | 1 of 2 | 1.00 | — |"), std::string::npos) << md;
@@ -334,18 +351,24 @@ TEST_F(ReportTest, PlotFromUpdates) {
 TEST_F(ReportTest, ByKeySplitsAMethodIntoGroups) {
   for (const char* eta : {"0.1", "6"}) {
     for (int s = 0; s < 2; ++s) {
-      const std::string dir = MakeRun("cheetah", "seer", std::string("eta") + eta + "_" +
-                                      std::to_string(s), {1.0 + s, 2.0 + s});
+      const std::string dir =
+          MakeRun("cheetah", "seer", std::string("eta") + eta + "_" + std::to_string(s),
+                  {1.0 + s, 2.0 + s});
       WriteFileAtomic(dir + "/config.yaml", std::string("task: cheetah\nmethod: seer\nseed: ") +
-                                                std::to_string(s) + "\nseer:\n  eta: " + eta + "\n");
+                                                std::to_string(s) + "\nseer:\n  eta: " + eta +
+                                                "\n");
     }
   }
+  // η = 10 sorts after η = 6 (by value, not as text).
+  const std::string ten = MakeRun("cheetah", "seer", "eta10", {3, 4});
+  WriteFileAtomic(ten + "/config.yaml", "task: cheetah\nmethod: seer\nseed: 0\nseer:\n  eta: 10\n");
   const auto runs = LoadRuns({(root_ / "runs").string()}, {"seer.eta"});
   const auto groups = Summarize(runs, "true_episode_reward", 1);
-  ASSERT_EQ(groups.size(), 2u);
+  ASSERT_EQ(groups.size(), 3u);
   EXPECT_EQ(groups[0].method, "seer seer.eta=0.1");
   EXPECT_EQ(groups[1].method, "seer seer.eta=6");
   EXPECT_EQ(groups[1].n(), 2);
+  EXPECT_EQ(groups[2].method, "seer seer.eta=10");
   // A key the config does not have is an error naming the file and the key.
   const std::string other = MakeRun("cheetah", "pebble", "p", {1, 2});
   ExpectErrorNaming([&] { LoadRuns({other}, {"seer.eta"}); }, "no key 'seer.eta'");
