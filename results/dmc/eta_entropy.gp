@@ -16,9 +16,9 @@ plot \
   'results/dmc/eta_entropy.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
   'results/dmc/eta_entropy.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer seer.eta=1.0', \
   'results/dmc/eta_entropy.dat' index 3 using 1:3:4 with filledcurves lc 4 notitle, \
-  'results/dmc/eta_entropy.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer seer.eta=10.0', \
+  'results/dmc/eta_entropy.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer seer.eta=5.0', \
   'results/dmc/eta_entropy.dat' index 4 using 1:3:4 with filledcurves lc 5 notitle, \
-  'results/dmc/eta_entropy.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer seer.eta=5.0', \
+  'results/dmc/eta_entropy.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer seer.eta=6.0', \
   'results/dmc/eta_entropy.dat' index 5 using 1:3:4 with filledcurves lc 6 notitle, \
-  'results/dmc/eta_entropy.dat' index 5 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 6 title 'seer seer.eta=6.0'
+  'results/dmc/eta_entropy.dat' index 5 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 6 title 'seer seer.eta=10.0'
 unset multiplot
