@@ -333,12 +333,14 @@ double FinalScore(const RunData& run, const std::string& metric, int last) {
 
 namespace {
 
+bool IsDigit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
+
 // The number starting at s[i] (a digit): digits, then optionally '.' and more digits.
 size_t NumberEnd(const std::string& s, size_t i) {
-  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
-  if (i + 1 < s.size() && s[i] == '.' && std::isdigit(static_cast<unsigned char>(s[i + 1]))) {
+  while (i < s.size() && IsDigit(s[i])) ++i;
+  if (i + 1 < s.size() && s[i] == '.' && IsDigit(s[i + 1])) {
     ++i;
-    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+    while (i < s.size() && IsDigit(s[i])) ++i;
   }
   return i;
 }
@@ -358,10 +360,9 @@ struct NaturalPairLess {
 }  // namespace
 
 bool NaturalLess(const std::string& a, const std::string& b) {
-  auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
   size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
-    if (digit(a[i]) && digit(b[j])) {
+    if (IsDigit(a[i]) && IsDigit(b[j])) {
       // Two numbers side by side: compare their values.
       const size_t ei = NumberEnd(a, i), ej = NumberEnd(b, j);
       const double va = std::strtod(a.substr(i, ei - i).c_str(), nullptr);
@@ -375,8 +376,8 @@ bool NaturalLess(const std::string& a, const std::string& b) {
       ++j;
     }
   }
-  if (i < a.size() || j < b.size()) return j < b.size() && i >= a.size();  // prefix first
-  return a < b;  // equal by value ("5" and "5.0"): keep a strict order
+  if (i == a.size() && j == b.size()) return a < b;  // equal by value ("5", "5.0"): by text
+  return i == a.size();                              // a prefix comes first
 }
 
 std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
