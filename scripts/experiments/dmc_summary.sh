@@ -20,5 +20,10 @@ if [ -d results/dmc/eta ]; then
   ./build/seer report results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --out $out/eta.md > /dev/null
   ./build/seer plot results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --out $out/eta.png > /dev/null
   ./build/seer plot results/dmc/eta --finished-at 100000 "${main[@]}" --by seer.eta --table updates.csv --metric entropy --out $out/eta_entropy.png > /dev/null
+  # The two smallest η against PEBBLE of the same seeds. PEBBLE does not use seer.eta: its
+  # group label shows the config's unused default (6).
+  ./build/seer report results/dmc/eta/eta0 results/dmc/eta/eta0.1 \
+    $runs/dmc-cheetah-run/pebble/seed{1,2,3} --finished-at 100000 --by seer.eta \
+    --out $out/eta_pebble.md > /dev/null
 fi
 echo "wrote the tables and plots under $out/"
