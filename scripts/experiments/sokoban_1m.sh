@@ -75,6 +75,16 @@ run_one() {
   [ -f "$dir/cputime.csv" ] || echo "started_utc,wall_s,cpu_s,exit,commit" > "$dir/cputime.csv"
   echo "$(date -u -d @"${t0%.*}" +%FT%TZ),$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'),$cpu,$rc,$COMMIT" >> "$dir/cputime.csv"
   echo "$(date -u +%FT%TZ) exit $rc $task $method $seed" >> "$root/driver.log"
+  # A finished run is committed at once (its raw outputs only; checkpoints are ignored by git).
+  if [ "$rc" = 0 ] && tail -n 1 "$dir/eval.csv" | grep -q "^$steps,"; then
+    for _ in 1 2 3 4 5 6 7 8 9 10; do
+      if { git add -- "$dir" && git commit -q -m "sokoban-1m: finished $task $method seed$seed" -- "$dir"; } \
+           >> "$root/driver.log" 2>&1; then
+        break
+      fi
+      sleep 5
+    done
+  fi
 }
 export -f run_one
 export root steps pin COMMIT
