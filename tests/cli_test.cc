@@ -189,6 +189,27 @@ TEST(Cli, ReportFinishedAtLeavesOutUnfinishedRuns) {
   EXPECT_NE(none.out.find("--finished-at"), std::string::npos) << none.out;
 }
 
+TEST(Cli, ReportWindowScoresAnAreaUnderTheCurve) {
+  const fs::path root = Temp("report_window");
+  const fs::path d = root / "runs" / "cheetah" / "seer" / "s1";
+  fs::create_directories(d);
+  std::FILE* f = std::fopen((d / "eval.csv").c_str(), "w");
+  std::fprintf(f, "step,true_episode_reward\n10,1\n20,3\n30,8\n");
+  std::fclose(f);
+  const std::string out = (root / "r.md").string(), runs = (root / "runs").string();
+  const Result r = RunSeer("report " + runs + " --window 10:20 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("| cheetah | seer | 1 | 2.00 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mean of its evaluations at steps 10–20"), std::string::npos) << r.out;
+  for (const char* bad : {"20:10", "10", "a:20", "10:"}) {
+    const Result e = RunSeer("report " + runs + " --window " + bad + " --out " + out);
+    EXPECT_NE(e.code, 0) << bad;
+    EXPECT_NE(e.out.find("--window"), std::string::npos) << e.out;
+  }
+  const Result both = RunSeer("report " + runs + " --window 10:20 --last 2 --out " + out);
+  EXPECT_NE(both.code, 0) << both.out;
+}
+
 TEST(Cli, LiveProgressLineOnATerminal) {
   // `script` (util-linux) runs the program on a pseudo-terminal.
   if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";

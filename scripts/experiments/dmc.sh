@@ -3,12 +3,13 @@
 # labels) × seer, pebble, sac × 5 seeds, the η sweep on cheetah run (η 0, 0.1, 1, 5, 10 ×
 # seeds 1–3), and the exploratory seer-alpha-kl × both tasks × 5 seeds; 100k steps each, two single-thread runs side by side. Resumable: a finished run is
 # skipped, a stopped one continues from its last checkpoint, a run without a checkpoint starts
-# again. PHASE=main or PHASE=eta runs one part only; JOBS sets the runs side by side (default 2).
+# again. PHASE=main, PHASE=eta or PHASE=eta01 (issue 18: η = 0.1 and 0 to 5 seeds on both
+# tasks) runs one part only; JOBS sets the runs side by side (default 2).
 # Do not start a second driver while one runs: two processes would share a run directory.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 steps=100000
-common="threads=1 train.steps=$steps train.checkpoint_keep=1 pref.feedback_every=8000 train.progress_seconds=600"
+common="threads=1 train.steps=$steps train.checkpoint_keep=2 pref.feedback_every=8000 train.progress_seconds=600"
 phase=${PHASE:-all}
 mkdir -p results/dmc
 exec 9> results/dmc/.driver.lock
@@ -31,6 +32,16 @@ eta_seed() {
     jobs+=("results/dmc/eta/eta$eta dmc-cheetah-run seer $1 $eta")
   done
 }
+# Issue 18: η = 0.1 (the continuous presets' new default) and η = 0 to 5 seeds on both tasks,
+# in the η sweep's layout (method seer with seer.eta given, as the sweep's runs).
+eta01_seed() {
+  for task in dmc-cheetah-run dmc-walker-walk; do
+    for eta in 0.1 0; do
+      if [ "$task" = dmc-cheetah-run ] && [ "$1" -le 3 ]; then continue; fi  # the sweep has them
+      jobs+=("results/dmc/eta/eta$eta $task seer $1 $eta")
+    done
+  done
+}
 # Order (PLAN.md changes 2, 3): main seed 1, η seed 1, seer-alpha-kl seed 1, main seeds 2-5,
 # η seeds 2-3, seer-alpha-kl seeds 2-5.
 case "$phase" in
@@ -41,7 +52,8 @@ case "$phase" in
     for s in 2 3 4 5; do alpha_seed $s; done ;;
   main) for s in 1 2 3 4 5; do main_seed $s; done ;;
   eta) for s in 1 2 3; do eta_seed $s; done ;;
-  *) echo "PHASE must be all, main or eta, got '$phase'" >&2; exit 2 ;;
+  eta01) for s in 1 2 3 4 5; do eta01_seed $s; done ;;
+  *) echo "PHASE must be all, main, eta or eta01, got '$phase'" >&2; exit 2 ;;
 esac
 
 run_one() {

@@ -30,7 +30,7 @@ run_one() {
   else
     rm -rf "$dir"
     nice -n 10 ./build/seer train task="$task" method="$method" seed="$seed" threads=1 \
-      train.steps=$steps train.checkpoint_keep=1 runs_dir=$root name="seed$seed" \
+      train.steps=$steps train.checkpoint_keep=2 runs_dir=$root name="seed$seed" \
       train.progress_seconds=600 >> "$root/driver.log" 2>&1
   fi
   echo "$(date -u +%FT%TZ) done $task $method $seed" >> "$root/driver.log"

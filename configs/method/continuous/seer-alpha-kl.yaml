@@ -1,7 +1,7 @@
 # SEER for continuous control with the KL in SAC's units (results/dmc/PLAN.md change 3; not the
 # paper's printed form): π̂ ∝ exp(Q_ξ / α) with SAC's current α, and the term η · α · KL(π ‖ π̂)
 # = η · E[α log π − Q_ξ], so the policy's entropy stays under SAC's temperature tuning. Otherwise
-# `seer`: λ = 0.05, Q_ξ with β = 6, η = 6, PEBBLE's schedule.
+# `seer`: λ = 0.05, Q_ξ with β = 6, η = 0.1 (decisions.md item 1), PEBBLE's schedule.
 agent:
   kind: sac
   update_every: 1
@@ -15,5 +15,5 @@ pref:
   reward_epochs: 50
 seer:
   q_xi: true
-  eta: 6.0
+  eta: 0.1
   tau_reg_alpha: true

@@ -12,4 +12,4 @@ pref:
   reward_epochs: 50
 seer:
   q_xi: true
-  eta: 6.0
+  eta: 0.1

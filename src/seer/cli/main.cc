@@ -12,6 +12,7 @@
 #include "seer/core/error.h"
 #include "seer/core/process.h"
 #include "seer/core/run_dir.h"
+#include "seer/core/source_info.h"
 #include "seer/envs/mujoco/video.h"
 #include "seer/envs/registry.h"
 #include "seer/envs/sokoban/sokoban.h"
@@ -29,11 +30,22 @@ constexpr int kExitInterrupted = 130;
 
 void OnSignal(int sig) { StopSignal().store(sig); }
 
+// Where the presets are: --config-dir, else $SEER_CONFIG_DIR, else an installed tree's
+// <prefix>/share/seer/configs beside <prefix>/bin/seer, else the source's configs/.
 std::string ConfigDir(const std::string& flag) {
   if (!flag.empty()) return flag;
   if (const char* env = std::getenv("SEER_CONFIG_DIR")) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "seer" / "configs";
+    if (std::filesystem::is_directory(installed / "method", ec)) return installed.string();
+  }
   return kSeerConfigDir;
 }
+
+// The runtime banner with the source the program was built from (every run logs it).
+std::string Banner() { return RuntimeBanner() + " | " + SourceDescription(); }
 
 int Train(const std::vector<std::string>& overrides, const std::string& resume,
           const std::string& config_dir, bool print_config) {
@@ -56,7 +68,8 @@ int Train(const std::vector<std::string>& overrides, const std::string& resume,
     RunDir dir = RunDir::Open(resume);
     const RunConfig saved = LoadResolvedConfig(dir.File("config.yaml"));
     SetThreads(saved.threads);
-    std::printf("%s\n", RuntimeBanner().c_str());
+    std::printf("%s\n", Banner().c_str());
+    dir.Log(Banner());
     trainer = Trainer::Resume(std::move(dir), steps);
   } else {
     std::string yaml, described;
@@ -66,11 +79,12 @@ int Train(const std::vector<std::string>& overrides, const std::string& resume,
       return 0;
     }
     SetThreads(config.threads);
-    std::printf("%s\n", RuntimeBanner().c_str());
+    std::printf("%s\n", Banner().c_str());
     std::printf("config:\n%s", described.c_str());
     if (config.name.empty()) config.name = DefaultRunName(config.seed);
     RunDir dir = RunDir::Create(config.runs_dir, config.task, config.method, config.name);
-    dir.Log(RuntimeBanner());
+    dir.Log(Banner());
+    yaml = std::string("# written by seer ") + kSeerVersion + ", " + SourceDescription() + "\n" + yaml;
     dir.Log("config:\n" + described);
     trainer = std::make_unique<Trainer>(config, std::move(dir), yaml);
   }
@@ -216,6 +230,8 @@ int Main(int argc, char** argv) {
   CLI::App app{"seer: preference-based reinforcement learning (SEER, PEBBLE and baselines)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("seer ") + kSeerVersion);
+  app.footer("Presets (configs/): " + ConfigDir("") +
+             "\n(--config-dir DIR or $SEER_CONFIG_DIR choose others)");
 
   std::vector<std::string> overrides;
   std::string resume, config_dir;
@@ -223,7 +239,8 @@ int Main(int argc, char** argv) {
   auto* train = app.add_subcommand("train", "train an agent: seer train key=value ...");
   train->add_option("overrides", overrides, "configuration as key=value (e.g. task=... seed=1)");
   train->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint");
-  train->add_option("--config-dir", config_dir, "folder of YAML presets (default: the source's configs/)");
+  train->add_option("--config-dir", config_dir,
+                    "folder of YAML presets (default: " + ConfigDir("") + ")");
   train->add_flag("--print-config", print_config, "print the resolved config and exit");
 
   auto* env = app.add_subcommand("env", "environments: list, show, play, video");
@@ -284,6 +301,11 @@ int Main(int argc, char** argv) {
       ->default_val(5)
       ->check(CLI::PositiveNumber);
   report->add_option("--seed", report_options.bootstrap.seed, "bootstrap seed")->default_val(0);
+  std::string report_window;
+  report->add_option("--window", report_window,
+                     "FROM:TO: score a run by the mean of its evaluations at steps FROM..TO (an "
+                     "area under the curve) instead of --last")
+      ->excludes(report->get_option("--last"));
   std::string plot_table = "eval.csv";
   plot->add_option("--table", plot_table, "run file the metric comes from")
       ->check(CLI::IsMember({"eval.csv", "values.csv", "updates.csv"}))
@@ -302,12 +324,30 @@ int Main(int argc, char** argv) {
   }
   if (report->parsed()) {
     report_options.metric = result_metric;
+    if (!report_window.empty()) {
+      // FROM:TO, two non-negative numbers with FROM ≤ TO.
+      const size_t colon = report_window.find(':');
+      char* end = nullptr;
+      bool ok = colon != std::string::npos;
+      if (ok) {
+        const std::string a = report_window.substr(0, colon), b = report_window.substr(colon + 1);
+        report_options.window_from = std::strtod(a.c_str(), &end);
+        ok = !a.empty() && *end == '\0';
+        report_options.window_to = std::strtod(b.c_str(), &end);
+        ok = ok && !b.empty() && *end == '\0' && report_options.window_from >= 0 &&
+             report_options.window_from <= report_options.window_to;
+      }
+      if (!ok) {
+        throw Error("--window: '" + report_window +
+                    "' is not FROM:TO (two steps, FROM ≤ TO, e.g. 10000:200000)");
+      }
+    }
     return ReportCommand(result_runs, result_by, result_finished_at, report_options, result_out,
                          argc, argv);
   }
   if (version->parsed()) {
     SetThreads(1);
-    std::printf("%s\n", RuntimeBanner().c_str());
+    std::printf("%s\n", Banner().c_str());
     return 0;
   }
   if (env->parsed()) {

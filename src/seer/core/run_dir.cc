@@ -72,18 +72,47 @@ std::optional<std::string> RunDir::LatestCheckpoint() const {
   return file;
 }
 
+namespace {
+// step_<N>.ckpt files of `dir` as (N, path), in increasing N.
+std::vector<std::pair<int64_t, fs::path>> StepCheckpoints(const std::string& dir) {
+  std::vector<std::pair<int64_t, fs::path>> ckpts;
+  if (!fs::is_directory(dir)) return ckpts;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("step_", 0) != 0 || e.path().extension() != ".ckpt") continue;
+    const std::string digits = f.substr(5, f.size() - 5 - 5);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    ckpts.emplace_back(std::stoll(digits), e.path());
+  }
+  std::sort(ckpts.begin(), ckpts.end());
+  return ckpts;
+}
+}  // namespace
+
+std::vector<RunDir::Candidate> RunDir::CheckpointCandidates() const {
+  std::vector<Candidate> out;
+  const std::string latest = checkpoint_dir() + "/LATEST";
+  std::string named;
+  if (fs::exists(latest)) {
+    std::string name = ReadTextFile(latest);
+    while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+    if (!name.empty()) {
+      named = checkpoint_dir() + "/" + name;
+      out.push_back({named, !fs::exists(named)});
+    }
+  }
+  const auto ckpts = StepCheckpoints(checkpoint_dir());
+  for (auto it = ckpts.rbegin(); it != ckpts.rend(); ++it) {
+    if (it->second.string() != named) out.push_back({it->second.string(), false});
+  }
+  return out;
+}
+
 void RunDir::CommitCheckpoint(const std::string& file, int keep) {
   const std::string name = fs::path(file).filename().string();
   WriteFileAtomic(checkpoint_dir() + "/LATEST", name + "\n");
   // Remove the oldest step_*.ckpt beyond `keep` (never the one just committed).
-  std::vector<std::pair<int64_t, fs::path>> ckpts;
-  for (const auto& e : fs::directory_iterator(checkpoint_dir())) {
-    const std::string f = e.path().filename().string();
-    if (f.rfind("step_", 0) == 0 && e.path().extension() == ".ckpt") {
-      ckpts.emplace_back(std::stoll(f.substr(5)), e.path());
-    }
-  }
-  std::sort(ckpts.begin(), ckpts.end());
+  const auto ckpts = StepCheckpoints(checkpoint_dir());
   for (size_t i = 0; i + keep < ckpts.size(); ++i) {
     if (ckpts[i].second.filename() != name) fs::remove(ckpts[i].second);
   }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace seer {
 
@@ -31,6 +32,14 @@ class RunDir {
 
   // Path of the newest complete checkpoint, if any.
   std::optional<std::string> LatestCheckpoint() const;
+  // Every checkpoint to try on resume, best first: the file LATEST names, then the other
+  // step_<N>.ckpt files from the highest N down. A LATEST naming a missing file adds that path
+  // with `missing` set, so that the caller can say so; other entries have it unset.
+  struct Candidate {
+    std::string path;
+    bool missing = false;
+  };
+  std::vector<Candidate> CheckpointCandidates() const;
   // Records `file` (inside checkpoints/) as the newest checkpoint and removes older ones beyond
   // the newest `keep`.
   void CommitCheckpoint(const std::string& file, int keep);

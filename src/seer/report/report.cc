@@ -88,6 +88,9 @@ RunData LoadRun(const fs::path& dir, const std::vector<std::string>& by) {
       run.updates_error = e.what();
     }
   }
+  if (fs::is_regular_file(dir / "random_baseline.csv")) {
+    run.random_baseline = ReadCsv((dir / "random_baseline.csv").string());
+  }
   if (fs::is_regular_file(dir / "log.txt")) {
     run.wall_seconds = WallSecondsFromLog(ReadTextFile((dir / "log.txt").string()));
   }
@@ -331,6 +334,29 @@ double FinalScore(const RunData& run, const std::string& metric, int last) {
   return s / static_cast<double>(rows.size() - from);
 }
 
+double WindowScore(const RunData& run, const std::string& metric, double from, double to) {
+  const int col = MetricColumn(run, metric);
+  const int step_col = run.eval.Column("step");
+  double s = 0;
+  int n = 0;
+  for (const auto& row : run.eval.rows) {
+    if (row[step_col] >= from && row[step_col] <= to) {
+      s += row[col];
+      ++n;
+    }
+  }
+  if (n == 0) {
+    throw Error("'" + run.dir + "/eval.csv': no evaluation at steps " + CsvNumber(from) + "–" +
+                CsvNumber(to));
+  }
+  return s / n;
+}
+
+double RunScore(const RunData& run, const std::string& metric, const ScoreRule& rule) {
+  return rule.windowed() ? WindowScore(run, metric, rule.from, rule.to)
+                         : FinalScore(run, metric, rule.last);
+}
+
 namespace {
 
 bool IsDigit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
@@ -381,14 +407,14 @@ bool NaturalLess(const std::string& a, const std::string& b) {
 }
 
 std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
-                                    int last) {
+                                    const ScoreRule& rule) {
   std::map<std::pair<std::string, std::string>, GroupSummary, NaturalPairLess> groups;
   for (const auto& r : runs) {
     GroupSummary& g = groups[{r.task, r.method}];
     g.task = r.task;
     g.method = r.method;
     g.runs.push_back(r.dir);
-    g.scores.push_back(FinalScore(r, metric, last));
+    g.scores.push_back(RunScore(r, metric, rule));
   }
   std::vector<GroupSummary> out;
   for (auto& [key, g] : groups) {
@@ -444,7 +470,8 @@ std::vector<Comparison> CompareMethods(const std::vector<GroupSummary>& groups,
 std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& options,
                         const std::string& out_md) {
   SEER_CHECK(!runs.empty()) << "no runs to report";
-  const auto groups = Summarize(runs, options.metric, options.last);
+  const ScoreRule rule{options.last, options.window_from, options.window_to};
+  const auto groups = Summarize(runs, options.metric, rule);
   const auto pairs = CompareMethods(groups, options.bootstrap);
   const int pct = static_cast<int>(std::lround(options.bootstrap.level * 100));
   auto verdict = [](const Comparison& c) -> std::string {
@@ -463,9 +490,15 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
     for (const auto& d : options.left_out) md << " `" << d << "`";
     md << "\n\n";
   }
-  md << "Metric `" << options.metric << "`. A run's final score is the mean of its last "
-     << options.last << " evaluations; each group shows the mean and the sample std (n − 1) of "
-     << "its runs' final scores.\n\n";
+  md << "Metric `" << options.metric << "`. ";
+  if (rule.windowed()) {
+    md << "A run's score is the mean of its evaluations at steps " << CsvNumber(rule.from) << "–"
+       << CsvNumber(rule.to) << " (the area under its learning curve over that window, per "
+       << "evaluation)";
+  } else {
+    md << "A run's final score is the mean of its last " << options.last << " evaluations";
+  }
+  md << "; each group shows the mean and the sample std (n − 1) of its runs' scores.\n\n";
   // Optionally each group's mean as a share of a reference method's mean on the same task.
   // The reference is the group whose method is the named one (its name before any --by suffix).
   std::map<std::string, double> reference;
@@ -570,7 +603,7 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
      << "|---|---|---|---:|---:|---:|---|\n";
   for (const auto& r : runs) {
     md << "| " << Cell(r.task) << " | " << Cell(r.method) << " | " << Cell(r.seed) << " | "
-       << r.eval.rows.size() << " | " << Fmt(FinalScore(r, options.metric, options.last)) << " | "
+       << r.eval.rows.size() << " | " << Fmt(RunScore(r, options.metric, rule)) << " | "
        << (std::isfinite(r.wall_seconds) ? Fmt(r.wall_seconds / 3600) : std::string("—")) << " | "
        << Cell(r.dir) << " |\n";
   }
@@ -635,10 +668,27 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
     std::string method;
     int index;
   };
-  std::vector<std::pair<std::string, std::vector<Line>>> panels;
+  struct Panel {
+    std::string task;
+    std::vector<Line> lines;
+    double random = NAN;  // the random policy's score, when the task's runs have one
+  };
+  std::vector<Panel> panels;
   int index = 0;
   for (const auto& [task, methods] : tasks) {
     panels.push_back({task, {}});
+    if (from_eval) {
+      std::vector<double> random;
+      for (const auto& [method, group] : methods) {
+        for (const RunData* r : group) {
+          const int col = r->random_baseline.Column(options.metric);
+          if (col >= 0 && !r->random_baseline.rows.empty()) {
+            random.push_back(r->random_baseline.rows[0][col]);
+          }
+        }
+      }
+      if (!random.empty()) panels.back().random = Mean(random);
+    }
     for (const auto& [method, group] : methods) {
       std::map<double, std::vector<double>> by_step;  // step → one value per run
       for (const RunData* r : group) {
@@ -669,7 +719,7 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                     group.front()->dir + "')");
       }
       dat << "\n\n";
-      panels.back().second.push_back({method, index++});
+      panels.back().lines.push_back({method, index++});
     }
   }
 
@@ -686,8 +736,12 @@ void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
      << "set key top left noenhanced\nset grid\nset xlabel 'step'\n"
      << "set ylabel " << GpQuote(options.metric) << " noenhanced\n"
      << "set style fill transparent solid 0.2 noborder\n";
-  for (const auto& [task, lines] : panels) {
+  for (const auto& [task, lines, random] : panels) {
     gp << "set title " << GpQuote(task) << " noenhanced\nplot \\\n";
+    if (std::isfinite(random)) {
+      gp << "  " << CsvNumber(random) << " with lines dt 2 lw 2 lc rgb 'black' title "
+         << GpQuote("uniform random policy (" + Fmt(random) + ")") << ", \\\n";
+    }
     for (size_t i = 0; i < lines.size(); ++i) {
       const int color = static_cast<int>(i) + 1;
       gp << "  " << GpQuote(dat_path) << " index " << lines[i].index

@@ -32,6 +32,9 @@ struct RunData {
   // Wall time of all its training sessions from log.txt ("finished … in D", "stopped … after D");
   // NaN when a session has no duration (killed, or logged before durations were written).
   double wall_seconds = NAN;
+  // random_baseline.csv: a uniform random policy on the same held-out episodes (columns named as
+  // in eval.csv); no columns when the run has none.
+  CsvTable random_baseline;
 };
 
 // Parses FormatDuration's text ("1h02m03s", "5m34s", "26s"); NaN when it is not one.
@@ -57,6 +60,21 @@ std::vector<RunData> KeepFinished(std::vector<RunData> runs, double step,
 // seer::Error naming the file when the column is missing or there are no rows.
 double FinalScore(const RunData& run, const std::string& metric, int last);
 
+// Mean of `metric` over the evaluations with from ≤ step ≤ to: the area under the learning curve
+// per evaluation over that window. Throws seer::Error naming the file when the column is missing
+// or no evaluation lies in the window.
+double WindowScore(const RunData& run, const std::string& metric, double from, double to);
+
+// How a run is scored: the mean of its last `last` evaluations, or, when `from` and `to` are set
+// (not NaN), its WindowScore over [from, to].
+struct ScoreRule {
+  int last = 5;
+  double from = NAN;
+  double to = NAN;
+  bool windowed() const { return !std::isnan(from) && !std::isnan(to); }
+};
+double RunScore(const RunData& run, const std::string& metric, const ScoreRule& rule);
+
 struct GroupSummary {
   std::string task;
   std::string method;
@@ -73,7 +91,7 @@ bool NaturalLess(const std::string& a, const std::string& b);
 
 // Groups by (task, method), sorted by task then method in NaturalLess order.
 std::vector<GroupSummary> Summarize(const std::vector<RunData>& runs, const std::string& metric,
-                                    int last);
+                                    const ScoreRule& rule);
 
 struct BootstrapOptions {
   int resamples = 10000;
@@ -116,6 +134,8 @@ double RelativeBias(const RunData& run, const std::string& q_column, const std::
 struct ReportOptions {
   std::string metric = "true_episode_reward";
   int last = 5;
+  double window_from = NAN;  // with window_to: score runs by WindowScore instead of `last`
+  double window_to = NAN;
   double values_from = 0;    // value-accuracy section: evaluations from this step on
   std::string normalize_by;  // a method: each group's mean also as a % of its mean on the task
   BootstrapOptions bootstrap;
@@ -142,7 +162,8 @@ struct PlotOptions {
 // Writes <stem>.dat (the curves) and <stem>.gp (the gnuplot script) next to `out_png`, then runs
 // gnuplot (pngcairo terminal). Throws seer::Error when gnuplot is missing or fails, or when a
 // group's runs share no evaluation step. With table values.csv, runs without that file are left
-// out (an error when none has it).
+// out (an error when none has it). From eval.csv, a task whose runs have random_baseline.csv with
+// the metric also gets a dashed line at the random policy's score (the mean over those runs).
 void PlotCurves(const std::vector<RunData>& runs, const PlotOptions& options,
                 const std::string& out_png);
 

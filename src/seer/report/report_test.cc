@@ -76,6 +76,17 @@ TEST_F(ReportTest, FinalScoreIsMeanOfLastEvaluations) {
   EXPECT_DOUBLE_EQ(FinalScore(runs[0], "true_episode_reward", 2), 4.5);
   EXPECT_DOUBLE_EQ(FinalScore(runs[0], "true_episode_reward", 100), 115.0 / 6);
   EXPECT_DOUBLE_EQ(FinalScore(runs[0], "success_rate", 5), 0.03);
+  // A window of steps (an area under the curve): steps 20–40 hold 1, 2, 3.
+  EXPECT_DOUBLE_EQ(WindowScore(runs[0], "true_episode_reward", 20, 40), 2.0);
+  EXPECT_DOUBLE_EQ(WindowScore(runs[0], "true_episode_reward", 0, 1e9), 115.0 / 6);
+  EXPECT_DOUBLE_EQ(RunScore(runs[0], "true_episode_reward", ScoreRule{5, 10, 20}), 50.5);
+  EXPECT_DOUBLE_EQ(RunScore(runs[0], "true_episode_reward", ScoreRule{2}), 4.5);
+  try {
+    WindowScore(runs[0], "true_episode_reward", 61, 100);
+    FAIL() << "an empty window has no score";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no evaluation at steps 61–100"), std::string::npos);
+  }
 }
 
 TEST_F(ReportTest, GroupsBySeedWithSampleStd) {
@@ -87,7 +98,7 @@ TEST_F(ReportTest, GroupsBySeedWithSampleStd) {
   MakeRun("walker", "seer", "s1", {7});
   const auto runs = LoadRuns({(root_ / "runs").string()});
   ASSERT_EQ(runs.size(), 5u);
-  const auto groups = Summarize(runs, "true_episode_reward", 5);
+  const auto groups = Summarize(runs, "true_episode_reward", ScoreRule{5});
   ASSERT_EQ(groups.size(), 3u);
   EXPECT_EQ(groups[0].task, "cheetah");
   EXPECT_EQ(groups[0].method, "pebble");
@@ -185,6 +196,29 @@ TEST_F(ReportTest, PlotWritesPng) {
   EXPECT_NE(dat.find("20 2.5 1.79"), std::string::npos) << dat;  // step 20: mean of 2, 3
   EXPECT_EQ(dat.find("\n40 5 "), std::string::npos) << dat;      // step 40: one pebble run only
   EXPECT_TRUE(fs::is_regular_file(root_ / "plots" / "curves.gp"));
+}
+
+// random_baseline.csv: the task's panel gets a dashed line at the random policy's mean score
+// over the runs that have one; a task without any gets none.
+TEST_F(ReportTest, PlotDrawsTheRandomPolicyLine) {
+  if (FindProgramForTest("gnuplot").empty()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path a = MakeRun("sokoban", "seer", "s1", {1, 2, 3});
+  const fs::path b = MakeRun("sokoban", "seer", "s2", {2, 3, 4});
+  MakeRun("cheetah", "seer", "s1", {1, 2, 3});
+  WriteFileAtomic((a / "random_baseline.csv").string(),
+                  std::string("episodes,true_episode_reward,success_rate\n10,-3,0.25\n"));
+  WriteFileAtomic((b / "random_baseline.csv").string(),
+                  std::string("episodes,true_episode_reward,success_rate\n10,-2,0.75\n"));
+  const auto runs = LoadRuns({(root_ / "runs").string()});
+  PlotCurves(runs, {}, (root_ / "c.png").string());
+  const std::string gp = ReadTextFile((root_ / "c.gp").string());
+  EXPECT_NE(gp.find("-2.5 with lines dt 2"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("uniform random policy (-2.50)"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("with lines dt 2"), gp.rfind("with lines dt 2")) << "one line only: " << gp;
+  PlotOptions o;
+  o.metric = "success_rate";
+  PlotCurves(runs, o, (root_ / "s.png").string());
+  EXPECT_NE(ReadTextFile((root_ / "s.gp").string()).find("0.5 with lines dt 2"), std::string::npos);
 }
 
 TEST_F(ReportTest, MissingGnuplotIsAClearError) {
@@ -363,7 +397,7 @@ TEST_F(ReportTest, ByKeySplitsAMethodIntoGroups) {
   const std::string ten = MakeRun("cheetah", "seer", "eta10", {3, 4});
   WriteFileAtomic(ten + "/config.yaml", "task: cheetah\nmethod: seer\nseed: 0\nseer:\n  eta: 10\n");
   const auto runs = LoadRuns({(root_ / "runs").string()}, {"seer.eta"});
-  const auto groups = Summarize(runs, "true_episode_reward", 1);
+  const auto groups = Summarize(runs, "true_episode_reward", ScoreRule{1});
   ASSERT_EQ(groups.size(), 3u);
   EXPECT_EQ(groups[0].method, "seer seer.eta=0.1");
   EXPECT_EQ(groups[1].method, "seer seer.eta=6");

@@ -97,7 +97,7 @@ void Bind(ConfigBinder& b, RunConfig& c) {
 
 std::vector<std::string> MethodPresets(const std::string& config_dir) {
   std::vector<std::string> names;
-  for (const fs::path dir : {fs::path(config_dir) / "method",
+  for (const fs::path& dir : {fs::path(config_dir) / "method",
                              fs::path(config_dir) / "method" / "continuous"}) {
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir)) {

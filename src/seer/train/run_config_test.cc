@@ -32,6 +32,30 @@ TEST(RunConfig, DefaultsAndOverrides) {
   EXPECT_FALSE(d.seer.graph);
 }
 
+// decisions.md item 1 (revised): continuous SEER presets default to η = 0.1, `seer-eta6` keeps
+// the paper's printed 6, and the discrete presets keep η = 6 for this wave.
+TEST(RunConfig, EtaDefaultsPerActionSpace) {
+  for (const char* m : {"seer", "seer-no-smoothing", "seer-td3", "seer-alpha-kl"}) {
+    const RunConfig c =
+        ComposeRunConfig(ConfigDir(), {"task=dmc-cheetah-run", std::string("method=") + m});
+    EXPECT_DOUBLE_EQ(c.seer.eta, 0.1) << m;
+    EXPECT_TRUE(c.seer.q_xi) << m;
+  }
+  const RunConfig eta6 =
+      ComposeRunConfig(ConfigDir(), {"task=dmc-walker-walk", "method=seer-eta6"});
+  EXPECT_DOUBLE_EQ(eta6.seer.eta, 6.0);
+  EXPECT_DOUBLE_EQ(eta6.pref.label_smoothing, 0.05);
+  EXPECT_DOUBLE_EQ(
+      ComposeRunConfig(ConfigDir(), {"task=dmc-cheetah-run", "method=seer-no-reg"}).seer.eta, 0.0);
+  for (const char* m : {"seer", "seer-no-smoothing", "seer-sac"}) {
+    EXPECT_DOUBLE_EQ(
+        ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", std::string("method=") + m})
+            .seer.eta,
+        6.0)
+        << m;
+  }
+}
+
 TEST(RunConfig, UnknownTaskAndMethod) {
   try {
     ComposeRunConfig(ConfigDir(), {"task=sokoban-push-5x5-3"});

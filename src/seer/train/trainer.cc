@@ -249,24 +249,75 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
   if (!resolved_yaml.empty()) {
     WriteFileAtomic(run_dir_.File("config.yaml"), resolved_yaml);
     OpenMetrics(std::nullopt);
+    RandomBaseline();
+  } else if (std::filesystem::exists(run_dir_.File(kRandomBaselineFile))) {
+    const CsvTable t = ReadCsv(run_dir_.File(kRandomBaselineFile));
+    const int col = t.Column("true_episode_reward");
+    if (col >= 0 && !t.rows.empty()) random_return_ = t.rows[0][col];
   }
+}
+
+void Trainer::RandomBaseline() {
+  // A uniform random policy on the held-out episodes that every evaluation uses: the floor a
+  // run must clear to have learned anything. Its own stream, so the run's draws are unchanged.
+  Rng rng = Rng(static_cast<uint64_t>(config_.seed)).Derive("random-baseline");
+  const EvalResult r =
+      Evaluate(*eval_env_, *parts_->random_agent, config_.train.eval_episodes, rng);
+  WriteFileAtomic(run_dir_.File(kRandomBaselineFile),
+                  "episodes,true_episode_reward,success_rate\n" +
+                      std::to_string(config_.train.eval_episodes) + "," +
+                      CsvNumber(r.mean_return) + "," + CsvNumber(r.success_rate) + "\n");
+  random_return_ = r.mean_return;
+  char buf[160];
+  std::snprintf(buf, sizeof(buf),
+                "a uniform random policy on the %d held-out episodes: return %.3f, success %.2f",
+                config_.train.eval_episodes, r.mean_return, r.success_rate);
+  Say(buf);
 }
 
 Trainer::~Trainer() = default;
 
 std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> new_steps) {
   RunConfig config = LoadResolvedConfig(run_dir.File("config.yaml"));
-  const auto ckpt = run_dir.LatestCheckpoint();
-  if (!ckpt) {
+  const auto candidates = run_dir.CheckpointCandidates();
+  if (candidates.empty()) {
     throw Error("--resume: '" + run_dir.path() + "' has no checkpoint yet; start it again instead");
+  }
+  // The newest checkpoint whose every entry reads back with its checksum; the damaged ones
+  // before it are named and set aside.
+  std::optional<ArchiveReader> archive;
+  std::vector<std::string> tried, damaged;
+  for (const auto& c : candidates) {
+    if (c.missing) {
+      tried.push_back(c.path + ": named by checkpoints/LATEST but missing");
+      continue;
+    }
+    try {
+      archive = ArchiveReader::Load(c.path);
+      break;
+    } catch (const Error& e) {
+      tried.push_back(c.path + ": " + e.what());
+      damaged.push_back(c.path);
+    }
+  }
+  if (!archive) {
+    std::string list;
+    for (const auto& t : tried) list += "\n  " + t;
+    throw Error("--resume: no intact checkpoint in '" + run_dir.path() + "'; tried:" + list);
   }
   if (new_steps) config.train.steps = *new_steps;
   auto t = std::unique_ptr<Trainer>(new Trainer(config, std::move(run_dir), ""));
-  t->LoadCheckpoint(*ckpt);
+  for (const auto& line : tried) t->Say("skipped checkpoint " + line);
+  for (const auto& path : damaged) {
+    std::error_code ec;
+    std::filesystem::rename(path, path + ".damaged", ec);
+  }
+  t->LoadCheckpoint(*archive);
   t->OpenMetrics(t->step_);
   t->resumed_at_ = t->step_;
-  t->Say("resumed from " + *ckpt + " at step " + std::to_string(t->step_) +
+  t->Say("resumed from " + archive->path() + " at step " + std::to_string(t->step_) +
          "; steps after it are run again");
+  if (!tried.empty()) t->run_dir_.CommitCheckpoint(archive->path(), config.train.checkpoint_keep);
   return t;
 }
 
@@ -777,9 +828,9 @@ void Trainer::SaveCheckpoint() {
   run_dir_.CommitCheckpoint(file, config_.train.checkpoint_keep);
 }
 
-void Trainer::LoadCheckpoint(const std::string& path) {
+void Trainer::LoadCheckpoint(const ArchiveReader& a) {
   Parts& p = *parts_;
-  const ArchiveReader a = ArchiveReader::Load(path);
+  const std::string& path = a.path();
   ByteReader r(a.Get("trainer"), "checkpoint '" + path + "' entry 'trainer'");
   step_ = r.Get<int64_t>();
   episode_ = r.Get<int64_t>();
@@ -851,7 +902,7 @@ Trainer::Outcome Trainer::Run() {
   const auto start = std::chrono::steady_clock::now();
   const int64_t start_step = step_;
   const int64_t budget = config_.pref.enabled ? config_.pref.budget : 0;
-  char buf[320];
+  char buf[400];
   std::snprintf(buf, sizeof(buf),
                 "train %s with %s (agent %s): steps %ld..%ld, seed %ld, feedback budget %ld",
                 config_.task.c_str(), config_.method.c_str(), config_.agent.kind.c_str(), step_,
@@ -893,11 +944,12 @@ Trainer::Outcome Trainer::Run() {
   std::snprintf(buf, sizeof(buf),
                 "finished %ld steps (%ld this session) in %s (%.0f steps/s); feedback %ld labels "
                 "of %ld asked (budget %ld); final evaluation return %.3f over %d held-out "
-                "episodes; run directory %s",
+                "episodes (a uniform random policy: %.3f); run directory %s",
                 step_, step_ - start_step, FormatDuration(wall).c_str(),
                 wall > 0 ? (step_ - start_step) / wall : 0.0, p.labeled_feedback,
                 p.total_feedback, budget, last_eval_return_.value_or(NAN),
-                config_.train.eval_episodes, run_dir_.path().c_str());
+                config_.train.eval_episodes, random_return_.value_or(NAN),
+                run_dir_.path().c_str());
   Say(buf);
   return Outcome::kFinished;
 }

@@ -28,6 +28,8 @@
 
 namespace seer {
 
+class ArchiveReader;
+
 // Set by SIGINT/SIGTERM handlers; the trainer checkpoints and stops at the next step.
 std::atomic<int>& StopSignal();
 
@@ -50,6 +52,9 @@ struct EvalTrace {
 EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* trace = nullptr,
                     const std::vector<uint64_t>* seeds = nullptr);
 
+// The run file with the uniform random policy's score on the held-out episodes (docs/formats.md).
+inline constexpr const char* kRandomBaselineFile = "random_baseline.csv";
+
 class Trainer {
  public:
   enum class Outcome { kFinished, kInterrupted };
@@ -57,7 +62,10 @@ class Trainer {
   // A new run writing to `run_dir`.
   Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml);
   ~Trainer();
-  // Resumes the run in `run_dir` from its latest checkpoint.
+  // Resumes the run in `run_dir` from its newest intact checkpoint. A damaged newest one
+  // (truncated, failing its checksum, or named by LATEST but missing) is reported, renamed to
+  // <name>.damaged so that the rotation never keeps it, and the next older one is tried; the
+  // CSVs roll back to the step resumed from. Throws, listing every file tried, if none is intact.
   static std::unique_ptr<Trainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps);
 
   Outcome Run();
@@ -83,8 +91,10 @@ class Trainer {
   void ContinuousValueAccuracy();
   bool WritesValues() const;
   void WriteUpdateStats();
+  // Evaluates the uniform random policy on the held-out episodes, writes random_baseline.csv.
+  void RandomBaseline();
   void SaveCheckpoint();
-  void LoadCheckpoint(const std::string& path);
+  void LoadCheckpoint(const ArchiveReader& a);
   void Say(const std::string& line);
   bool FeedbackDue() const;
 
@@ -98,6 +108,7 @@ class Trainer {
   // Updates that reported each stat this period (Q_ξ's and the KL skip the unsupervised phase,
   // TD3's actor loss its delayed steps): the logged mean is sum / count.
   std::map<std::string, int64_t> update_stat_counts_;
+  std::optional<double> random_return_;  // the random policy's held-out return (random_baseline.csv)
   int64_t update_count_ = 0;
   std::vector<std::string> update_columns_;
   std::optional<int64_t> resumed_at_;

@@ -44,6 +44,18 @@ TEST(Trainer, WritesCompleteRunDirectory) {
   for (const char* f : {"config.yaml", "train.csv", "eval.csv", "log.txt", "checkpoints/LATEST"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
+  // The random policy's score on the same 3 held-out episodes, written at the start.
+  const CsvTable random = ReadCsv((dir / "random_baseline.csv").string());
+  ASSERT_EQ(random.rows.size(), 1u);
+  EXPECT_EQ(random.rows[0][random.Column("episodes")], 3);
+  EXPECT_GE(random.rows[0][random.Column("true_episode_reward")], -12.0 - 1e-9);
+  EXPECT_LE(random.rows[0][random.Column("success_rate")], 1.0);
+  const std::string log = ReadTextFile((dir / "log.txt").string());
+  EXPECT_NE(log.find("a uniform random policy on the 3 held-out episodes: return "),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("(a uniform random policy: "), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(dir / "curves.png") || log.find("no plot:") != std::string::npos);
   const CsvTable eval = ReadCsv((dir / "eval.csv").string());
   ASSERT_EQ(eval.rows.size(), 3u);
   EXPECT_EQ(eval.rows[0][eval.Column("step")], 1000);
@@ -106,6 +118,67 @@ const std::vector<std::string> kSmallSeer = {
     "train.eval_every=800"};
 
 std::string Read(const fs::path& p) { return ReadTextFile(p.string()); }
+
+// Resume past a damaged newest checkpoint: a truncated file, a flipped bit and a LATEST naming a
+// missing file each fall back to step_1000.ckpt, say so, and still end bit-identical.
+TEST(Trainer, ResumeSkipsDamagedNewestCheckpoint) {
+  const auto root = Root("damaged");
+  NewRun(root, "full")->Run();
+  const fs::path base = root / "sokoban-push-5x5-1" / "random";
+  enum class Damage { kTruncate, kFlipBit, kMissing };
+  int i = 0;
+  for (Damage damage : {Damage::kTruncate, Damage::kFlipBit, Damage::kMissing}) {
+    const std::string name = "cut" + std::to_string(i++);
+    NewRun(root, name, {"train.steps=1500"})->Run();
+    const fs::path ckpt = base / name / "checkpoints" / "step_1500.ckpt";
+    ASSERT_TRUE(fs::exists(ckpt));
+    std::vector<uint8_t> bytes = ReadFile(ckpt.string());
+    if (damage == Damage::kTruncate) {
+      bytes.resize(bytes.size() / 2);
+      WriteFileAtomic(ckpt.string(), bytes);
+    } else if (damage == Damage::kFlipBit) {
+      bytes[bytes.size() - 100] ^= 0x10;
+      WriteFileAtomic(ckpt.string(), bytes);
+    } else {
+      fs::remove(ckpt);
+    }
+    auto r = Trainer::Resume(RunDir::Open((base / name).string()), 3000);
+    EXPECT_EQ(r->step(), 1000) << name;
+    ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
+    EXPECT_EQ(Read(base / "full/train.csv"), Read(base / name / "train.csv")) << name;
+    EXPECT_EQ(Read(base / "full/eval.csv"), Read(base / name / "eval.csv")) << name;
+    const std::string log = Read(base / name / "log.txt");
+    EXPECT_NE(log.find("skipped checkpoint " + ckpt.string()), std::string::npos) << log;
+    EXPECT_NE(log.find("resumed from " + (base / name / "checkpoints/step_1000.ckpt").string()),
+              std::string::npos)
+        << log;
+    if (damage == Damage::kMissing) {
+      EXPECT_NE(log.find("named by checkpoints/LATEST but missing"), std::string::npos) << log;
+    } else {
+      EXPECT_TRUE(fs::exists(ckpt.string() + ".damaged")) << name;  // kept aside, out of rotation
+    }
+  }
+  // No intact checkpoint: the error lists every file tried, and nothing is changed.
+  const std::string name = "none";
+  NewRun(root, name, {"train.steps=1500"})->Run();
+  const std::string before = Read(base / name / "eval.csv");
+  for (const char* f : {"step_1000.ckpt", "step_1500.ckpt"}) {
+    const fs::path ckpt = base / name / "checkpoints" / f;
+    std::vector<uint8_t> bytes = ReadFile(ckpt.string());
+    bytes.resize(10);
+    WriteFileAtomic(ckpt.string(), bytes);
+  }
+  try {
+    Trainer::Resume(RunDir::Open((base / name).string()), 3000);
+    FAIL() << "resumed without an intact checkpoint";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no intact checkpoint"), std::string::npos) << what;
+    EXPECT_NE(what.find("step_1500.ckpt"), std::string::npos) << what;
+    EXPECT_NE(what.find("step_1000.ckpt"), std::string::npos) << what;
+  }
+  EXPECT_EQ(before, Read(base / name / "eval.csv"));
+}
 
 TEST(Trainer, SeerRunIsDeterministic) {
   const auto root = Root("seer_determinism");
