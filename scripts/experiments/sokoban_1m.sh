@@ -67,10 +67,14 @@ run_one() {
   local t0 rc=0
   t0=$(date +%s.%N)
   nice -n 10 "$pin/build/seer" train "${args[@]}" >> "$root/driver.log" 2>&1 || rc=$?
-  # bash's `times`, second line: the children's user and system CPU time (getrusage).
-  local cpu
-  cpu=$(times | tail -n 1 | awk '{ split($1,u,"m"); split($2,s,"m");
+  # bash's `times`, second line: the children's user and system CPU time (getrusage). It must
+  # run in this shell, not in a pipeline's subshell (whose children are none).
+  local cpu tfile
+  tfile=$(mktemp)
+  times > "$tfile"
+  cpu=$(tail -n 1 "$tfile" | awk '{ split($1,u,"m"); split($2,s,"m");
         printf "%.1f", u[1]*60 + u[2] + s[1]*60 + s[2] }')
+  rm -f "$tfile"
   mkdir -p "$dir"
   [ -f "$dir/cputime.csv" ] || echo "started_utc,wall_s,cpu_s,exit,commit" > "$dir/cputime.csv"
   echo "$(date -u -d @"${t0%.*}" +%FT%TZ),$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'),$cpu,$rc,$COMMIT" >> "$dir/cputime.csv"
