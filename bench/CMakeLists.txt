@@ -25,5 +25,5 @@ target_compile_definitions(loop_bench PRIVATE SEER_CONFIG_DIR="${SEER_CONFIG_DIR
 target_precompile_headers(loop_bench REUSE_FROM seer_torch_pch)
 
 add_executable(sac_bench sac_bench.cc)
-target_link_libraries(sac_bench PRIVATE seer_rl seer_qhat_continuous benchmark::benchmark)
+target_link_libraries(sac_bench PRIVATE seer_rl seer_qhat_continuous seer_replay_buffer benchmark::benchmark)
 target_precompile_headers(sac_bench REUSE_FROM seer_torch_pch)

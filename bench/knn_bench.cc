@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "bench_common.h"
 #include "seer/core/process.h"
 #include "seer/core/rng.h"
 #include "seer/nn/runtime.h"
@@ -80,8 +81,9 @@ BENCHMARK(BM_KnnEntropy)
 }  // namespace
 
 int main(int argc, char** argv) {
+  seer::bench::ParseThreads(&argc, argv);
   seer::ConfigureProcess();
-  seer::SetThreads(1);
+  seer::SetThreads(seer::bench::Threads());
   std::printf("%s\n", seer::RuntimeBanner().c_str());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

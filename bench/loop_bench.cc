@@ -1,115 +1,143 @@
-// Whole-loop throughput: environment steps per second of `seer train` for seer (DQN + graph +
-// KL), pebble-dqn (the same backbone without SEER's parts) and pebble (SAC-discrete), on
-// sokoban-push-5x5-1 at the paper's discrete settings (batch 256, an update every 4 steps, a
-// session every 2000 steps), 1 thread. Prints each method's steps/s and seer's overhead over
-// pebble-dqn (the paper: SEER +2.2% over PEBBLE on Push-7x7-2). Then the continuous loops' seconds
-// per 1000 steps by phase (BM_ContinuousPhases below).
+// Whole-loop cost of `seer train`, by window, as a training run spends it (one thread unless
+// --threads=N; each figure the median of $SEER_BENCH_REPS repetitions, default 3).
+//
+// Discrete (sokoban-push-7x7-2, the paper's time-table task, discrete settings: batch 256, an
+// update every 4 steps): a short feedback schedule (40 labels in two sessions, done by step
+// 3000) runs untimed, then the *steady* window, 8000 steps with no reward training, is timed for
+// seer (DQN + graph Q̂ + KL), pebble-dqn (the same DQN, no Q̂) and pebble (SAC-discrete). seer and
+// pebble-dqn do the same environment steps and DQN updates there: the difference is SEER's own
+// work (graph inserts, lookups, the KL), the like-for-like overhead the paper's time table
+// reports (+2.2% over PEBBLE on Push-7x7-2).
+//
+// Continuous (dmc-cheetah-run, the cpu preset: SAC 256×2, batch 256, an update per step), three
+// windows, each named for what it holds: *unsupervised* (steps 1000–4999: kNN state-entropy
+// reward, no Q_ξ, no KL), *first session* (steps 4999–5001: the first feedback session with
+// reward training, relabel, PEBBLE's critic reset and its 100 updates, then two steps), and
+// *steady* (steps 5001–7001: r̂, and for seer Q_ξ/V_ξ + KL). The windows run as resumed segments
+// of one run (checkpoint loading is outside the timers). For seer, the output also counts the
+// arithmetic SEER adds per step (the Q_ξ/V_ξ update and the KL term's Q_ξ passes) in FLOP, so its
+// measured overhead can be set against what it must cost.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 
+#include "bench_common.h"
 #include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/train/trainer.h"
 
 namespace {
 
-std::map<std::string, double> g_steps_per_second;
+namespace fs = std::filesystem;
 
-void BM_Loop(benchmark::State& state, const std::string& method) {
-  seer::SetThreads(1);
-  const auto root = std::filesystem::temp_directory_path() / "seer_loop_bench";
-  const int64_t steps = 8000;
-  int run = 0;
-  for (auto _ : state) {
-    std::filesystem::remove_all(root);
-    std::string yaml;
-    seer::RunConfig c = seer::ComposeRunConfig(
-        std::string(SEER_CONFIG_DIR),
-        {"method=" + method, "train.steps=" + std::to_string(steps), "train.eval_every=100000",
-         "train.replay_capacity=100000", "runs_dir=" + root.string(),
-         "name=r" + std::to_string(run++), "train.progress_seconds=1000"},
-        &yaml);
-    seer::RunDir dir = seer::RunDir::Create(c.runs_dir, c.task, c.method, c.name);
+// Seconds per 1000 steps of each timed window, per method, one value per repetition.
+std::map<std::string, std::map<std::string, std::vector<double>>> g_seconds;
+
+// Runs a new run to `stops[0]` untimed, then resumes it through each later stop, timing each
+// segment; returns the segments' seconds.
+std::vector<double> Segments(const std::vector<std::string>& overrides,
+                             const std::vector<int64_t>& stops, const std::string& tag) {
+  const fs::path root = fs::temp_directory_path() / ("seer_loop_bench_" + tag);
+  fs::remove_all(root);
+  std::vector<std::string> o = overrides;
+  const std::string common[] = {"runs_dir=" + root.string(), "name=r",
+                                "train.progress_seconds=86400",
+                                "threads=" + std::to_string(seer::bench::Threads())};
+  o.insert(o.end(), std::begin(common), std::end(common));
+  std::string yaml;
+  const seer::RunConfig c = seer::ComposeRunConfig(std::string(SEER_CONFIG_DIR), o, &yaml);
+  seer::RunDir dir = seer::RunDir::Create(c.runs_dir, c.task, c.method, c.name);
+  const std::string path = dir.path();
+  {
     seer::Trainer t(c, std::move(dir), yaml);
-    const auto t0 = std::chrono::steady_clock::now();
+    t.set_stop_at_step(stops[0]);
     t.Run();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    state.SetIterationTime(s);
-    g_steps_per_second[method] = steps / s;
   }
-  state.counters["steps/s"] = g_steps_per_second[method];
+  std::vector<double> seconds;
+  for (size_t i = 1; i < stops.size(); ++i) {
+    auto r = seer::Trainer::Resume(seer::RunDir::Open(path), std::nullopt);
+    r->set_stop_at_step(stops[i]);
+    const auto t0 = std::chrono::steady_clock::now();
+    r->Run();
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  fs::remove_all(root);
+  return seconds;
 }
-BENCHMARK_CAPTURE(BM_Loop, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_Loop, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_Loop, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
-// Continuous loops on dmc-cheetah-run (cpu preset: SAC 256×2, batch 256, an update per step):
-// seconds per 1000 environment steps in the unsupervised phase (kNN state-entropy reward) and in
-// the later phase (r̂, and for seer Q_ξ + KL), the later window including the first feedback
-// session (reward training, relabeling, critic reset + 100 updates). Phases are shortened
-// (1000 seed steps, 4000 unsupervised steps, 2000 later steps) to fit a benchmark run.
-std::map<std::string, std::pair<double, double>> g_phase_seconds;
-
-void BM_ContinuousPhases(benchmark::State& state, const std::string& method) {
-  seer::SetThreads(1);
-  const auto root = std::filesystem::temp_directory_path() / "seer_loop_bench_cont";
+void BM_SokobanSteady(benchmark::State& state, const std::string& method) {
   for (auto _ : state) {
-    std::filesystem::remove_all(root);
-    std::string yaml;
-    seer::RunConfig c = seer::ComposeRunConfig(
-        std::string(SEER_CONFIG_DIR),
-        {"task=dmc-cheetah-run", "method=" + method, "train.steps=7000", "train.unsup_steps=4000",
-         "train.eval_every=100000", "runs_dir=" + root.string(), "name=r",
-         "train.progress_seconds=1000", "pref.feedback_every=100000"},
-        &yaml);
-    seer::RunDir dir = seer::RunDir::Create(c.runs_dir, c.task, c.method, c.name);
-    const std::string path = dir.path();
-    double t[2];
-    {
-      seer::Trainer a(c, std::move(dir), yaml);
-      a.set_stop_at_step(1000);  // seed steps
-      a.Run();
+    double total = 0;
+    for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
+      const auto s = Segments(
+          {"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
+           "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=40",
+           "pref.sessions=2", "pref.feedback_every=1000", "pref.reward_epochs=20"},
+          {4000, 12000}, "sokoban");
+      g_seconds["sokoban-push-7x7-2 steady (8000 steps, no reward training)"][method].push_back(
+          s[0] / 8.0);
+      total += s[0];
     }
-    int i = 0;
-    for (int64_t stop : {5000, 7000}) {
-      auto r = seer::Trainer::Resume(seer::RunDir::Open(path), std::nullopt);
-      r->set_stop_at_step(stop);
-      const auto t0 = std::chrono::steady_clock::now();
-      r->Run();
-      t[i++] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-    g_phase_seconds[method] = {t[0] / 4.0, t[1] / 2.0};
-    state.SetIterationTime(t[0] + t[1]);
+    state.SetIterationTime(total);
   }
-  state.counters["s/1k_unsup"] = g_phase_seconds[method].first;
-  state.counters["s/1k_later"] = g_phase_seconds[method].second;
 }
-BENCHMARK_CAPTURE(BM_ContinuousPhases, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_ContinuousPhases, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanSteady, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanSteady, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanSteady, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_ContinuousWindows(benchmark::State& state, const std::string& method) {
+  for (auto _ : state) {
+    double total = 0;
+    for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
+      const auto s = Segments(
+          {"task=dmc-cheetah-run", "method=" + method, "train.steps=100000",
+           "train.unsup_steps=4000", "train.eval_every=1000000", "pref.feedback_every=100000"},
+          {1000, 4999, 5001, 7001}, "cheetah");
+      g_seconds["dmc-cheetah-run unsupervised (steps 1000-4999)"][method].push_back(s[0] / 3.999);
+      g_seconds["dmc-cheetah-run first session (4999-5001), s per session"][method].push_back(s[1]);
+      g_seconds["dmc-cheetah-run steady (5001-7001)"][method].push_back(s[2] / 2.0);
+      total += s[0] + s[1] + s[2];
+    }
+    state.SetIterationTime(total);
+  }
+}
+BENCHMARK_CAPTURE(BM_ContinuousWindows, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ContinuousWindows, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
 int main(int argc, char** argv) {
   seer::ConfigureProcess();
-  seer::SetThreads(1);
+  seer::bench::ParseThreads(&argc, argv);
+  seer::SetThreads(seer::bench::Threads());
   std::printf("%s\n", seer::RuntimeBanner().c_str());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
-  if (g_steps_per_second.count("seer") && g_steps_per_second.count("pebble-dqn")) {
-    std::printf("seer %.0f steps/s, pebble-dqn %.0f, pebble %.0f: seer takes %.1f%% more time "
-                "per step than pebble-dqn\n",
-                g_steps_per_second["seer"], g_steps_per_second["pebble-dqn"],
-                g_steps_per_second["pebble"],
-                100.0 * (g_steps_per_second["pebble-dqn"] / g_steps_per_second["seer"] - 1.0));
+  std::printf("\nseconds per 1000 steps, median of %d repetitions, %d thread(s):\n",
+              seer::bench::Reps(), seer::bench::Threads());
+  for (const auto& [window, methods] : g_seconds) {
+    std::printf("%s:\n", window.c_str());
+    const double pebble = methods.count("pebble") ? seer::bench::Median(methods.at("pebble")) : 0;
+    const double dqn =
+        methods.count("pebble-dqn") ? seer::bench::Median(methods.at("pebble-dqn")) : 0;
+    for (const auto& [m, v] : methods) {
+      const double s = seer::bench::Median(v);
+      std::printf("  %-11s %8.3f", m.c_str(), s);
+      if (pebble > 0 && m != "pebble") std::printf("   %+6.1f%% vs pebble", 100 * (s / pebble - 1));
+      if (dqn > 0 && m == "seer") std::printf("   %+6.1f%% vs pebble-dqn", 100 * (s / dqn - 1));
+      std::printf("\n");
+    }
   }
-  for (const auto& [m, s] : g_phase_seconds) {
-    std::printf("dmc-cheetah-run %s: %.2f s per 1000 steps unsupervised, %.2f s per 1000 steps "
-                "later (incl. the first session)\n", m.c_str(), s.first, s.second);
-  }
+  // The arithmetic SEER adds per continuous step at the cpu preset (an update per step).
+  const int64_t h = 256, batch = 256;
+  const double q_xi = 2.0 * seer::bench::CriticUpdateMacsPerRow(h) * batch;
+  const double kl = 2.0 * seer::bench::KlTermMacsPerRow(h) * batch;
+  const double sac = 2.0 * seer::bench::SacUpdateMacsPerRow(h) * batch;
+  std::printf("\nSEER's added arithmetic per continuous step (256x2, batch 256): Q_xi/V_xi update "
+              "%.3f GFLOP + KL term %.3f GFLOP = %+.1f%% of SAC's update (%.3f GFLOP)\n",
+              q_xi / 1e9, kl / 1e9, 100 * (q_xi + kl) / sac, sac / 1e9);
   return 0;
 }

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "bench_common.h"
 #include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/pref/reward_model.h"
@@ -63,7 +64,7 @@ void Report(benchmark::State& state, double flops_per_iter, int64_t matmul_rows)
 }
 
 void BM_RewardTrainEpoch(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   const int labels = static_cast<int>(state.range(0));
   const EpisodeStore store = MakeStore(100, 200, 1);
   Rng rng(2);
@@ -84,7 +85,7 @@ void BM_RewardTrainEpoch(benchmark::State& state) {
 BENCHMARK(BM_RewardTrainEpoch)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_DisagreementCached(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   EpisodeStore store = MakeStore(100, 1000, 4);  // 100k transitions
   Rng init(5), rng(6);
   RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
@@ -96,7 +97,7 @@ void BM_DisagreementCached(benchmark::State& state) {
 BENCHMARK(BM_DisagreementCached)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_DisagreementRecomputed(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   const EpisodeStore store = MakeStore(100, 1000, 4);
   Rng init(5), rng(6);
   RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
@@ -110,7 +111,7 @@ void BM_DisagreementRecomputed(benchmark::State& state) {
 BENCHMARK(BM_DisagreementRecomputed)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Relabel1M(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   const int64_t n = 1000000;
   std::vector<uint8_t> obs(n * kObs * 4);
   std::vector<float> act(n * kAct), out(n * 3);
@@ -129,7 +130,7 @@ BENCHMARK(BM_Relabel1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iteration
 
 void BM_RewardOneStep(benchmark::State& state) {
   // r̂ of one new transition with the 3-member ensemble (every env step of a preference method).
-  SetThreads(1);
+  SetThreads(bench::Threads());
   Rng init(9);
   RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
   std::vector<float> obs(kObs, 0.5f), act(kAct, 0.1f);
@@ -144,8 +145,9 @@ BENCHMARK(BM_RewardOneStep)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 int main(int argc, char** argv) {
+  seer::bench::ParseThreads(&argc, argv);
   seer::ConfigureProcess();
-  seer::SetThreads(1);
+  seer::SetThreads(seer::bench::Threads());
   std::printf("%s\n", seer::RuntimeBanner().c_str());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

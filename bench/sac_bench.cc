@@ -1,48 +1,35 @@
-// Continuous-control learning benchmarks (DMC-like shapes: obs 17, act 6):
+// Continuous-control learning benchmarks (DMC-like shapes: obs 17, act 6), one thread unless
+// --threads=N:
 //   - one SAC update at 256×2 / batch 256 (the cpu preset) and 1024×2 / batch 1024 (paper);
 //   - SAC act, batch 1, explore mode (what every environment step pays);
 //   - one Q_ξ/V_ξ update (SEER's conservative critic) at the same two sizes.
-// Each update figure is printed with its multiply-adds counted (×2 = FLOP), the achieved GFLOP/s
-// and the ratio to a same-run matrix product [batch, hidden] × [hidden, hidden] — the arithmetic
-// floor. Peer figures: shared/reference/performance.md (lean C++ SAC update 7.5 / 344 ms at T1).
+// As in training, every update gets a fresh batch sampled from a replay buffer (100k random
+// transitions; the sampling and gather are part of the timed update). Each update figure is
+// printed with its multiply-adds counted (×2 = FLOP), the achieved GFLOP/s and the ratio to a
+// same-run matrix product [batch, hidden] × [hidden, hidden] — the arithmetic floor. Figures
+// measured with this setup are in bench/README.md.
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
 #include <chrono>
 #include <cstdio>
 
+#include "bench_common.h"
 #include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/qhat/conservative_critic.h"
+#include "seer/replay/replay_buffer.h"
 #include "seer/rl/sac.h"
 
 namespace {
 
 using namespace seer;
 
-constexpr int64_t kObs = 17, kAct = 6;
+using bench::CriticUpdateMacsPerRow;
+using bench::kAct;
+using bench::kObs;
+using bench::SacUpdateMacsPerRow;
 const StepLayout kLayout{.obs_size = kObs, .act_size = kAct};
-
-// Multiply-adds of one forward pass of a depth-2 Mlp in → H → H → out, per row.
-double MlpMacs(int64_t in, int64_t h, int64_t out) { return in * h + h * h + h * out; }
-
-// Multiply-adds of one lean SAC update, per batch row. A Linear layer's backward costs its
-// forward twice (input and weight gradients), less the input gradient of a first layer whose
-// input needs none.
-//   critic: actor fwd (next action) + 2 target Q fwd + 2 Q fwd + 2 Q bwd (no input gradient)
-//   actor:  actor fwd + 2 Q fwd + 2 Q bwd input gradients only (critic frozen) + actor bwd
-double SacUpdateMacsPerRow(int64_t h) {
-  const double fa = MlpMacs(kObs, h, 2 * kAct), fc = MlpMacs(kObs + kAct, h, 1);
-  const double critic = fa + 2 * fc + 2 * fc + 2 * (2 * fc - (kObs + kAct) * h);
-  const double actor = fa + 2 * fc + 2 * fc + (2 * fa - kObs * h);
-  return critic + actor;
-}
-
-// One Q_ξ/V_ξ update: V step (Q fwd, V fwd + bwd), Q step (V̄ fwd, Q fwd + bwd).
-double CriticUpdateMacsPerRow(int64_t h) {
-  const double fq = MlpMacs(kObs + kAct, h, 1), fv = MlpMacs(kObs, h, 1);
-  return fq + fv + (2 * fv - kObs * h) + fv + fq + (2 * fq - (kObs + kAct) * h);
-}
 
 // GFLOP/s of a same-shape matrix product: [rows, h] × [h, h].
 double MatmulGflops(int64_t rows, int64_t h) {
@@ -55,16 +42,20 @@ double MatmulGflops(int64_t rows, int64_t h) {
   return 2.0 * rows * h * h * reps / s / 1e9;
 }
 
-ReplayBatch RandomBatch(int64_t n, uint64_t seed) {
-  auto gen = at::detail::createCPUGenerator(seed);
-  ReplayBatch b;
-  b.obs = torch::empty({n, kObs}).normal_(0, 1, gen);
-  b.next_obs = torch::empty({n, kObs}).normal_(0, 1, gen);
-  b.action = torch::empty({n, kAct}).uniform_(-1, 1, gen);
-  b.reward = torch::empty({n}).uniform_(-1, 1, gen);
-  b.not_done = torch::ones({n});
-  b.index = torch::arange(n);
-  return b;
+// A replay buffer of `n` random transitions, from which each timed update samples its batch.
+ReplayBuffer RandomReplay(int64_t n, uint64_t seed) {
+  ReplayBuffer replay(kLayout, n);
+  Rng rng(seed);
+  std::vector<float> obs(kObs), next(kObs), act(kAct);
+  for (int64_t i = 0; i < n; ++i) {
+    for (auto& x : obs) x = static_cast<float>(rng.Normal());
+    for (auto& x : next) x = static_cast<float>(rng.Normal());
+    for (auto& x : act) x = static_cast<float>(2 * rng.Uniform() - 1);
+    replay.Add(reinterpret_cast<const uint8_t*>(obs.data()), Action::Continuous(act),
+               static_cast<float>(rng.Uniform()), 0.0f, reinterpret_cast<const uint8_t*>(next.data()),
+               false);
+  }
+  return replay;
 }
 
 // Runs `body` under the benchmark loop and reports GFLOP per iteration, achieved GFLOP/s, the
@@ -83,21 +74,23 @@ void RunAndReport(benchmark::State& state, double flops_per_iter, int64_t rows, 
 }
 
 void BM_SacUpdate(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   const int64_t h = state.range(0);
   const SacConfig c = h >= 1024 ? SacPaperPreset("walker_walk") : SacCpuPreset("walker_walk");
   Rng rng(1);
   SacAgent agent(kLayout, c, rng);
-  const ReplayBatch b = RandomBatch(c.batch, 2);
-  for (int i = 0; i < 3; ++i) agent.Update(b, nullptr, i);  // warm-up: Adam state, allocator
+  const ReplayBuffer replay = RandomReplay(100000, 2);
+  Rng sample_rng(7);
+  for (int i = 0; i < 3; ++i) agent.Update(replay.Sample(c.batch, sample_rng), nullptr, i);  // warm-up
   int64_t step = 3;
-  RunAndReport(state, 2.0 * SacUpdateMacsPerRow(h) * c.batch, c.batch, h,
-               [&] { benchmark::DoNotOptimize(agent.Update(b, nullptr, step++)); });
+  RunAndReport(state, 2.0 * SacUpdateMacsPerRow(h) * c.batch, c.batch, h, [&] {
+    benchmark::DoNotOptimize(agent.Update(replay.Sample(c.batch, sample_rng), nullptr, step++));
+  });
 }
 BENCHMARK(BM_SacUpdate)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_SacAct(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   const int64_t h = state.range(0);
   SacConfig c = SacCpuPreset("walker_walk");
   c.hidden = h;
@@ -110,16 +103,17 @@ void BM_SacAct(benchmark::State& state) {
 BENCHMARK(BM_SacAct)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_ConservativeCriticUpdate(benchmark::State& state) {
-  SetThreads(1);
+  SetThreads(bench::Threads());
   const int64_t h = state.range(0);
   ConservativeCriticConfig c;
   c.hidden = h;
   Rng rng(4);
   ConservativeCritic critic(kObs, kAct, c, rng, InitOrthogonal);
-  const ReplayBatch b = RandomBatch(h, 5);  // batch = width, as the SAC presets
-  for (int i = 0; i < 3; ++i) critic.Update(b);
+  const ReplayBuffer replay = RandomReplay(100000, 5);
+  Rng sample_rng(8);
+  for (int i = 0; i < 3; ++i) critic.Update(replay.Sample(h, sample_rng));  // batch = width
   RunAndReport(state, 2.0 * CriticUpdateMacsPerRow(h) * h, h, h,
-               [&] { benchmark::DoNotOptimize(critic.Update(b)); });
+               [&] { benchmark::DoNotOptimize(critic.Update(replay.Sample(h, sample_rng))); });
 }
 BENCHMARK(BM_ConservativeCriticUpdate)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
@@ -127,7 +121,8 @@ BENCHMARK(BM_ConservativeCriticUpdate)->Arg(256)->Arg(1024)->Unit(benchmark::kMi
 
 int main(int argc, char** argv) {
   seer::ConfigureProcess();
-  seer::SetThreads(1);
+  seer::bench::ParseThreads(&argc, argv);
+  seer::SetThreads(seer::bench::Threads());
   std::printf("%s\n", seer::RuntimeBanner().c_str());
   std::printf("SAC update multiply-adds ×2: 256×2/batch 256 %.3f GFLOP, 1024×2/batch 1024 %.2f GFLOP\n",
               2.0 * SacUpdateMacsPerRow(256) * 256 / 1e9, 2.0 * SacUpdateMacsPerRow(1024) * 1024 / 1e9);
