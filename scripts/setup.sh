@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev libosmesa6-dev libwebp-dev
+  libsqlite3-dev
 )
 
 sudo=""
