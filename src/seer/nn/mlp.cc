@@ -25,9 +25,111 @@ MlpImpl::MlpImpl(const MlpOptions& o) : options_(o) {
   }
 }
 
-torch::Tensor MlpImpl::forward(torch::Tensor x) {
+namespace {
+
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+// d(activation)/d(pre-activation) applied to `grad`, with the op autograd's own backward uses:
+// ReLU and tanh from the layer's output, LeakyReLU from its input.
+torch::Tensor ActivationBackward(const torch::Tensor& grad, const torch::Tensor& pre,
+                                 const torch::Tensor& post, Activation a) {
+  switch (a) {
+    case Activation::kReLU: return at::threshold_backward(grad, post, 0);
+    case Activation::kLeakyReLU: return at::leaky_relu_backward(grad, pre, 0.01, false);
+    case Activation::kTanh: return at::tanh_backward(grad, post);
+    case Activation::kNone: return grad;
+  }
+  return grad;
+}
+
+// The whole MLP as one autograd node. Inputs: x, then (W_i, b_i) per layer. Forward: for each
+// layer h_{i+1} = act(addmm(b_i, h_i, W_iᵀ)), as torch::nn::Linear runs it. Backward, from the
+// last layer down, exactly as autograd's AddmmBackward, ExpandBackward and the activation
+// backward compute it: g ← act′(g); dW_i = gᵀ·h_i; db_i = Σ_rows g; dh_i = g·W_i.
+struct MlpFunction : public torch::autograd::Function<MlpFunction> {
+  static torch::Tensor forward(AutogradContext* ctx, torch::Tensor x, at::TensorList params,
+                               int64_t activation, int64_t output_activation) {
+    const size_t layers = params.size() / 2;
+    std::vector<torch::Tensor> saved = {x};  // h_0, then (pre_i, post_i) per layer
+    torch::Tensor h = x;
+    for (size_t i = 0; i < layers; ++i) {
+      const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
+      const auto pre = at::addmm(params[2 * i + 1], h, params[2 * i].t());
+      h = Activate(pre, a);
+      saved.push_back(a == Activation::kLeakyReLU ? pre : torch::Tensor());
+      saved.push_back(h);
+    }
+    for (const auto& p : params) saved.push_back(p);
+    ctx->save_for_backward(saved);
+    ctx->saved_data["layers"] = static_cast<int64_t>(layers);
+    ctx->saved_data["activation"] = activation;
+    ctx->saved_data["output_activation"] = output_activation;
+    return h;
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grad_output) {
+    const auto saved = ctx->get_saved_variables();
+    const auto layers = static_cast<size_t>(ctx->saved_data["layers"].toInt());
+    const auto activation = ctx->saved_data["activation"].toInt();
+    const auto output_activation = ctx->saved_data["output_activation"].toInt();
+    // Gradient slots: x, each parameter, the two activation codes.
+    variable_list grads(1 + 2 * layers + 2);
+    if (torch::GradMode::is_enabled()) {
+      // create_graph: the gradient must itself be differentiable, and the activations saved by
+      // forward are not connected to x and the weights. Recompute the layers with autograd.
+      std::vector<torch::Tensor> wrt;
+      std::vector<size_t> slot;
+      torch::Tensor h = saved[0];
+      if (ctx->needs_input_grad(0)) wrt.push_back(h), slot.push_back(0);
+      for (size_t i = 0; i < layers; ++i) {
+        const auto& w = saved[1 + 2 * layers + 2 * i];
+        const auto& b = saved[2 + 2 * layers + 2 * i];
+        if (ctx->needs_input_grad(1 + 2 * i)) wrt.push_back(w), slot.push_back(1 + 2 * i);
+        if (ctx->needs_input_grad(2 + 2 * i)) wrt.push_back(b), slot.push_back(2 + 2 * i);
+        const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
+        h = Activate(at::addmm(b, h, w.t()), a);
+      }
+      const auto g = torch::autograd::grad({h}, wrt, {grad_output[0]}, true, true, true);
+      for (size_t k = 0; k < slot.size(); ++k) grads[slot[k]] = g[k];
+      return grads;
+    }
+    torch::Tensor g = grad_output[0];
+    for (size_t i = layers; i-- > 0;) {
+      const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
+      const auto& pre = saved[1 + 2 * i];
+      const auto& post = saved[2 + 2 * i];
+      const auto& input = i == 0 ? saved[0] : saved[2 + 2 * (i - 1)];
+      const auto& w = saved[1 + 2 * layers + 2 * i];
+      g = ActivationBackward(g, pre, post, a);
+      if (ctx->needs_input_grad(1 + 2 * i)) grads[1 + 2 * i] = g.t().mm(input);
+      if (ctx->needs_input_grad(2 + 2 * i)) grads[2 + 2 * i] = g.sum(0);
+      if (i > 0 || ctx->needs_input_grad(0)) g = g.mm(w);
+    }
+    if (ctx->needs_input_grad(0)) grads[0] = g;
+    return grads;
+  }
+};
+
+}  // namespace
+
+torch::Tensor MlpImpl::forward_reference(torch::Tensor x) {
   for (size_t i = 0; i + 1 < layers_.size(); ++i) x = Activate(layers_[i]->forward(x), options_.activation);
   return Activate(layers_.back()->forward(x), options_.output_activation);
+}
+
+torch::Tensor MlpImpl::forward(torch::Tensor x) {
+  if (x.dim() != 2 || !torch::GradMode::is_enabled()) return forward_reference(x);
+  std::vector<torch::Tensor> params;
+  bool any_grad = x.requires_grad();
+  for (const auto& l : layers_) {
+    params.push_back(l->weight);
+    params.push_back(l->bias);
+    any_grad = any_grad || l->weight.requires_grad() || l->bias.requires_grad();
+  }
+  if (!any_grad) return forward_reference(x);
+  return MlpFunction::apply(x, at::TensorList(params), static_cast<int64_t>(options_.activation),
+                            static_cast<int64_t>(options_.output_activation));
 }
 
 }  // namespace seer

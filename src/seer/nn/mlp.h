@@ -18,10 +18,16 @@ struct MlpOptions {
   Activation output_activation = Activation::kNone;
 };
 
+// A 2-D forward that gradients must flow through runs as one autograd node (MlpFunction in
+// mlp.cc) whose backward is written out as the same matrix products and activation derivatives
+// that autograd would run layer by layer: bit-identical values and gradients at about half the
+// cost (bench/README.md). Everything else — no gradient needed, inputs that are not 2-D — runs
+// the layers as plain Linear modules. `forward_reference` always does; tests compare the two.
 class MlpImpl : public torch::nn::Module {
  public:
   explicit MlpImpl(const MlpOptions& options);
   torch::Tensor forward(torch::Tensor x);
+  torch::Tensor forward_reference(torch::Tensor x);
   const MlpOptions& options() const { return options_; }
 
  private:

@@ -25,6 +25,75 @@ TEST(Mlp, TanhOutputIsBounded) {
   EXPECT_LE(y.abs().max().item<float>(), 1.0f);
 }
 
+// The fused forward/backward (one autograd node) against the layer-by-layer reference: equal
+// outputs and gradients bit for bit, over activations, depths, frozen weights, inputs that need a
+// gradient, accumulation over two backward passes, and a second-order gradient.
+TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
+  struct Case {
+    Activation act, out;
+    int depth;
+  };
+  int cases = 0;
+  for (const Case c : {Case{Activation::kReLU, Activation::kNone, 2},
+                       Case{Activation::kReLU, Activation::kNone, 0},
+                       Case{Activation::kLeakyReLU, Activation::kTanh, 3},
+                       Case{Activation::kTanh, Activation::kNone, 1}}) {
+    for (bool frozen : {false, true}) {
+      for (bool x_grad : {false, true}) {
+        if (frozen && !x_grad) continue;  // nothing needs a gradient: the plain path runs
+        const MlpOptions o{.input = 23, .output = 3, .hidden = 64, .depth = c.depth,
+                           .activation = c.act, .output_activation = c.out};
+        torch::manual_seed(7);
+        Mlp fused(o);
+        torch::manual_seed(7);
+        Mlp ref(o);
+        if (frozen) {
+          for (auto& p : fused->parameters()) p.requires_grad_(false);
+          for (auto& p : ref->parameters()) p.requires_grad_(false);
+        }
+        auto x = torch::randn({37, 23}) * 2;
+        const auto w = torch::randn({37, 3});
+        auto xf = x.clone().requires_grad_(x_grad), xr = x.clone().requires_grad_(x_grad);
+        for (int pass = 0; pass < 2; ++pass) {  // the second pass accumulates into .grad
+          const auto yf = fused->forward(xf), yr = ref->forward_reference(xr);
+          ASSERT_TRUE(torch::equal(yf, yr));
+          (yf * w).sum().backward();
+          (yr * w).sum().backward();
+        }
+        if (x_grad) {
+          EXPECT_TRUE(torch::equal(xf.grad(), xr.grad()));
+        }
+        const auto pf = fused->parameters(), pr = ref->parameters();
+        for (size_t i = 0; i < pf.size(); ++i) {
+          if (frozen) {
+            EXPECT_FALSE(pf[i].grad().defined());
+          } else {
+            EXPECT_TRUE(torch::equal(pf[i].grad(), pr[i].grad())) << "parameter " << i;
+          }
+        }
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 12);
+  // Second order (as MRN's meta step needs): d/dx of |∂y/∂x|² through both paths.
+  torch::manual_seed(3);
+  Mlp fused(MlpOptions{.input = 5, .output = 1, .hidden = 16, .depth = 2,
+                       .activation = Activation::kTanh});
+  torch::manual_seed(3);
+  Mlp ref(MlpOptions{.input = 5, .output = 1, .hidden = 16, .depth = 2,
+                     .activation = Activation::kTanh});
+  const auto x = torch::randn({4, 5});
+  torch::Tensor g2[2];
+  for (int k = 0; k < 2; ++k) {
+    auto xi = x.clone().requires_grad_(true);
+    const auto y = k == 0 ? fused->forward(xi) : ref->forward_reference(xi);
+    const auto g = torch::autograd::grad({y.sum()}, {xi}, {}, true, true)[0];
+    g2[k] = torch::autograd::grad({g.pow(2).sum()}, {xi})[0];
+  }
+  EXPECT_TRUE(torch::allclose(g2[0], g2[1], 1e-5, 1e-6));
+}
+
 TEST(Runtime, ThreadsSettingApplies) {
   SetThreads(2);
   EXPECT_EQ(torch::get_num_threads(), 2);
