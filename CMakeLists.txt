@@ -63,6 +63,7 @@ target_precompile_headers(seer_torch_pch PUBLIC <torch/torch.h>)
 
 add_subdirectory(src/seer/core)
 add_subdirectory(src/seer/envs)
+add_subdirectory(src/seer/data)
 add_subdirectory(src/seer/nn)
 add_subdirectory(src/seer/replay)
 add_subdirectory(src/seer/pref)

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev libosmesa6-dev libwebp-dev
   libsqlite3-dev
+  libhdf5-dev hdf5-tools python3-h5py python3-numpy
 )
 
 sudo=""

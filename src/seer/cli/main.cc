@@ -13,8 +13,10 @@
 #include "seer/core/process.h"
 #include "seer/core/run_dir.h"
 #include "seer/core/source_info.h"
+#include "seer/data/d4rl.h"
 #include "seer/envs/mujoco/video.h"
 #include "seer/envs/registry.h"
+#include "seer/envs/craft/craft.h"
 #include "seer/envs/sokoban/sokoban.h"
 #include "seer/nn/runtime.h"
 #include "seer/report/report.h"
@@ -101,6 +103,8 @@ int EnvList() {
 void PrintEnv(const Env& env) {
   if (const auto* s = dynamic_cast<const SokobanEnv*>(&env)) {
     std::printf("%s", s->ToText().c_str());
+  } else if (const auto* c = dynamic_cast<const CraftEnv*>(&env)) {
+    std::printf("%s", c->ToText().c_str());
   } else {
     std::printf("observation %s, action %s\n", env.spec().observation.ToString().c_str(),
                 SpaceToString(env.spec().action).c_str());
@@ -132,10 +136,13 @@ int EnvShow(const std::string& task, uint64_t seed, const std::string& png, int 
 int EnvPlay(const std::string& task, uint64_t seed, const std::string& actions,
             const std::string& png, int size) {
   auto env = MakeEnv(task);
-  if (dynamic_cast<SokobanEnv*>(env.get()) == nullptr) {
-    throw Error("--actions: LURD action strings apply to Sokoban tasks only");
+  // Sokoban takes LURD strings, CraftEnv its per-car notation (docs/envs/craftenv.md).
+  const auto* craft = dynamic_cast<const CraftEnv*>(env.get());
+  if (craft == nullptr && dynamic_cast<SokobanEnv*>(env.get()) == nullptr) {
+    throw Error("--actions: action strings apply to Sokoban and CraftEnv tasks only");
   }
-  const std::vector<int64_t> moves = SokobanEnv::ParseLurd(actions);
+  const std::vector<int64_t> moves =
+      craft != nullptr ? ParseCraftActions(actions, *craft) : SokobanEnv::ParseLurd(actions);
   TimeStep ts = env->Reset(seed);
   double ret = 0;
   size_t applied = 0;
@@ -251,7 +258,7 @@ int Main(int argc, char** argv) {
   std::string png, actions;
   int size = 256;
   auto* show = env->add_subcommand("show", "print a task's first state (and a picture)");
-  auto* play = env->add_subcommand("play", "apply LURD actions to a Sokoban room");
+  auto* play = env->add_subcommand("play", "apply actions to a Sokoban room or a CraftEnv scene");
   for (auto* c : {show, play}) {
     c->add_option("--task", task, "task name (seer env list)")->required();
     c->add_option("--seed", seed, "seed of the env's episode stream")->default_val(0);
@@ -259,7 +266,9 @@ int Main(int argc, char** argv) {
     c->add_option("--size", size, "picture size in pixels")->default_val(256)->check(CLI::Range(8, 4096));
   }
   play->add_option("--actions", actions,
-                   "LURD string: l/u/r/d move, L/U/R/D push (e.g. \"rrU\")")->required();
+                   "Sokoban: LURD string, l/u/r/d move, L/U/R/D push (e.g. \"rrU\"); CraftEnv: "
+                   "one character per car and step, w/s/a/d move, L D F U lift drop fold unfold, "
+                   "< > rotate, . stop (e.g. \"dd LL\")")->required();
   VideoOptions video_options;
   std::string video_size = "480x480", video_out;
   auto* video = env->add_subcommand("video", "record an episode as an animated WebP clip");
@@ -275,6 +284,11 @@ int Main(int argc, char** argv) {
                     "camera name (MuJoCo tasks; default: the task's)");
   video->add_option("--fps", video_options.fps, "frame rate (0: real time, at most 50 fps)")
       ->default_val(0);
+  auto* dataset = app.add_subcommand("dataset", "offline datasets in D4RL's HDF5 layout: info");
+  dataset->require_subcommand(1);
+  std::string dataset_file;
+  auto* dataset_info = dataset->add_subcommand("info", "keys, sizes, trajectories and returns");
+  dataset_info->add_option("file", dataset_file, "HDF5 file")->required();
   auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
   std::vector<std::string> result_runs;
   std::string result_out, result_metric = "true_episode_reward";
@@ -344,6 +358,10 @@ int Main(int argc, char** argv) {
     }
     return ReportCommand(result_runs, result_by, result_finished_at, report_options, result_out,
                          argc, argv);
+  }
+  if (dataset_info->parsed()) {
+    std::printf("%s", data::DatasetInfo(dataset_file).c_str());
+    return 0;
   }
   if (version->parsed()) {
     SetThreads(1);

@@ -3,6 +3,8 @@
 #include "seer/core/error.h"
 #include "seer/core/strings.h"
 #include "seer/envs/mujoco/dmc.h"
+#include "seer/envs/mujoco/gym_mujoco.h"
+#include "seer/envs/craft/craft.h"
 #include "seer/envs/debug/chain.h"
 #include "seer/envs/debug/pointmass.h"
 #include "seer/envs/sokoban/sokoban.h"
@@ -17,6 +19,12 @@ const std::vector<TaskInfo>& Tasks() {
     }
     for (const DmcTask& d : DmcTasks()) {
       t.push_back({d.name, d.description, [d] { return DmcEnv::Make(d); }});
+    }
+    for (const GymMujocoTask& g : GymMujocoTasks()) {
+      t.push_back({g.name, g.description, [g] { return GymMujocoEnv::Make(g); }});
+    }
+    for (const CraftTask& c : CraftTasks()) {
+      t.push_back({c.name, c.description, [c] { return std::make_unique<CraftEnv>(c); }});
     }
     t.push_back({"debug-chain-8", "8-state chain, 2 actions, +1 per step at the right end (tests, smoke runs)",
                  [] { return std::make_unique<ChainEnv>(8); }});

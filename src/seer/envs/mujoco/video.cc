@@ -12,6 +12,7 @@
 
 #include "seer/core/error.h"
 #include "seer/envs/mujoco/dmc.h"
+#include "seer/envs/mujoco/gym_mujoco.h"
 
 namespace seer {
 namespace {
@@ -112,14 +113,16 @@ VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::strin
     throw Error("--policy: unknown policy '" + options.policy + "' (policies: random, zero)");
   }
   const auto* dmc = dynamic_cast<const DmcEnv*>(&env);
-  if (dmc == nullptr && !options.camera.empty()) {
+  const auto* gym = dynamic_cast<const GymMujocoEnv*>(&env);
+  if (dmc == nullptr && gym == nullptr && !options.camera.empty()) {
     throw Error("--camera applies to MuJoCo tasks only");
   }
   // Frame rate and how many env steps each frame spans (DMC: about real time).
   VideoSummary summary;
   summary.fps = options.fps > 0 ? options.fps : kDefaultFps;
-  if (dmc != nullptr) {
-    const double control_hz = 1.0 / dmc->control_timestep();
+  if (dmc != nullptr || gym != nullptr) {
+    const double control_hz =
+        1.0 / (dmc != nullptr ? dmc->control_timestep() : gym->control_timestep());
     if (options.fps > 0) {
       summary.step_stride = std::max(1, static_cast<int>(std::lround(control_hz / options.fps)));
     } else {
@@ -128,8 +131,9 @@ VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::strin
     }
   }
   auto render = [&] {
-    return dmc != nullptr ? dmc->Render(options.width, options.height, options.camera)
-                          : env.Render(options.width, options.height);
+    if (dmc != nullptr) return dmc->Render(options.width, options.height, options.camera);
+    if (gym != nullptr) return gym->Render(options.width, options.height, options.camera);
+    return env.Render(options.width, options.height);
   };
 
   // The policy's own stream, apart from the env's.

@@ -150,7 +150,9 @@ void CheckDeterminism(const EnvFactory& make, const ConformanceOptions& options)
   RandomPolicy pc(c->spec().action, options.seed);
   c->Seed(options.seed + 1);
   const auto tc = PlayEpisodes(*c, pc, episodes);
-  EXPECT_FALSE(ta == tc) << "different seeds gave identical trajectories";
+  if (options.seed_varies_episodes) {
+    EXPECT_FALSE(ta == tc) << "different seeds gave identical trajectories";
+  }
 
   // An episode seed always gives the same first observation.
   const uint64_t e = a->episode_seed();

@@ -18,6 +18,9 @@ struct ConformanceOptions {
   int episodes = 10;       // random-play episodes
   uint64_t seed = 12345;   // seeds the episode stream and the action draws
   int restore_steps = 15;  // steps replayed after a Restore
+  // Whether another seed must give other random-play trajectories; false for tasks whose
+  // episodes barely depend on the seed (CraftEnv: fixed blueprints, only the car order varies).
+  bool seed_varies_episodes = true;
 };
 
 using EnvFactory = std::function<std::unique_ptr<Env>()>;

@@ -14,7 +14,11 @@ class ConformanceTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ConformanceTest, PassesSuite) {
   const std::string name = GetParam();
-  RunConformance([&name] { return MakeEnv(name); }, ConformanceOptions{.episodes = 20});
+  // CraftEnv's resets are fixed blueprints: the seed only draws the car order, which random play
+  // rarely makes visible (craft_test.cc checks the order's determinism directly).
+  const bool seeded = !name.starts_with("craft-");
+  RunConformance([&name] { return MakeEnv(name); },
+                 ConformanceOptions{.episodes = 20, .seed_varies_episodes = seeded});
 }
 
 TEST_P(ConformanceTest, SpecNameMatchesTask) {

@@ -1,0 +1,623 @@
+#include "seer/data/d4rl.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <sstream>
+#include <utility>
+
+#include "seer/core/error.h"
+#include "seer/core/fs.h"
+
+namespace seer::data {
+namespace {
+
+// ---- HDF5 handles ------------------------------------------------------------------------------
+
+// Owns an HDF5 identifier and closes it with the matching H5?close.
+class Hid {
+ public:
+  Hid() = default;
+  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, -1)), close_(o.close_) {}
+  Hid& operator=(Hid&& o) noexcept {
+    Reset();
+    id_ = std::exchange(o.id_, -1);
+    close_ = o.close_;
+    return *this;
+  }
+  ~Hid() { Reset(); }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  void Reset() {
+    if (id_ >= 0 && close_ != nullptr) close_(id_);
+    id_ = -1;
+  }
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+// HDF5 prints its error stack to stderr by default; seer reports errors itself.
+void SilenceHdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+enum class ColumnKind { kFloat, kBool };
+
+// The D4RL keys seer reads, with their rank and element kind.
+struct ColumnSpec {
+  const char* key;
+  int rank;
+  ColumnKind kind;
+  bool required;
+};
+constexpr ColumnSpec kObservations{"observations", 2, ColumnKind::kFloat, true};
+constexpr ColumnSpec kActions{"actions", 2, ColumnKind::kFloat, true};
+constexpr ColumnSpec kRewards{"rewards", 1, ColumnKind::kFloat, true};
+constexpr ColumnSpec kTerminals{"terminals", 1, ColumnKind::kBool, true};
+constexpr ColumnSpec kTimeouts{"timeouts", 1, ColumnKind::kBool, true};
+constexpr ColumnSpec kNextObservations{"next_observations", 2, ColumnKind::kFloat, false};
+constexpr ColumnSpec kQpos{"infos/qpos", 2, ColumnKind::kFloat, false};
+constexpr ColumnSpec kQvel{"infos/qvel", 2, ColumnKind::kFloat, false};
+constexpr ColumnSpec kLogProbs{"infos/action_log_probs", 1, ColumnKind::kFloat, false};
+
+std::string ShapeText(const std::vector<int64_t>& dims) {
+  if (dims.empty()) return "scalar";
+  std::string s = "(";
+  for (size_t i = 0; i < dims.size(); ++i) s += (i ? ", " : "") + std::to_string(dims[i]);
+  return s + (dims.size() == 1 ? ",)" : ")");
+}
+
+// Human-readable dtype of an HDF5 type, in numpy's words where there is one.
+std::string TypeText(hid_t type) {
+  const H5T_class_t cls = H5Tget_class(type);
+  const size_t size = H5Tget_size(type);
+  switch (cls) {
+    case H5T_FLOAT:
+      return "float" + std::to_string(8 * size);
+    case H5T_INTEGER:
+      return std::string(H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") +
+             std::to_string(8 * size);
+    case H5T_ENUM: {
+      Hid super(H5Tget_super(type), H5Tclose);
+      const bool is_bool = size == 1 && H5Tget_nmembers(type) == 2;
+      return is_bool ? "bool" : "enum of " + TypeText(super.get());
+    }
+    case H5T_STRING:
+      return H5Tis_variable_str(type) > 0 ? "string" : "string" + std::to_string(size);
+    default:
+      return "other";
+  }
+}
+
+// An open file being read, with the path for messages.
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {
+    SilenceHdf5();
+    if (!std::filesystem::exists(path_)) throw Error(path_ + ": no such file");
+    if (H5Fis_hdf5(path_.c_str()) <= 0) throw Error(path_ + ": not an HDF5 file");
+    file_ = Hid(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file_.ok()) throw Error(path_ + ": cannot open the HDF5 file");
+  }
+
+  const std::string& path() const { return path_; }
+  hid_t file() const { return file_.get(); }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw Error(path_ + ": key '" + key + "': " + what);
+  }
+
+  // True when `key` (a/b/c) names a dataset of the file.
+  bool HasDataset(const std::string& key) const {
+    size_t pos = 0;
+    while (true) {
+      pos = key.find('/', pos);
+      const std::string prefix = key.substr(0, pos);
+      if (H5Lexists(file(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (pos == std::string::npos) break;
+      ++pos;
+    }
+    Hid obj(H5Oopen(file(), key.c_str(), H5P_DEFAULT), H5Oclose);
+    return obj.ok() && H5Iget_type(obj.get()) == H5I_DATASET;
+  }
+
+  Hid Open(const std::string& key) const {
+    Hid ds(H5Dopen2(file(), key.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) Fail(key, "cannot open the dataset");
+    return ds;
+  }
+
+  static std::vector<int64_t> Dims(hid_t ds) {
+    Hid space(H5Dget_space(ds), H5Sclose);
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    std::vector<hsize_t> dims(std::max(rank, 0));
+    if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    return std::vector<int64_t>(dims.begin(), dims.end());
+  }
+
+  // Reads a float column of `spec.rank` with `rows` rows (-1: any), checking that every value
+  // is finite. Returns its dims; `type` receives the file's float type.
+  std::vector<int64_t> ReadFloats(const ColumnSpec& spec, int64_t rows, std::vector<float>& out,
+                                  FloatType* type) const {
+    Hid ds = Open(spec.key);
+    const std::vector<int64_t> dims = CheckShape(ds.get(), spec, rows);
+    Hid ftype(H5Dget_type(ds.get()), H5Tclose);
+    if (H5Tget_class(ftype.get()) != H5T_FLOAT) {
+      Fail(spec.key, "dtype " + TypeText(ftype.get()) + ", expected float32 or float64");
+    }
+    const size_t size = H5Tget_size(ftype.get());
+    if (size != 4 && size != 8) Fail(spec.key, "dtype " + TypeText(ftype.get()) + " unsupported");
+    if (type != nullptr) *type = size == 8 ? FloatType::kFloat64 : FloatType::kFloat32;
+    int64_t count = 1;
+    for (int64_t d : dims) count *= d;
+    const int64_t cols = spec.rank == 2 ? dims[1] : 1;
+    auto non_finite = [&](int64_t i, double value) {
+      std::ostringstream what;
+      what << "non-finite value " << value << " at row " << i / cols;
+      if (spec.rank == 2) what << ", column " << i % cols;
+      if (std::isfinite(value)) what << " (beyond float32's range)";
+      Fail(spec.key, what.str());
+    };
+    out.resize(count);
+    if (size == 4) {
+      // float32 files land in place.
+      if (count > 0 &&
+          H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+        Fail(spec.key, "cannot read the data (corrupt file or missing filter)");
+      }
+      for (int64_t i = 0; i < count; ++i) {
+        if (!std::isfinite(out[i])) non_finite(i, out[i]);
+      }
+      return dims;
+    }
+    // float64 files are read as double and checked before narrowing (a finite double can
+    // overflow a float).
+    std::vector<double> wide(count);
+    if (count > 0 &&
+        H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, wide.data()) < 0) {
+      Fail(spec.key, "cannot read the data (corrupt file or missing filter)");
+    }
+    for (int64_t i = 0; i < count; ++i) {
+      out[i] = static_cast<float>(wide[i]);
+      if (!std::isfinite(out[i])) non_finite(i, wide[i]);
+    }
+    return dims;
+  }
+
+  // Reads a bool column: numpy bool (HDF5 enum of int8) or a one-byte integer, values 0 or 1.
+  void ReadBools(const ColumnSpec& spec, int64_t rows, std::vector<uint8_t>& out) const {
+    Hid ds = Open(spec.key);
+    CheckShape(ds.get(), spec, rows);
+    Hid ftype(H5Dget_type(ds.get()), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(ftype.get());
+    if (!((cls == H5T_ENUM || cls == H5T_INTEGER) && H5Tget_size(ftype.get()) == 1)) {
+      Fail(spec.key, "dtype " + TypeText(ftype.get()) + ", expected bool");
+    }
+    Hid mem(H5Tget_native_type(ftype.get(), H5T_DIR_ASCEND), H5Tclose);
+    out.resize(rows);
+    if (rows > 0 && H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+      Fail(spec.key, "cannot read the data (corrupt file or missing filter)");
+    }
+    for (int64_t i = 0; i < rows; ++i) {
+      if (out[i] > 1) Fail(spec.key, "value " + std::to_string(out[i]) + " at row " +
+                                         std::to_string(i) + " is not a bool");
+    }
+  }
+
+  // Every dataset under `group` (recursively), as paths relative to it, in name order.
+  std::vector<std::string> DatasetsUnder(const std::string& group) const {
+    std::vector<std::string> names;
+    Hid g(H5Gopen2(file(), group.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) return names;
+    auto visit = [](hid_t loc, const char* name, const H5L_info_t*, void* data) -> herr_t {
+      Hid obj(H5Oopen(loc, name, H5P_DEFAULT), H5Oclose);
+      if (obj.ok() && H5Iget_type(obj.get()) == H5I_DATASET) {
+        static_cast<std::vector<std::string>*>(data)->push_back(name);
+      }
+      return 0;
+    };
+    H5Lvisit(g.get(), H5_INDEX_NAME, H5_ITER_INC, visit, &names);
+    return names;
+  }
+
+  MetadataEntry ReadMetadata(const std::string& name) const {
+    const std::string key = "metadata/" + name;
+    Hid ds = Open(key);
+    MetadataEntry e;
+    e.name = name;
+    e.shape = Dims(ds.get());
+    int64_t count = 1;
+    for (int64_t d : e.shape) count *= d;
+    Hid ftype(H5Dget_type(ds.get()), H5Tclose);
+    switch (H5Tget_class(ftype.get())) {
+      case H5T_STRING: {
+        e.kind = MetadataEntry::Kind::kString;
+        if (!e.shape.empty()) Fail(key, "only scalar strings are supported in metadata");
+        if (H5Tis_variable_str(ftype.get()) > 0) {
+          Hid mem(H5Tcopy(H5T_C_S1), H5Tclose);
+          H5Tset_size(mem.get(), H5T_VARIABLE);
+          H5Tset_cset(mem.get(), H5Tget_cset(ftype.get()));
+          char* text = nullptr;
+          if (H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0) {
+            Fail(key, "cannot read the string");
+          }
+          e.text = text != nullptr ? text : "";
+          H5free_memory(text);
+        } else {
+          std::string buf(H5Tget_size(ftype.get()), '\0');
+          if (H5Dread(ds.get(), ftype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) {
+            Fail(key, "cannot read the string");
+          }
+          e.text = buf.substr(0, buf.find('\0'));
+        }
+        break;
+      }
+      case H5T_INTEGER:
+      case H5T_ENUM:
+        e.kind = MetadataEntry::Kind::kInteger;
+        e.ints.resize(count);
+        if (H5Dread(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, e.ints.data()) < 0) {
+          Fail(key, "cannot read the integers");
+        }
+        break;
+      case H5T_FLOAT:
+        e.kind = MetadataEntry::Kind::kFloat;
+        e.float_type = H5Tget_size(ftype.get()) == 8 ? FloatType::kFloat64 : FloatType::kFloat32;
+        e.floats.resize(count);
+        if (H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                    e.floats.data()) < 0) {
+          Fail(key, "cannot read the values");
+        }
+        break;
+      default:
+        Fail(key, "dtype " + TypeText(ftype.get()) + " is not supported in metadata");
+    }
+    return e;
+  }
+
+ private:
+  std::vector<int64_t> CheckShape(hid_t ds, const ColumnSpec& spec, int64_t rows) const {
+    const std::vector<int64_t> dims = Dims(ds);
+    std::string expected = rows >= 0 ? std::to_string(rows) : "N";
+    expected = spec.rank == 1 ? "(" + expected + ",)" : "(" + expected + ", dim)";
+    if (static_cast<int>(dims.size()) != spec.rank) {
+      Fail(spec.key, "shape " + ShapeText(dims) + ", expected " + expected);
+    }
+    if (rows >= 0 && dims[0] != rows) {
+      Fail(spec.key, "shape " + ShapeText(dims) + ", expected " + expected +
+                         " (the rows of observations)");
+    }
+    return dims;
+  }
+
+  std::string path_;
+  Hid file_;
+};
+
+}  // namespace
+
+const MetadataEntry* D4rlDataset::FindMetadata(const std::string& name) const {
+  for (const MetadataEntry& e : metadata) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+// ---- Reading -----------------------------------------------------------------------------------
+
+D4rlDataset ReadD4rl(const std::string& path) {
+  Reader r(path);
+  // A file without D4RL's required keys is not a dataset of this layout at all.
+  std::string missing;
+  for (const ColumnSpec* spec : {&kObservations, &kActions, &kRewards, &kTerminals, &kTimeouts}) {
+    if (!r.HasDataset(spec->key)) missing += (missing.empty() ? "" : ", ") + std::string(spec->key);
+  }
+  if (!missing.empty()) {
+    throw Error(path + ": not a D4RL-layout file: missing key(s) " + missing +
+                " (needs observations, actions, rewards, terminals, timeouts)");
+  }
+
+  // The required columns; observations fix the rows and the float type.
+  D4rlDataset d;
+  const auto obs_dims = r.ReadFloats(kObservations, -1, d.observations, &d.float_type);
+  d.rows = obs_dims[0];
+  d.obs_dim = static_cast<int>(obs_dims[1]);
+  d.act_dim = static_cast<int>(r.ReadFloats(kActions, d.rows, d.actions, nullptr)[1]);
+  r.ReadFloats(kRewards, d.rows, d.rewards, nullptr);
+  r.ReadBools(kTerminals, d.rows, d.terminals);
+  r.ReadBools(kTimeouts, d.rows, d.timeouts);
+
+  // The optional ones.
+  if (r.HasDataset(kNextObservations.key)) {
+    const auto dims = r.ReadFloats(kNextObservations, d.rows, d.next_observations, nullptr);
+    if (dims[1] != d.obs_dim) {
+      r.Fail(kNextObservations.key, "shape " + ShapeText(dims) + ", expected (" +
+                                        std::to_string(d.rows) + ", " + std::to_string(d.obs_dim) +
+                                        ") like observations");
+    }
+  }
+  if (r.HasDataset(kQpos.key)) d.nq = static_cast<int>(r.ReadFloats(kQpos, d.rows, d.qpos, nullptr)[1]);
+  if (r.HasDataset(kQvel.key)) d.nv = static_cast<int>(r.ReadFloats(kQvel, d.rows, d.qvel, nullptr)[1]);
+  if (r.HasDataset(kLogProbs.key)) r.ReadFloats(kLogProbs, d.rows, d.action_log_probs, nullptr);
+  for (const std::string& name : r.DatasetsUnder("metadata")) {
+    d.metadata.push_back(r.ReadMetadata(name));
+  }
+  return d;
+}
+
+void ExpectDimensions(const D4rlDataset& dataset, int obs_dim, int act_dim,
+                      const std::string& where, const std::string& task) {
+  if (dataset.obs_dim != obs_dim || dataset.act_dim != act_dim) {
+    throw Error(where + ": key 'observations'/'actions': the dataset has observations of " +
+                std::to_string(dataset.obs_dim) + " and actions of " +
+                std::to_string(dataset.act_dim) + " values, task " + task + " has " +
+                std::to_string(obs_dim) + " and " + std::to_string(act_dim));
+  }
+}
+
+// ---- Validation --------------------------------------------------------------------------------
+
+void Validate(const D4rlDataset& d, const std::string& where) {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw Error(where + ": key '" + key + "': " + what);
+  };
+  if (d.rows < 0 || d.obs_dim < 1 || d.act_dim < 1) {
+    throw Error(where + ": needs rows >= 0 and positive observation and action sizes");
+  }
+  auto floats = [&](const char* key, const std::vector<float>& v, int64_t cols, bool optional) {
+    if (optional && v.empty()) return;
+    if (static_cast<int64_t>(v.size()) != d.rows * cols) {
+      fail(key, std::to_string(v.size()) + " values, expected " + std::to_string(d.rows * cols));
+    }
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i])) {
+        fail(key, "non-finite value at row " + std::to_string(i / cols));
+      }
+    }
+  };
+  auto bools = [&](const char* key, const std::vector<uint8_t>& v) {
+    if (static_cast<int64_t>(v.size()) != d.rows) fail(key, "size differs from the rows");
+    for (uint8_t b : v) {
+      if (b > 1) fail(key, "value " + std::to_string(b) + " is not a bool");
+    }
+  };
+  floats(kObservations.key, d.observations, d.obs_dim, false);
+  floats(kActions.key, d.actions, d.act_dim, false);
+  floats(kRewards.key, d.rewards, 1, false);
+  bools(kTerminals.key, d.terminals);
+  bools(kTimeouts.key, d.timeouts);
+  floats(kNextObservations.key, d.next_observations, d.obs_dim, true);
+  if (!d.qpos.empty() && d.nq < 1) fail(kQpos.key, "nq must be positive");
+  if (!d.qvel.empty() && d.nv < 1) fail(kQvel.key, "nv must be positive");
+  floats(kQpos.key, d.qpos, d.nq, true);
+  floats(kQvel.key, d.qvel, d.nv, true);
+  floats(kLogProbs.key, d.action_log_probs, 1, true);
+  for (const MetadataEntry& e : d.metadata) {
+    int64_t count = 1;
+    for (int64_t s : e.shape) count *= s;
+    const std::string key = "metadata/" + e.name;
+    if (e.name.empty() || e.name.front() == '/' || e.name.back() == '/') fail(key, "bad name");
+    if (e.kind == MetadataEntry::Kind::kString && !e.shape.empty()) fail(key, "strings are scalar");
+    if (e.kind == MetadataEntry::Kind::kInteger && static_cast<int64_t>(e.ints.size()) != count) {
+      fail(key, "value count differs from the shape");
+    }
+    if (e.kind == MetadataEntry::Kind::kFloat && static_cast<int64_t>(e.floats.size()) != count) {
+      fail(key, "value count differs from the shape");
+    }
+  }
+}
+
+// ---- Writing -----------------------------------------------------------------------------------
+
+namespace {
+
+// An HDF5 file built in memory (core driver, no backing store), written out atomically.
+class MemoryWriter {
+ public:
+  MemoryWriter(std::string path, const WriteOptions& options)
+      : path_(std::move(path)), options_(options) {
+    SilenceHdf5();
+    Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_fapl_core(fapl.get(), 1 << 20, /*backing_store=*/0);
+    file_ = Hid(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+    if (!file_.ok()) Fail("", "cannot create the HDF5 image");
+    lcpl_ = Hid(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(lcpl_.get(), 1);
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw Error(path_ + (key.empty() ? "" : ": key '" + key + "'") + ": " + what);
+  }
+
+  // A dataset of `dims` with file type `ftype`, written from `data` of memory type `mtype`.
+  // `chunked` columns are gzip-compressed in chunks of chunk_rows rows.
+  void Put(const std::string& key, const std::vector<int64_t>& dims, hid_t ftype, hid_t mtype,
+           const void* data, bool chunked) {
+    std::vector<hsize_t> hdims(dims.begin(), dims.end());
+    Hid space(dims.empty() ? H5Screate(H5S_SCALAR)
+                           : H5Screate_simple(static_cast<int>(hdims.size()), hdims.data(), nullptr),
+              H5Sclose);
+    Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    if (chunked && options_.gzip_level > 0 && !dims.empty() && dims[0] > 0) {
+      std::vector<hsize_t> chunk = hdims;
+      chunk[0] = std::min<hsize_t>(hdims[0], std::max<int64_t>(1, options_.chunk_rows));
+      H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+      H5Pset_deflate(dcpl.get(), std::min(options_.gzip_level, 9));
+    }
+    Hid ds(H5Dcreate2(file_.get(), key.c_str(), ftype, space.get(), lcpl_.get(), dcpl.get(),
+                      H5P_DEFAULT),
+           H5Dclose);
+    if (!ds.ok()) Fail(key, "cannot create the dataset");
+    int64_t count = 1;
+    for (int64_t d : dims) count *= d;
+    if (count > 0 && H5Dwrite(ds.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+      Fail(key, "cannot write the dataset");
+    }
+  }
+
+  void Finish() {
+    if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) Fail("", "cannot flush the HDF5 image");
+    const ssize_t size = H5Fget_file_image(file_.get(), nullptr, 0);
+    if (size <= 0) Fail("", "cannot get the HDF5 image");
+    std::vector<uint8_t> image(size);
+    if (H5Fget_file_image(file_.get(), image.data(), image.size()) != size) {
+      Fail("", "cannot get the HDF5 image");
+    }
+    file_ = Hid();
+    WriteFileAtomic(path_, image);
+  }
+
+ private:
+  std::string path_;
+  WriteOptions options_;
+  Hid file_, lcpl_;
+};
+
+}  // namespace
+
+void WriteD4rl(const std::string& path, const D4rlDataset& d, const WriteOptions& options) {
+  Validate(d, path);
+  MemoryWriter w(path, options);
+  const hid_t ffloat = d.float_type == FloatType::kFloat64 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE;
+
+  // numpy bool as h5py stores it: an enum of int8 with FALSE = 0 and TRUE = 1.
+  Hid bool_type(H5Tenum_create(H5T_STD_I8LE), H5Tclose);
+  for (int8_t v : {int8_t{0}, int8_t{1}}) H5Tenum_insert(bool_type.get(), v ? "TRUE" : "FALSE", &v);
+
+  auto floats = [&](const char* key, const std::vector<float>& v, int cols) {
+    if (v.empty() && d.rows > 0) return;
+    std::vector<int64_t> dims = {d.rows};
+    if (cols > 0) dims.push_back(cols);
+    w.Put(key, dims, ffloat, H5T_NATIVE_FLOAT, v.data(), true);
+  };
+  floats(kObservations.key, d.observations, d.obs_dim);
+  floats(kActions.key, d.actions, d.act_dim);
+  floats(kRewards.key, d.rewards, 0);
+  w.Put(kTerminals.key, {d.rows}, bool_type.get(), bool_type.get(), d.terminals.data(), true);
+  w.Put(kTimeouts.key, {d.rows}, bool_type.get(), bool_type.get(), d.timeouts.data(), true);
+  if (!d.next_observations.empty()) floats(kNextObservations.key, d.next_observations, d.obs_dim);
+  if (!d.qpos.empty()) floats(kQpos.key, d.qpos, d.nq);
+  if (!d.qvel.empty()) floats(kQvel.key, d.qvel, d.nv);
+  if (!d.action_log_probs.empty()) floats(kLogProbs.key, d.action_log_probs, 0);
+
+  // metadata/*: scalar UTF-8 strings (h5py's str), int64 and float arrays, contiguous.
+  Hid string_type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(string_type.get(), H5T_VARIABLE);
+  H5Tset_cset(string_type.get(), H5T_CSET_UTF8);
+  for (const MetadataEntry& e : d.metadata) {
+    const std::string key = "metadata/" + e.name;
+    switch (e.kind) {
+      case MetadataEntry::Kind::kString: {
+        const char* text = e.text.c_str();
+        w.Put(key, {}, string_type.get(), string_type.get(), &text, false);
+        break;
+      }
+      case MetadataEntry::Kind::kInteger:
+        w.Put(key, e.shape, H5T_STD_I64LE, H5T_NATIVE_INT64, e.ints.data(), false);
+        break;
+      case MetadataEntry::Kind::kFloat:
+        w.Put(key, e.shape, e.float_type == FloatType::kFloat64 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE,
+              H5T_NATIVE_DOUBLE, e.floats.data(), false);
+        break;
+    }
+  }
+  w.Finish();
+}
+
+// ---- Views -------------------------------------------------------------------------------------
+
+TransitionStore QLearningView(const D4rlDataset& d) {
+  TransitionStore s;
+  s.obs_dim = d.obs_dim;
+  s.act_dim = d.act_dim;
+  // Rows kept: i < N - 1 without a timeout.
+  for (int64_t i = 0; i + 1 < d.rows; ++i) {
+    if (!d.timeouts[i]) s.source_row.push_back(i);
+  }
+  s.size = static_cast<int64_t>(s.source_row.size());
+  s.values.resize(s.size * s.stride());
+  for (int64_t t = 0; t < s.size; ++t) {
+    const int64_t i = s.source_row[t];
+    float* out = s.values.data() + t * s.stride();
+    out = std::copy_n(d.observations.data() + i * d.obs_dim, d.obs_dim, out);
+    out = std::copy_n(d.actions.data() + i * d.act_dim, d.act_dim, out);
+    *out++ = d.rewards[i];
+    out = std::copy_n(d.observations.data() + (i + 1) * d.obs_dim, d.obs_dim, out);
+    *out = d.terminals[i] ? 1.0f : 0.0f;
+  }
+  return s;
+}
+
+std::vector<Trajectory> SplitTrajectories(const D4rlDataset& d) {
+  std::vector<Trajectory> out;
+  Trajectory t;
+  for (int64_t i = 0; i < d.rows; ++i) {
+    t.total_return += d.rewards[i];
+    const bool last = i + 1 == d.rows;
+    if (d.terminals[i] || d.timeouts[i] || last) {
+      t.end = i + 1;
+      t.terminated = d.terminals[i];
+      t.timed_out = d.timeouts[i];
+      out.push_back(t);
+      t = Trajectory{.begin = i + 1};
+    }
+  }
+  return out;
+}
+
+// ---- Info --------------------------------------------------------------------------------------
+
+std::string DatasetInfo(const std::string& path) {
+  std::ostringstream out;
+  out << "file: " << path << "\n";
+  {
+    // Every key with its shape and dtype, straight from the file.
+    Reader r(path);
+    out << "keys:\n";
+    for (const std::string& key : r.DatasetsUnder("/")) {
+      Hid ds = r.Open(key);
+      Hid type(H5Dget_type(ds.get()), H5Tclose);
+      out << "  " << key << "  " << ShapeText(Reader::Dims(ds.get())) << "  "
+          << TypeText(type.get()) << "\n";
+    }
+  }
+  // Then the dataset as seer reads it.
+  const D4rlDataset d = ReadD4rl(path);
+  const TransitionStore q = QLearningView(d);
+  const std::vector<Trajectory> trajectories = SplitTrajectories(d);
+  int64_t terminals = 0, timeouts = 0;
+  for (int64_t i = 0; i < d.rows; ++i) {
+    terminals += d.terminals[i];
+    timeouts += d.timeouts[i];
+  }
+  out << "rows: " << d.rows << " (observation " << d.obs_dim << ", action " << d.act_dim << ", "
+      << (d.float_type == FloatType::kFloat64 ? "float64" : "float32") << ")\n";
+  out << "qlearning transitions: " << q.size << "\n";
+  out << "trajectories: " << trajectories.size() << "\n";
+  out << "terminals: " << terminals << "\n";
+  out << "timeouts: " << timeouts << "\n";
+  if (!trajectories.empty()) {
+    std::vector<double> returns;
+    for (const Trajectory& t : trajectories) returns.push_back(t.total_return);
+    std::sort(returns.begin(), returns.end());
+    // numpy's median: the mean of the two middle values when the count is even.
+    const size_t n = returns.size();
+    const double median = n % 2 ? returns[n / 2] : 0.5 * (returns[n / 2 - 1] + returns[n / 2]);
+    out << "return: min " << returns.front() << ", median " << median << ", max "
+        << returns.back() << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace seer::data
