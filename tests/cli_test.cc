@@ -104,7 +104,8 @@ TEST(Cli, UnknownConfigKeyMessage) {
       "error: unknown config key 'train.stesp' (command line); did you mean 'train.steps'? "
       "valid keys: task, method, seed, threads, name, runs_dir, train.steps, train.seed_steps, ";
   EXPECT_EQ(r.out.substr(0, head.size()), head) << r.out;
-  const std::string tail = ", seer.q_xi, seer.beta, seer.tau_reg, seer.tau_reg_alpha\n";
+  const std::string tail =
+      ", surf.unlabeled_capacity, mrn.enabled, mrn.meta_steps, mrn.outer_weight\n";
   ASSERT_GE(r.out.size(), tail.size());
   EXPECT_EQ(r.out.substr(r.out.size() - tail.size()), tail) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);

@@ -1,9 +1,10 @@
-add_library(seer_pref teacher.cc dataset.cc query.cc preference_loss.cc reward_model.cc)
+add_library(seer_pref teacher.cc dataset.cc query.cc preference_loss.cc reward_model.cc surf.cc
+            surf_loss.cc)
 target_link_libraries(seer_pref PUBLIC seer_replay seer_replay_buffer seer_nn)
 target_precompile_headers(seer_pref REUSE_FROM seer_torch_pch)
 
 seer_test(pref_test
-  SOURCES teacher_test.cc dataset_test.cc query_test.cc reward_model_test.cc
+  SOURCES teacher_test.cc dataset_test.cc query_test.cc reward_model_test.cc surf_test.cc
   LIBS seer_pref seer_envs)
 if(TARGET pref_test)
   target_precompile_headers(pref_test REUSE_FROM seer_torch_pch)

@@ -50,6 +50,8 @@ class PreferenceDataset {
   const float* mask(int64_t i, int side) const { return mask_.data() + (i * 2 + side) * H_; }
   const float* reward(int64_t i, int side) const { return reward_.data() + (i * 2 + side) * H_; }
   Label label(int64_t i) const { return static_cast<Label>(label_[i]); }
+  // Row of the i-th newest stored pair (0: the newest); i < size().
+  int64_t NewestRow(int64_t i) const { return (next_ - 1 - i + 2 * capacity_) % capacity_; }
   double TrueReturn(int64_t i, int side) const;
   // Whole arrays (rows of 2 × H steps per pair), for building tensors.
   const std::vector<uint8_t>& obs_data() const { return obs_; }

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "seer/nn/init.h"
 #include "seer/nn/mlp.h"
 #include "seer/pref/preference_loss.h"
+#include "seer/pref/surf_loss.h"
 #include "seer/replay/replay_buffer.h"
 
 namespace seer {
@@ -183,7 +185,12 @@ void RewardEnsemble::Relabel(EpisodeStore& store) const {
   }
 }
 
-RewardTrainStats RewardEnsemble::Train(const PreferenceDataset& data, Rng& rng) {
+RewardTrainStats RewardEnsemble::Train(const PreferenceDataset& data, Rng& rng,
+                                       const PreferenceDataset* unlabeled, Rng* aug_rng) {
+  if (config_.surf.enabled) {
+    SEER_CHECK(aug_rng != nullptr) << "SURF's reward training needs its augmentation stream";
+    return TrainSurf(data, rng, unlabeled, *aug_rng);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   RewardTrainStats stats;
   const int64_t N = data.size();
@@ -250,6 +257,177 @@ RewardTrainStats RewardEnsemble::Train(const PreferenceDataset& data, Rng& rng) 
   stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;
+}
+
+RewardTrainStats RewardEnsemble::TrainSurf(const PreferenceDataset& data, Rng& rng,
+                                           const PreferenceDataset* unlabeled, Rng& aug) {
+  // SURF's loop (algorithms.md §c.6). Labelled minibatches follow PEBBLE's passes — each member
+  // its own permutation per pass, drawn from `rng` exactly as Train does — so that with λ_u = 0,
+  // no crop and PEBBLE's schedule the numbers are PEBBLE's bit for bit. Crops and unlabelled
+  // batches come from `aug`.
+  const auto t0 = std::chrono::steady_clock::now();
+  const SurfConfig& sc = config_.surf;
+  RewardTrainStats stats;
+  const int64_t N = data.size();
+  if (N == 0) return stats;
+  const int64_t W = data.segment_length(), H = W - 2 * sc.window;
+  SEER_CHECK(H >= 1) << "SURF: stored windows of " << W << " steps leave no central segment";
+  const int64_t ob = impl_->layout.obs_bytes(), as = impl_->layout.act_size;
+  const int M = members();
+  const auto obs_all = torch::from_blob(const_cast<uint8_t*>(data.obs_data().data()),
+                                        {N, 2 * W * ob}, torch::kUInt8);
+  const auto act_all = torch::from_blob(const_cast<float*>(data.act_data().data()),
+                                        {N, 2 * W * as}, torch::kFloat32);
+  const auto mask_all = torch::from_blob(const_cast<float*>(data.mask_data().data()),
+                                         {N, 2, W}, torch::kFloat32);
+  std::vector<int64_t> labels_v(N);
+  int64_t decisive = 0;
+  for (int64_t i = 0; i < N; ++i) {
+    labels_v[i] = static_cast<int64_t>(data.label(i));
+    decisive += data.label(i) != Label::kEqual;
+  }
+  const auto labels_all = torch::from_blob(labels_v.data(), {N}, torch::kLong);
+  // The unlabelled buffer (same window length), and each member's pass over it.
+  const int64_t NU = unlabeled ? unlabeled->size() : 0;
+  torch::Tensor uobs_all, uact_all, umask_all;
+  if (NU > 0) {
+    SEER_CHECK(unlabeled->segment_length() == W) << "SURF: unlabelled windows differ in length";
+    uobs_all = torch::from_blob(const_cast<uint8_t*>(unlabeled->obs_data().data()),
+                                {NU, 2 * W * ob}, torch::kUInt8);
+    uact_all = torch::from_blob(const_cast<float*>(unlabeled->act_data().data()),
+                                {NU, 2 * W * as}, torch::kFloat32);
+    umask_all = torch::from_blob(const_cast<float*>(unlabeled->mask_data().data()),
+                                 {NU, 2, W}, torch::kFloat32);
+  }
+  // The central H steps of a window: where the teacher looked, and where pseudo-labels come from.
+  auto central = torch::zeros({1, 1, W});
+  central.narrow(2, sc.window, H).fill_(1.0f);
+  std::vector<std::vector<int64_t>> uperm(M, std::vector<int64_t>(NU));
+  std::vector<int64_t> ucursor(M, NU);  // NU: shuffle before the first use
+  const int64_t ubatch = static_cast<int64_t>(sc.mu) * config_.batch;
+
+  const int64_t max_steps = sc.fixed_iterations
+                                ? SurfIterations(config_.max_epochs, N, config_.batch)
+                                : INT64_MAX;
+  const int max_passes = sc.fixed_iterations ? INT_MAX : config_.max_epochs;
+  std::vector<int64_t> perm(N);
+  std::vector<torch::Tensor> perms(M);
+  std::vector<CropDraw> crops;
+  double accepted = 0, unlabelled_seen = 0, crop_sum = 0, crop_n = 0;
+  int64_t steps = 0;
+  for (int pass = 0; pass < max_passes && steps < max_steps; ++pass) {
+    for (int m = 0; m < M; ++m) {
+      std::iota(perm.begin(), perm.end(), 0);
+      for (int64_t i = N - 1; i > 0; --i) std::swap(perm[i], perm[rng.Below(i + 1)]);
+      perms[m] = torch::from_blob(perm.data(), {N}, torch::kLong).clone();
+    }
+    double loss_sum = 0;
+    int64_t seen = 0;
+    std::vector<int64_t> correct(M, 0);
+    for (int64_t start = 0; start < N && steps < max_steps; start += config_.batch) {
+      const int64_t bs = std::min(config_.batch, N - start);
+      impl_->opt->zero_grad();
+      torch::Tensor total;
+      for (int m = 0; m < M; ++m) {
+        // Labelled pairs, each cropped to a shared length L at its own two starts (eq. 6).
+        const auto idx = perms[m].slice(0, start, start + bs);
+        const auto o = impl_->Obs(obs_all.index_select(0, idx).view({bs * 2 * W, ob}));
+        const auto a = impl_->Act(act_all.index_select(0, idx).view({bs * 2 * W, as}));
+        crops.clear();
+        for (int64_t i = 0; i < bs; ++i) {
+          crops.push_back(DrawCrop(H, sc.window, sc.crop, aug));
+          crop_sum += static_cast<double>(crops.back().length);
+          crop_n += 1;
+        }
+        const auto mask = mask_all.index_select(0, idx) * CropMask(crops, W);
+        const auto lab = labels_all.index_select(0, idx);
+        const auto logits = (impl_->members[m]->forward(o, a).view({bs, 2, W}) * mask).sum(2);
+        auto loss = PreferenceLoss(logits, lab, config_.label_smoothing);
+        {
+          torch::NoGradGuard ng;
+          const auto pred = logits.argmax(1);
+          correct[m] += ((pred == lab) & (lab != 2)).sum().item<int64_t>();
+        }
+        // Unlabelled pairs: pseudo-labels from the un-cropped central segments (eq. 4), the
+        // loss on the cropped ones (eq. 5).
+        if (NU > 0) {
+          if (ucursor[m] >= NU) {
+            auto& up = uperm[m];
+            std::iota(up.begin(), up.end(), 0);
+            for (int64_t i = NU - 1; i > 0; --i) std::swap(up[i], up[aug.Below(i + 1)]);
+            ucursor[m] = 0;
+          }
+          const int64_t ub = std::min(ubatch, NU - ucursor[m]);
+          const auto uidx =
+              torch::from_blob(uperm[m].data() + ucursor[m], {ub}, torch::kLong).clone();
+          ucursor[m] += ub;
+          crops.clear();
+          for (int64_t i = 0; i < ub; ++i) crops.push_back(DrawCrop(H, sc.window, sc.crop, aug));
+          const auto ucrop = CropMask(crops, W);
+          const auto umask = umask_all.index_select(0, uidx);
+          const auto uo = impl_->Obs(uobs_all.index_select(0, uidx).view({ub * 2 * W, ob}));
+          const auto ua = impl_->Act(uact_all.index_select(0, uidx).view({ub * 2 * W, as}));
+          if (sc.lambda_u > 0) {
+            const auto r = impl_->members[m]->forward(uo, ua).view({ub, 2, W});
+            const auto pseudo = SelectPseudoLabels((r.detach() * umask * central).sum(2),
+                                                   sc.threshold);
+            loss = loss + UnlabeledLoss((r * umask * ucrop).sum(2), pseudo, sc.lambda_u);
+            accepted += pseudo.mask.sum().item<double>();
+          } else {
+            // λ_u = 0: the pseudo-labels are counted, and take no part in the loss.
+            torch::NoGradGuard ng;
+            const auto r = impl_->members[m]->forward(uo, ua).view({ub, 2, W});
+            accepted += SelectPseudoLabels((r * umask * central).sum(2), sc.threshold)
+                            .mask.sum()
+                            .item<double>();
+          }
+          unlabelled_seen += static_cast<double>(ub);
+        }
+        total = total.defined() ? total + loss : loss;
+      }
+      total.backward();
+      impl_->opt->step();
+      loss_sum += total.item<double>() * bs;
+      seen += bs;
+      ++steps;
+    }
+    stats.epochs = pass + 1;
+    stats.loss = loss_sum / seen / M;
+    double acc = 0;
+    for (int m = 0; m < M; ++m) acc += decisive > 0 ? double(correct[m]) / decisive : 1.0;
+    stats.train_accuracy = acc / M;
+    if (!sc.fixed_iterations && stats.train_accuracy > config_.stop_accuracy) break;
+  }
+  stats.iterations = steps;
+  if (unlabelled_seen > 0) {
+    stats.pseudo_accept = accepted / unlabelled_seen;
+    stats.pseudo_labels = accepted / (static_cast<double>(steps) * M);
+  }
+  if (crop_n > 0) stats.crop_length = crop_sum / crop_n;
+  stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return stats;
+}
+
+torch::Tensor RewardEnsemble::MeanRewardWithGrad(const torch::Tensor& obs,
+                                                 const torch::Tensor& act) {
+  const auto a = impl_->Act(act);
+  torch::Tensor sum;
+  for (auto& m : impl_->members) {
+    const auto y = m->forward(obs, a);
+    sum = sum.defined() ? sum + y : y;
+  }
+  return sum / static_cast<double>(members());
+}
+
+void RewardEnsemble::StepOnLoss(const torch::Tensor& loss) {
+  std::vector<torch::Tensor> params;
+  for (auto& m : impl_->members) {
+    for (const auto& p : m->parameters()) params.push_back(p);
+  }
+  impl_->opt->zero_grad();
+  loss.backward({}, /*retain_graph=*/false, /*create_graph=*/false, params);
+  impl_->opt->step();
 }
 
 PairProbabilities RewardEnsemble::Probabilities(const std::vector<SegmentPair>& pairs) const {

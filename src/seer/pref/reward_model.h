@@ -12,6 +12,7 @@
 // Every random draw (initialisation, permutations) comes from seer::Rng.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -20,6 +21,11 @@
 #include "seer/core/rng.h"
 #include "seer/pref/dataset.h"
 #include "seer/pref/query.h"
+#include "seer/pref/surf.h"
+
+namespace at {
+class Tensor;
+}  // namespace at
 
 namespace seer {
 
@@ -36,6 +42,7 @@ struct RewardModelConfig {
   int max_epochs = 200;          // reward_update: epochs per session (paper: 200; DMC: 50)
   double stop_accuracy = 0.97;   // early stop on mean training accuracy (B-Pref)
   double label_smoothing = 0.0;  // λ (SEER: 0.05; 0 = PEBBLE)
+  SurfConfig surf;               // SURF's pseudo-labels and temporal cropping (off: PEBBLE)
 };
 
 struct RewardTrainStats {
@@ -43,6 +50,11 @@ struct RewardTrainStats {
   double loss = 0;              // mean loss of the last epoch (summed over members / members)
   double train_accuracy = 0;    // members' mean accuracy in the last epoch (equal labels excluded)
   double seconds = 0;
+  // SURF only (NaN otherwise).
+  int64_t iterations = 0;       // minibatch steps taken
+  double pseudo_labels = NAN;   // accepted pseudo-labels per unlabelled batch (mean)
+  double pseudo_accept = NAN;   // share of unlabelled pairs whose confidence reached τ_u
+  double crop_length = NAN;     // mean crop length L of the labelled pairs
 };
 
 class RewardEnsemble {
@@ -66,7 +78,17 @@ class RewardEnsemble {
   // Fills Episode::r_hat for every episode of the store (relabeling).
   void Relabel(EpisodeStore& store) const;
 
-  RewardTrainStats Train(const PreferenceDataset& data, Rng& rng);
+  // PEBBLE's training; with config().surf.enabled SURF's (TrainSurf), whose segments are the
+  // stored windows of H + 2 · window steps, with `unlabeled` pairs (may be null or empty) and the
+  // crops and unlabelled batches drawn from `aug_rng` (required then).
+  RewardTrainStats Train(const PreferenceDataset& data, Rng& rng,
+                         const PreferenceDataset* unlabeled = nullptr, Rng* aug_rng = nullptr);
+
+  // MRN (meta-reward-net's bi-level step): the ensemble-mean r̂ of decoded observations
+  // [B, obs_size] and actions ([B, act] floats, or [B] indices) with autograd, ...
+  at::Tensor MeanRewardWithGrad(const at::Tensor& obs, const at::Tensor& act);
+  // ... and one reward-optimizer step on the gradient of `loss` in the reward parameters only.
+  void StepOnLoss(const at::Tensor& loss);
   // Member probabilities P(σ1 ≻ σ2) for pairs (computed by the networks).
   PairProbabilities Probabilities(const std::vector<SegmentPair>& pairs) const;
   // Accuracy of the ensemble-mean preference (mean r̂ summed over each segment) against labels;
@@ -79,6 +101,8 @@ class RewardEnsemble {
 
  private:
   struct Impl;
+  RewardTrainStats TrainSurf(const PreferenceDataset& data, Rng& rng,
+                             const PreferenceDataset* unlabeled, Rng& aug_rng);
   RewardModelConfig config_;
   RewardNet net_;
   std::unique_ptr<Impl> impl_;

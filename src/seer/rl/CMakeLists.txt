@@ -3,7 +3,7 @@ add_library(seer_agent agent.cc)
 target_link_libraries(seer_agent PUBLIC seer_core)
 
 # Backbones (torch).
-add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc)
+add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc mrn.cc)
 target_link_libraries(seer_rl PUBLIC seer_agent seer_replay_buffer seer_nn)
 target_precompile_headers(seer_rl REUSE_FROM seer_torch_pch)
 
@@ -13,7 +13,7 @@ if(TARGET rl_test)
 endif()
 
 # Continuous backbones (SAC, TD3) with SEER's continuous regularizer on Q_ξ.
-seer_test(rl_continuous_test SOURCES sac_test.cc LIBS seer_rl seer_qhat_continuous)
+seer_test(rl_continuous_test SOURCES sac_test.cc mrn_test.cc LIBS seer_rl seer_qhat_continuous)
 if(TARGET rl_continuous_test)
   target_precompile_headers(rl_continuous_test REUSE_FROM seer_torch_pch)
 endif()

@@ -8,6 +8,7 @@
 #include "seer/core/error.h"
 #include "seer/nn/init.h"
 #include "seer/rl/dqn.h"
+#include "seer/rl/mrn.h"
 
 namespace seer {
 
@@ -309,6 +310,30 @@ UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
 }
 
 void SacAgent::ResetCritic(Rng& rng) { BuildCritic(rng); }
+
+std::pair<torch::Tensor, torch::Tensor> SacAgent::MrnVirtualQ(const ReplayBatch& b,
+                                                              const torch::Tensor& r_hat,
+                                                              const torch::Tensor& outer_obs,
+                                                              const torch::Tensor& outer_act,
+                                                              Rng& rng) {
+  auto gen = at::detail::createCPUGenerator(rng.Next());
+  const double alpha = log_alpha_.exp().item<double>();
+  torch::Tensor next_value;  // min Q̄(s′, ã′) − α log π(ã′|s′), detached
+  {
+    torch::NoGradGuard ng;
+    const auto [a_next, logp_next] = Sample(b.next_obs, gen);
+    const auto [tq1, tq2] = critic_target_->forward(b.next_obs, a_next);
+    next_value = torch::min(tq1, tq2) - alpha * logp_next;
+  }
+  const auto target = r_hat + config_.gamma * b.not_done * next_value;
+  // The virtual critic: copies of the critic's tensors, leaves of their own graph.
+  std::vector<torch::Tensor> theta;
+  for (const auto& p : critic_->parameters()) {
+    theta.push_back(p.detach().clone().requires_grad_(true));
+  }
+  return seer::MrnVirtualQ(theta, torch::cat({b.obs, b.action}, 1), target,
+                           torch::cat({outer_obs, outer_act}, 1), config_.critic_lr);
+}
 
 std::pair<torch::Tensor, torch::Tensor> SacAgent::Critic(const torch::Tensor& obs,
                                                          const torch::Tensor& act) {

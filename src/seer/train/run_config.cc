@@ -93,6 +93,23 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("seer.tau_reg", &c.seer.tau_reg, "continuous: temperature of pi_hat").Range(1e-6, 1e6);
   b.Add("seer.tau_reg_alpha", &c.seer.tau_reg_alpha,
         "continuous SAC: pi_hat temperature alpha and the KL weighted by alpha");
+  b.Add("surf.enabled", &c.surf.enabled, "SURF: pseudo-labels and temporal cropping");
+  b.Add("surf.threshold", &c.surf.threshold, "SURF: pseudo-label confidence tau_u").Range(0.5, 1);
+  b.Add("surf.lambda_u", &c.surf.lambda_u, "SURF: unlabelled loss weight").Range(0, 1e6);
+  b.Add("surf.mu", &c.surf.mu, "SURF: unlabelled pairs per labelled pair in a batch")
+      .Range(1, 1e4);
+  b.Add("surf.inv_label_ratio", &c.surf.inv_label_ratio,
+        "SURF: unlabelled pairs drawn per query").Range(0, 1e6);
+  b.Add("surf.window", &c.surf.window, "SURF: extra steps stored on each side of a segment")
+      .Range(0, 1e5);
+  b.Add("surf.crop", &c.surf.crop, "SURF: +- jitter of the crop length").Range(0, 1e5);
+  b.Add("surf.fixed_iterations", &c.surf.fixed_iterations,
+        "SURF: ceil(reward_epochs * labels / 128) steps, no early stop (false: PEBBLE's epochs)");
+  b.Add("surf.unlabeled_capacity", &c.surf.unlabeled_capacity, "SURF: unlabelled pairs kept")
+      .Range(1, 1e9);
+  b.Add("mrn.enabled", &c.mrn.enabled, "MRN: bi-level reward update through a virtual critic");
+  b.Add("mrn.meta_steps", &c.mrn.meta_steps, "MRN: env steps between meta steps").Range(1, 1e12);
+  b.Add("mrn.outer_weight", &c.mrn.outer_weight, "MRN: weight of the outer loss").Range(0, 1e6);
 }
 
 std::vector<std::string> MethodPresets(const std::string& config_dir) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "seer/core/config.h"
+#include "seer/pref/surf.h"
 
 namespace seer {
 
@@ -82,6 +83,15 @@ struct SeerConfig {
   bool tau_reg_alpha = false;
 };
 
+// MRN's bi-level reward update (Liu et al. 2022; algorithms.md §b.4, §c.7; docs/algorithms/mrn.md).
+struct MrnConfig {
+  bool enabled = false;        // meta steps of the reward model through a virtual critic
+  int64_t meta_steps = 5000;   // num_meta_steps: a meta step where step % meta_steps == 0 while
+                               // the budget lasts (MRN default 5000; walker 1000; door 10000)
+  double outer_weight = 0.1;   // weight of the outer loss CE(Q_1′) + CE(Q_2′) (MRN: 0.1); 0 takes
+                               // no reward step (the reward, and so the run, is PEBBLE's)
+};
+
 struct RunConfig {
   std::string task = "sokoban-push-5x5-1";  // registered task (seer env list)
   std::string method = "seer";              // preset in configs/method/
@@ -93,6 +103,8 @@ struct RunConfig {
   AgentConfig agent;
   PrefConfig pref;
   SeerConfig seer;
+  SurfConfig surf;   // SURF (pref/surf.h; docs/algorithms/surf.md)
+  MrnConfig mrn;
 };
 
 // Registers every field of `c` with `b`.

@@ -56,6 +56,36 @@ TEST(RunConfig, EtaDefaultsPerActionSpace) {
   }
 }
 
+// SURF and MRN presets: PEBBLE's settings plus their own sections (docs/algorithms/surf.md, mrn.md).
+TEST(RunConfig, SurfAndMrnPresets) {
+  const RunConfig pebble = ComposeRunConfig(ConfigDir(), {"task=dmc-cheetah-run", "method=pebble"});
+  EXPECT_FALSE(pebble.surf.enabled);
+  EXPECT_FALSE(pebble.mrn.enabled);
+  const RunConfig surf = ComposeRunConfig(ConfigDir(), {"task=dmc-cheetah-run", "method=surf"});
+  EXPECT_EQ(surf.agent.kind, "sac");
+  EXPECT_EQ(surf.train.unsup_steps, pebble.train.unsup_steps);
+  EXPECT_EQ(surf.pref.reward_epochs, pebble.pref.reward_epochs);
+  EXPECT_TRUE(surf.surf.enabled);
+  EXPECT_DOUBLE_EQ(surf.surf.threshold, 0.99);
+  EXPECT_DOUBLE_EQ(surf.surf.lambda_u, 1.0);
+  EXPECT_EQ(surf.surf.mu, 4);
+  EXPECT_EQ(surf.surf.inv_label_ratio, 100);
+  EXPECT_EQ(surf.surf.window, 5);
+  EXPECT_EQ(surf.surf.crop, 5);
+  const RunConfig mrn = ComposeRunConfig(ConfigDir(), {"task=dmc-walker-walk", "method=mrn"});
+  EXPECT_EQ(mrn.agent.kind, "sac");
+  EXPECT_TRUE(mrn.mrn.enabled);
+  EXPECT_EQ(mrn.mrn.meta_steps, 1000);
+  EXPECT_DOUBLE_EQ(mrn.mrn.outer_weight, 0.1);
+  // Discrete: SURF on SAC-discrete (PEBBLE's discrete backbone); no discrete MRN yet.
+  const RunConfig dsurf =
+      ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", "method=surf"});
+  EXPECT_EQ(dsurf.agent.kind, "sac_discrete");
+  EXPECT_TRUE(dsurf.surf.enabled);
+  EXPECT_EQ(dsurf.surf.inv_label_ratio, 10);
+  EXPECT_THROW(ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", "method=mrn"}), Error);
+}
+
 TEST(RunConfig, UnknownTaskAndMethod) {
   try {
     ComposeRunConfig(ConfigDir(), {"task=sokoban-push-5x5-3"});

@@ -14,7 +14,9 @@
 #include "seer/core/fs.h"
 #include "seer/core/progress.h"
 #include "seer/envs/registry.h"
+#include "seer/pref/preference_loss.h"
 #include "seer/pref/reward_model.h"
+#include "seer/pref/surf.h"
 #include "seer/pref/teacher.h"
 #include "seer/qhat/graph_memory.h"
 #include "seer/rl/dqn.h"
@@ -85,6 +87,12 @@ struct Trainer::Parts {
   int64_t total_feedback = 0, labeled_feedback = 0;
   int64_t next_session_step = 0;
   bool reward_trained = false;
+  // SURF: the unlabelled pairs and the stream of their draws and of the crops. MRN: the stream
+  // of the meta step's actor noise, and the env step of the last meta step. Streams of their own
+  // (not in kStreamNames), so that PEBBLE's draws do not move; checkpointed in "method_state".
+  std::unique_ptr<PreferenceDataset> unlabeled;
+  Rng surf_rng, mrn_rng;
+  int64_t last_meta_step = -1;
 };
 
 EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* trace,
@@ -221,17 +229,39 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
   if (config_.pref.enabled) {
     if (!p.learner) throw Error("config key 'pref.enabled': needs a learning agent (agent.kind)");
     p.episodes = std::make_unique<EpisodeStore>(p.layout, 100);
-    p.dataset = std::make_unique<PreferenceDataset>(p.layout, config_.pref.segment);
+    // SURF stores windows of H + 2 · window steps around each queried segment.
+    const int64_t stored =
+        config_.pref.segment + (config_.surf.enabled ? 2 * config_.surf.window : 0);
+    p.dataset = std::make_unique<PreferenceDataset>(p.layout, stored);
+    if (config_.surf.enabled) {
+      p.unlabeled =
+          std::make_unique<PreferenceDataset>(p.layout, stored, config_.surf.unlabeled_capacity);
+      p.surf_rng = root.Derive("surf");
+    }
     RewardModelConfig rc;
     rc.members = config_.pref.members;
     rc.lr = config_.pref.reward_lr;
     rc.max_epochs = config_.pref.reward_epochs;
     rc.label_smoothing = config_.pref.label_smoothing;
+    rc.surf = config_.surf;
     p.reward_model = std::make_unique<RewardEnsemble>(p.layout, shape, rc, init);
     TeacherConfig tc = TeacherPreset(config_.pref.teacher);
     tc.ties_equal = config_.pref.ties == "equal";
     p.teacher = std::make_unique<ScriptedTeacher>(tc);
     p.next_session_step = config_.train.seed_steps + config_.train.unsup_steps;
+  }
+  if (config_.surf.enabled && !config_.pref.enabled) {
+    throw Error("config key 'surf.enabled': SURF needs preference learning (pref.enabled=true)");
+  }
+  if (config_.mrn.enabled) {
+    if (!config_.pref.enabled) {
+      throw Error("config key 'mrn.enabled': MRN needs preference learning (pref.enabled=true)");
+    }
+    if (!dynamic_cast<SacAgent*>(p.agent.get())) {
+      throw Error("config key 'mrn.enabled': MRN's bi-level step is implemented for SAC only "
+                  "(agent.kind=sac), not '" + a.kind + "' (docs/algorithms/mrn.md)");
+    }
+    p.mrn_rng = root.Derive("mrn");
   }
   if (p.learner && config_.train.unsup_steps > 0) p.entropy = std::make_unique<StateEntropyReward>();
   // SEER's graph memory over the same transitions as the replay buffer.
@@ -457,6 +487,11 @@ void Trainer::UpdateAgent() {
     reg->temperature = config_.seer.temperature;
     reg->reverse = config_.seer.reverse_kl;
   }
+  if (config_.mrn.enabled && !unsup && p.reward_trained && step_ % config_.mrn.meta_steps == 0 &&
+      p.total_feedback < config_.pref.budget && p.last_meta_step != step_ &&
+      p.dataset->size() > 0) {
+    MetaStep(batch);
+  }
   if (p.q_xi && !unsup) {  // Q_ξ, V_ξ on the same (s, a, r̂, s′)
     for (const auto& [k, v] : p.q_xi->Update(batch)) AddUpdateStat("q_xi_" + k, v);
   }
@@ -475,6 +510,51 @@ void Trainer::UpdateAgent() {
   ++update_count_;
 }
 
+void Trainer::MetaStep(ReplayBatch& batch) {
+  // MRN's bi-level step (algorithms.md §c.7, docs/algorithms/mrn.md): r̂_ψ on the batch with its
+  // gradient, one differentiable SGD step of a virtual critic on it, the preference
+  // cross-entropy of the virtual critic's Q_1′ and Q_2′ at the first (s, a) of the newest
+  // reward_batch labelled pairs, differentiated into ψ; one reward-optimizer step; relabeling.
+  // The ordinary critic, actor and α steps follow on the same batch with the new r̂.
+  Parts& p = *parts_;
+  p.last_meta_step = step_;
+  auto* sac = dynamic_cast<SacAgent*>(p.agent.get());
+  const auto& pc = config_.pref;
+  const int64_t per_session = std::max<int64_t>(1, pc.budget / pc.sessions);
+  const int64_t P = std::min(per_session, p.dataset->size());
+  const int64_t ob = p.layout.obs_bytes(), as = p.layout.act_size;
+  const int64_t offset = config_.surf.enabled ? config_.surf.window : 0;  // the central segment
+  auto rows = torch::empty({2 * P, ob}, torch::kUInt8);
+  auto acts = torch::empty({2 * P, as}, torch::kFloat32);
+  std::vector<int64_t> labels(P);
+  for (int64_t i = 0; i < P; ++i) {
+    const int64_t row = p.dataset->NewestRow(i);
+    for (int side = 0; side < 2; ++side) {
+      std::memcpy(rows.data_ptr<uint8_t>() + (2 * i + side) * ob,
+                  p.dataset->obs(row, side) + offset * ob, ob);
+      std::memcpy(acts.data_ptr<float>() + (2 * i + side) * as,
+                  p.dataset->act(row, side) + offset * as, as * sizeof(float));
+    }
+    labels[i] = static_cast<int64_t>(p.dataset->label(row));
+  }
+  const auto outer_obs = DecodeObservations(rows, p.layout);
+  const auto r_hat = p.reward_model->MeanRewardWithGrad(batch.obs, batch.action);
+  const auto [q1, q2] = sac->MrnVirtualQ(batch, r_hat, outer_obs, acts, p.mrn_rng);
+  const auto lab = torch::tensor(labels, torch::kLong);
+  const auto outer = PreferenceLoss(q1.view({P, 2}), lab, pc.label_smoothing) +
+                     PreferenceLoss(q2.view({P, 2}), lab, pc.label_smoothing);
+  AddUpdateStat("mrn_meta_loss", outer.item<double>());
+  if (config_.mrn.outer_weight > 0) {
+    p.reward_model->StepOnLoss(config_.mrn.outer_weight * outer);
+    // The new r̂ everywhere it is held: the replay (this batch's rows included), the store.
+    p.replay->Relabel([&](const uint8_t* obs, const float* act, int64_t n, float* out) {
+      p.reward_model->Predict(obs, act, n, out);
+    });
+    p.reward_model->Relabel(*p.episodes);
+    batch.reward = p.replay->rewards().index_select(0, batch.index);
+  }
+}
+
 void Trainer::WriteUpdateStats() {
   // Means of the update statistics since the last evaluation (losses, α, policy entropy, KL).
   if (update_count_ == 0) return;
@@ -484,6 +564,13 @@ void Trainer::WriteUpdateStats() {
     std::set<std::string> keys;
     for (const auto& kv : update_sums_) keys.insert(kv.first);
     const Parts& p = *parts_;
+    if (config_.surf.enabled) {
+      for (const char* k : {"surf_iterations", "surf_pseudo_labels", "surf_pseudo_accept",
+                            "surf_crop_length", "surf_unlabeled_pairs"}) {
+        keys.insert(k);
+      }
+    }
+    if (config_.mrn.enabled) keys.insert("mrn_meta_loss");
     if (p.q_xi) {
       for (const auto& k : ConservativeCritic::StatNames()) keys.insert("q_xi_" + k);
       if (config_.seer.eta > 0) {
@@ -551,15 +638,37 @@ void Trainer::FeedbackSession() {
       ++skipped;
       continue;
     }
-    p.dataset->Add(queries[i], labels[i]);
+    if (config_.surf.enabled) {  // SURF keeps the window around the labelled segments
+      SegmentPair w{ExtractWindow(*p.episodes, queries[i].first, config_.surf.window),
+                    ExtractWindow(*p.episodes, queries[i].second, config_.surf.window)};
+      p.dataset->Add(w, labels[i]);
+    } else {
+      p.dataset->Add(queries[i], labels[i]);
+    }
     ++answered;
+  }
+  if (config_.surf.enabled) {
+    // SURF's unlabelled pairs: mb_size × inv_label_ratio, uniformly, each session.
+    const int64_t n = static_cast<int64_t>(queries.size()) * config_.surf.inv_label_ratio;
+    const int64_t w = config_.surf.window;
+    for (const auto& pair : DrawUnlabeledPairs(*p.episodes, n, H, w, p.surf_rng)) {
+      p.unlabeled->Add(pair, Label::kFirst);  // (the label field is unused)
+    }
   }
   p.dataset->CountQueries(static_cast<int64_t>(queries.size()), answered);
   p.total_feedback += static_cast<int64_t>(queries.size());
   p.labeled_feedback += answered;
 
   // Reward learning, then relabel everything that holds r̂.
-  const RewardTrainStats stats = p.reward_model->Train(*p.dataset, p.rng[kReward]);
+  const RewardTrainStats stats =
+      p.reward_model->Train(*p.dataset, p.rng[kReward], p.unlabeled.get(), &p.surf_rng);
+  if (config_.surf.enabled) {
+    AddUpdateStat("surf_iterations", static_cast<double>(stats.iterations));
+    AddUpdateStat("surf_pseudo_labels", stats.pseudo_labels);
+    AddUpdateStat("surf_pseudo_accept", stats.pseudo_accept);
+    AddUpdateStat("surf_crop_length", stats.crop_length);
+    AddUpdateStat("surf_unlabeled_pairs", static_cast<double>(p.unlabeled->size()));
+  }
   p.reward_trained = true;
   const auto predict = [&](const uint8_t* obs, const float* act, int64_t n, float* out) {
     p.reward_model->Predict(obs, act, n, out);
@@ -796,6 +905,14 @@ void Trainer::SaveCheckpoint() {
   if (p.reward_model) a.Put("reward_model", p.reward_model->Save());
   if (p.graph) a.Put("graph", p.graph->Save());
   if (p.q_xi) p.q_xi->Save(a, "q_xi/");
+  if (config_.surf.enabled || config_.mrn.enabled) {
+    ByteWriter m;
+    m.Put(p.surf_rng.state());
+    m.Put(p.mrn_rng.state());
+    m.Put(p.last_meta_step);
+    a.Put("method_state", m.Take());
+    if (p.unlabeled) a.Put("surf_unlabeled", p.unlabeled->Serialize());
+  }
   {
     ByteWriter u;
     u.Put(update_count_);
@@ -856,6 +973,16 @@ void Trainer::LoadCheckpoint(const ArchiveReader& a) {
   if (p.reward_model) p.reward_model->Load(a.Get("reward_model"));
   if (p.graph) p.graph->Load(a.Get("graph"));
   if (p.q_xi) p.q_xi->Load(a, "q_xi/");
+  if (config_.surf.enabled || config_.mrn.enabled) {
+    ByteReader m(a.Get("method_state"), "checkpoint '" + path + "' entry 'method_state'");
+    p.surf_rng.set_state(m.Get<Rng::State>());
+    p.mrn_rng.set_state(m.Get<Rng::State>());
+    p.last_meta_step = m.Get<int64_t>();
+    m.ExpectEnd();
+    if (p.unlabeled) {
+      p.unlabeled->Deserialize(a.Get("surf_unlabeled"), "checkpoint '" + path + "' SURF buffer");
+    }
+  }
   update_sums_.clear();
   update_stat_counts_.clear();
   update_count_ = 0;

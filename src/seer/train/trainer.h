@@ -29,6 +29,7 @@
 namespace seer {
 
 class ArchiveReader;
+struct ReplayBatch;
 
 // Set by SIGINT/SIGTERM handlers; the trainer checkpoints and stops at the next step.
 std::atomic<int>& StopSignal();
@@ -83,6 +84,8 @@ class Trainer {
   void StartEpisode();
   void EnvStep();
   void UpdateAgent();
+  // MRN's bi-level reward step before the ordinary update of `batch` (its rewards renewed).
+  void MetaStep(ReplayBatch& batch);
   void AddUpdateStat(const std::string& key, double value);
   void FeedbackSession();
   void EvaluateNow();

@@ -352,6 +352,124 @@ TEST(Trainer, AlphaTemperatureRegularizerNeedsSac) {
   EXPECT_TRUE(std::isfinite(u.rows.back()[u.Column("kl")]));
 }
 
+// ---- SURF and MRN on the point mass (docs/algorithms/surf.md, mrn.md) ------------------------
+
+// PointMassSeer's schedule for another method (SURF's window and crop scaled to H = 10).
+std::vector<std::string> PointMass(const std::string& method, std::vector<std::string> extra) {
+  auto c = PointMassSeer("method=" + method);
+  if (method == "surf") {
+    // Test scale: windows of H ± 1, one unlabelled batch of 128 pairs per step, 30 passes'
+    // worth of steps.
+    for (const char* k : {"surf.window=1", "surf.crop=1", "surf.inv_label_ratio=5", "surf.mu=1",
+                          "pref.reward_epochs=30"}) {
+      c.push_back(k);
+    }
+  }
+  if (method == "mrn") c.push_back("mrn.meta_steps=100");
+  c.insert(c.end(), extra.begin(), extra.end());
+  return c;
+}
+
+// Every column of `a`'s CSV has the same values in `b`'s (which may have more columns).
+void ExpectSameColumns(const fs::path& a, const fs::path& b) {
+  const CsvTable ta = ReadCsv(a.string()), tb = ReadCsv(b.string());
+  ASSERT_EQ(ta.rows.size(), tb.rows.size()) << a;
+  for (size_t c = 0; c < ta.columns.size(); ++c) {
+    const int cb = tb.Column(ta.columns[c]);
+    ASSERT_GE(cb, 0) << ta.columns[c];
+    for (size_t r = 0; r < ta.rows.size(); ++r) {
+      const double x = ta.rows[r][c], y = tb.rows[r][cb];
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y)))
+          << a.filename() << " " << ta.columns[c] << " row " << r << ": " << x << " vs " << y;
+    }
+  }
+}
+
+TEST(Trainer, SurfWithoutUnlabeledLossOrCropIsPebble) {
+  // λ_u = 0, windows of H (no crop) and PEBBLE's epochs: SURF's machinery runs (unlabelled
+  // buffer, crops, pseudo-label counts, all on SURF's own stream) and changes nothing.
+  const auto root = Root("surf_is_pebble");
+  NewRun(root, "pebble", PointMass("pebble", {"train.steps=1600", "pref.reward_epochs=10"}))
+      ->Run();
+  NewRun(root, "surf", PointMass("surf", {"train.steps=1600", "pref.reward_epochs=10",
+                                          "surf.lambda_u=0", "surf.window=0", "surf.crop=0",
+                                          "surf.fixed_iterations=false"}))
+      ->Run();
+  const fs::path a = root / "debug-pointmass/pebble/pebble", b = root / "debug-pointmass/surf/surf";
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+    EXPECT_EQ(Read(a / f), Read(b / f)) << f;
+  }
+  ExpectSameColumns(a / "updates.csv", b / "updates.csv");
+  const CsvTable u = ReadCsv((b / "updates.csv").string());
+  ASSERT_GE(u.Column("surf_pseudo_accept"), 0);
+  EXPECT_TRUE(std::isfinite(u.rows.back()[u.Column("surf_pseudo_accept")]));
+  EXPECT_EQ(u.rows.back()[u.Column("surf_crop_length")], 10);
+}
+
+TEST(Trainer, MrnWithZeroOuterWeightIsPebble) {
+  const auto root = Root("mrn_is_pebble");
+  NewRun(root, "pebble", PointMass("pebble", {"train.steps=1600"}))->Run();
+  NewRun(root, "mrn", PointMass("mrn", {"train.steps=1600", "mrn.outer_weight=0"}))->Run();
+  const fs::path a = root / "debug-pointmass/pebble/pebble", b = root / "debug-pointmass/mrn/mrn";
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+    EXPECT_EQ(Read(a / f), Read(b / f)) << f;
+  }
+  ExpectSameColumns(a / "updates.csv", b / "updates.csv");
+  const CsvTable u = ReadCsv((b / "updates.csv").string());
+  ASSERT_GE(u.Column("mrn_meta_loss"), 0);
+  EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("mrn_meta_loss")]));
+}
+
+// SURF and MRN with an oracle teacher drive the point mass to its goal with at most 100 labels;
+// with each session's labels shuffled they do not.
+void ExpectSolvesPointMass(const std::string& method) {
+  const auto root = Root("pointmass_" + method);
+  NewRun(root, "oracle", PointMass(method, {"pref.shuffle_labels=false"}))->Run();
+  NewRun(root, "shuffled", PointMass(method, {"pref.shuffle_labels=true"}))->Run();
+  const fs::path base = root / "debug-pointmass" / method;
+  const CsvTable good = ReadCsv((base / "oracle/eval.csv").string());
+  const CsvTable bad = ReadCsv((base / "shuffled/eval.csv").string());
+  const int sr = good.Column("success_rate"), fb = good.Column("labeled_feedback");
+  std::printf("pointmass %s: oracle success %.2f, shuffled success %.2f\n", method.c_str(),
+              good.rows.back()[sr], bad.rows.back()[sr]);
+  EXPECT_LE(good.rows.back()[fb], 100);
+  EXPECT_EQ(good.rows.back()[sr], 1.0);
+  EXPECT_LT(bad.rows.back()[sr], 1.0);
+}
+
+TEST(Trainer, SurfSolvesPointMassWithOracleLabels) { ExpectSolvesPointMass("surf"); }
+TEST(Trainer, MrnSolvesPointMassWithOracleLabels) { ExpectSolvesPointMass("mrn"); }
+
+void ExpectResumeEqualsUninterrupted(const std::string& method) {
+  const auto root = Root("resume_" + method);
+  const auto cfg = PointMass(method, {"train.steps=1500"});
+  NewRun(root, "full", cfg)->Run();
+  {
+    auto t = NewRun(root, "cut", cfg);
+    t->set_stop_at_step(777);  // after two sessions, mid-episode, between meta steps
+    ASSERT_EQ(t->Run(), Trainer::Outcome::kInterrupted);
+  }
+  const fs::path base = root / "debug-pointmass" / method;
+  auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
+  ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "updates.csv"}) {
+    EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << method << " " << f;
+  }
+}
+
+TEST(Trainer, SurfResumeEqualsUninterrupted) { ExpectResumeEqualsUninterrupted("surf"); }
+TEST(Trainer, MrnResumeEqualsUninterrupted) { ExpectResumeEqualsUninterrupted("mrn"); }
+
+TEST(Trainer, MrnNeedsSac) {
+  const auto root = Root("mrn_td3");
+  try {
+    NewRun(root, "td3", PointMass("seer-td3", {"mrn.enabled=true"}));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("mrn.enabled"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, ExistingRunDirectoryIsNotOverwritten) {
   const auto root = Root("exists");
   NewRun(root, "a")->Run();
