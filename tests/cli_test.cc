@@ -202,6 +202,7 @@ TEST(Cli, ReportWindowScoresAnAreaUnderTheCurve) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("| cheetah | seer | 1 | 2.00 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("mean of its evaluations at steps 10–20"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| task | method | n | window mean | std |"), std::string::npos) << r.out;
   for (const char* bad : {"20:10", "10", "a:20", "10:"}) {
     const Result e = RunSeer("report " + runs + " --window " + bad + " --out " + out);
     EXPECT_NE(e.code, 0) << bad;

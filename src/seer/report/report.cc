@@ -512,7 +512,7 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
     }
   }
   const bool norm = !options.normalize_by.empty();
-  md << "| task | method | n | final mean | std |"
+  md << "| task | method | n | " << (rule.windowed() ? "window mean" : "final mean") << " | std |"
      << (norm ? " / " + Cell(options.normalize_by) + " |" : std::string()) << "\n"
      << "|---|---|---:|---:|---:|" << (norm ? "---:|" : "") << "\n";
   for (const auto& g : groups) {
