@@ -185,6 +185,33 @@ void RewardEnsemble::Relabel(EpisodeStore& store) const {
   }
 }
 
+namespace {
+// Views of a preference dataset's rows (no copies) and its labels, as both training loops read
+// them: obs [N, 2·W·ob] bytes, act [N, 2·W·as], mask [N, 2, W], labels [N] (in `labels_v`).
+struct DatasetViews {
+  torch::Tensor obs, act, mask, labels;
+  int64_t decisive = 0;  // labels that are not "equal"
+};
+DatasetViews ViewDataset(const PreferenceDataset& data, int64_t W, int64_t ob, int64_t as,
+                         std::vector<int64_t>& labels_v) {
+  const int64_t N = data.size();
+  DatasetViews v;
+  v.obs = torch::from_blob(const_cast<uint8_t*>(data.obs_data().data()), {N, 2 * W * ob},
+                           torch::kUInt8);
+  v.act = torch::from_blob(const_cast<float*>(data.act_data().data()), {N, 2 * W * as},
+                           torch::kFloat32);
+  v.mask = torch::from_blob(const_cast<float*>(data.mask_data().data()), {N, 2, W},
+                            torch::kFloat32);
+  labels_v.resize(N);
+  for (int64_t i = 0; i < N; ++i) {
+    labels_v[i] = static_cast<int64_t>(data.label(i));
+    v.decisive += data.label(i) != Label::kEqual;
+  }
+  v.labels = torch::from_blob(labels_v.data(), {N}, torch::kLong);
+  return v;
+}
+}  // namespace
+
 RewardTrainStats RewardEnsemble::Train(const PreferenceDataset& data, Rng& rng,
                                        const PreferenceDataset* unlabeled, Rng* aug_rng) {
   if (config_.surf.enabled) {
@@ -199,19 +226,11 @@ RewardTrainStats RewardEnsemble::Train(const PreferenceDataset& data, Rng& rng,
                 as = impl_->layout.act_size;
   const int M = members();
   // Views of the whole dataset (no copies): rows of pairs.
-  const auto obs_all = torch::from_blob(const_cast<uint8_t*>(data.obs_data().data()),
-                                        {N, 2 * H * ob}, torch::kUInt8);
-  const auto act_all = torch::from_blob(const_cast<float*>(data.act_data().data()),
-                                        {N, 2 * H * as}, torch::kFloat32);
-  const auto mask_all = torch::from_blob(const_cast<float*>(data.mask_data().data()),
-                                         {N, 2, H}, torch::kFloat32);
-  std::vector<int64_t> labels_v(N);
-  int64_t decisive = 0;
-  for (int64_t i = 0; i < N; ++i) {
-    labels_v[i] = static_cast<int64_t>(data.label(i));
-    decisive += data.label(i) != Label::kEqual;
-  }
-  const auto labels_all = torch::from_blob(labels_v.data(), {N}, torch::kLong);
+  std::vector<int64_t> labels_v;
+  const DatasetViews views = ViewDataset(data, H, ob, as, labels_v);
+  const auto &obs_all = views.obs, &act_all = views.act, &mask_all = views.mask,
+             &labels_all = views.labels;
+  const int64_t decisive = views.decisive;
 
   std::vector<int64_t> perm(N);
   std::vector<torch::Tensor> perms(M);
@@ -274,19 +293,11 @@ RewardTrainStats RewardEnsemble::TrainSurf(const PreferenceDataset& data, Rng& r
   SEER_CHECK(H >= 1) << "SURF: stored windows of " << W << " steps leave no central segment";
   const int64_t ob = impl_->layout.obs_bytes(), as = impl_->layout.act_size;
   const int M = members();
-  const auto obs_all = torch::from_blob(const_cast<uint8_t*>(data.obs_data().data()),
-                                        {N, 2 * W * ob}, torch::kUInt8);
-  const auto act_all = torch::from_blob(const_cast<float*>(data.act_data().data()),
-                                        {N, 2 * W * as}, torch::kFloat32);
-  const auto mask_all = torch::from_blob(const_cast<float*>(data.mask_data().data()),
-                                         {N, 2, W}, torch::kFloat32);
-  std::vector<int64_t> labels_v(N);
-  int64_t decisive = 0;
-  for (int64_t i = 0; i < N; ++i) {
-    labels_v[i] = static_cast<int64_t>(data.label(i));
-    decisive += data.label(i) != Label::kEqual;
-  }
-  const auto labels_all = torch::from_blob(labels_v.data(), {N}, torch::kLong);
+  std::vector<int64_t> labels_v;
+  const DatasetViews views = ViewDataset(data, W, ob, as, labels_v);
+  const auto &obs_all = views.obs, &act_all = views.act, &mask_all = views.mask,
+             &labels_all = views.labels;
+  const int64_t decisive = views.decisive;
   // The unlabelled buffer (same window length), and each member's pass over it.
   const int64_t NU = unlabeled ? unlabeled->size() : 0;
   torch::Tensor uobs_all, uact_all, umask_all;
