@@ -56,6 +56,13 @@ case "$phase" in
   *) echo "PHASE must be all, main, eta or eta01, got '$phase'" >&2; exit 2 ;;
 esac
 
+# The η = 0.1 runs of issue 18 use a program pinned at a recorded commit (they span sessions
+# while the code changes); the earlier phases ran ./build/seer, whose commit each log.txt names.
+bin=./build/seer
+if [ "$phase" = eta01 ]; then
+  bin=$(bash scripts/experiments/pin_build.sh 18e92775f6a652b2a97b800d7b2df89e2b4ac7c9 build-dmc-eta01)
+fi
+
 run_one() {
   local root=$1 task=$2 method=$3 seed=$4 eta=$5
   local dir=$root/$task/$method/seed$seed
@@ -64,17 +71,17 @@ run_one() {
   fi
   mkdir -p "$root"
   if [ -f "$dir/checkpoints/LATEST" ]; then
-    nice -n 10 ./build/seer train --resume "$dir" >> "$root/driver.log" 2>&1
+    nice -n 10 "$bin" train --resume "$dir" >> "$root/driver.log" 2>&1
   else
     rm -rf "$dir"
     local extra=""
     [ "$eta" != "-" ] && extra="seer.eta=$eta"
     # shellcheck disable=SC2086
-    nice -n 10 ./build/seer train task="$task" method="$method" seed="$seed" $common $extra \
+    nice -n 10 "$bin" train task="$task" method="$method" seed="$seed" $common $extra \
       runs_dir="$root" name="seed$seed" >> "$root/driver.log" 2>&1
   fi
   echo "$(date -u +%FT%TZ) done $task $method $seed eta=$eta" >> "$root/driver.log"
 }
 export -f run_one
-export steps common
+export steps common bin
 printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-2}" -L 1 bash -c 'run_one $0 $1 $2 $3 $4'

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Builds the `seer` program of one recorded commit into its own folder, once: an experiment that
+# runs over many sessions then never sees the work tree's later changes (the presets are compiled
+# in). Usage: pin_build.sh COMMIT DIR. Prints the program's path. A DIR built from another commit
+# is an error, never silently replaced.
+set -euo pipefail
+commit=$1 dir=$2
+cd "$(dirname "$0")/../.."
+if [ -f "$dir/COMMIT" ] && [ "$(cat "$dir/COMMIT")" != "$commit" ]; then
+  echo "pin_build.sh: $dir holds commit $(cat "$dir/COMMIT"), not $commit" >&2
+  exit 1
+fi
+if [ ! -x "$dir/build/seer" ] || [ ! -f "$dir/COMMIT" ]; then
+  bash scripts/setup.sh >&2
+  rm -rf "$dir"
+  mkdir -p "$dir/src"
+  git archive "$commit" | tar -x -C "$dir/src"
+  cmake -S "$dir/src" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+  nice -n 5 cmake --build "$dir/build" -j "$(nproc)" --target seer >&2
+  echo "$commit" > "$dir/COMMIT"
+fi
+echo "$dir/build/seer"
