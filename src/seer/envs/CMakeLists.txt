@@ -19,6 +19,7 @@ add_custom_command(
 add_library(seer_mujoco
   mujoco/dmc.cc
   mujoco/gym_mujoco.cc
+  mujoco/mujoco_env.cc
   mujoco/physics.cc
   mujoco/renderer.cc
   mujoco/tolerance.cc

@@ -5,7 +5,6 @@
 #include <limits>
 #include <numbers>
 
-#include "seer/core/bytes.h"
 #include "seer/core/error.h"
 #include "seer/envs/mujoco/tolerance.h"
 
@@ -247,18 +246,17 @@ std::unique_ptr<DmcEnv> DmcEnv::Make(const DmcTask& task) {
 // ---- Construction -----------------------------------------------------------------------------
 
 DmcEnv::DmcEnv(DmcTask task)
-    : task_(std::move(task)),
-      spec_{task_.name,
-            Box(-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
-                {task_.observation_size}),
-            Box(-1.0f, 1.0f, {1}), task_.max_steps},
-      model_(LoadBuiltinModel(task_.model)),
-      data_(MakeData(model_.get())),
-      obs_(task_.observation_size, 0.0f) {
-  const mjModel* m = model_.get();
-  SEER_CHECK(task_.n_sub_steps >= 1 && task_.max_steps >= 1) << "bad DMC task " << task_.name;
+    : MujocoEnv({.name = task.name,
+                 .model_file = task.model,
+                 .camera = task.camera,
+                 .observation_size = task.observation_size,
+                 .max_steps = task.max_steps,
+                 .sub_steps = task.n_sub_steps,
+                 .state_version = kStateVersion,
+                 .state_has_sensordata = true}),
+      task_(std::move(task)) {
   // The agent's actions are [-1, 1]^nu; each actuator's ctrlrange is where they land.
-  spec_.action = Box(-1.0f, 1.0f, {m->nu});
+  const mjModel* m = model();
   for (int i = 0; i < m->nu; ++i) {
     if (!m->actuator_ctrllimited[i]) {
       throw Error(task_.model + ": actuator " + std::to_string(i) + " has no ctrlrange");
@@ -266,63 +264,44 @@ DmcEnv::DmcEnv(DmcTask task)
     ctrl_low_.push_back(m->actuator_ctrlrange[2 * i]);
     ctrl_high_.push_back(m->actuator_ctrlrange[2 * i + 1]);
   }
-  CameraId(task_.camera);  // the default camera must exist
 }
 
 DmcEnv::~DmcEnv() = default;
 
 int DmcEnv::BodyId(std::string_view name) const {
-  const int id = mj_name2id(model_.get(), mjOBJ_BODY, std::string(name).c_str());
+  const int id = mj_name2id(model(), mjOBJ_BODY, std::string(name).c_str());
   if (id < 0) throw Error(task_.model + ": no body named '" + std::string(name) + "'");
   return id;
 }
 
 int DmcEnv::JointId(std::string_view name) const {
-  const int id = mj_name2id(model_.get(), mjOBJ_JOINT, std::string(name).c_str());
+  const int id = mj_name2id(model(), mjOBJ_JOINT, std::string(name).c_str());
   if (id < 0) throw Error(task_.model + ": no joint named '" + std::string(name) + "'");
   return id;
 }
 
 int DmcEnv::SensorAdr(std::string_view name, int dim) const {
-  const int id = mj_name2id(model_.get(), mjOBJ_SENSOR, std::string(name).c_str());
-  if (id < 0 || model_->sensor_dim[id] != dim) {
+  const int id = mj_name2id(model(), mjOBJ_SENSOR, std::string(name).c_str());
+  if (id < 0 || model()->sensor_dim[id] != dim) {
     throw Error(task_.model + ": no " + std::to_string(dim) + "-d sensor named '" +
                 std::string(name) + "'");
   }
-  return model_->sensor_adr[id];
-}
-
-int DmcEnv::CameraId(std::string_view name) const {
-  const std::string camera(name.empty() ? std::string_view(task_.camera) : name);
-  const int id = mj_name2id(model_.get(), mjOBJ_CAMERA, camera.c_str());
-  if (id < 0) {
-    std::string known;
-    for (const auto& c : CameraNames()) known += (known.empty() ? "" : ", ") + c;
-    throw Error(task_.name + ": no camera named '" + camera + "' (cameras: " + known + ")");
-  }
-  return id;
-}
-
-std::vector<std::string> DmcEnv::CameraNames() const {
-  std::vector<std::string> names;
-  for (int i = 0; i < model_->ncam; ++i)
-    names.emplace_back(mj_id2name(model_.get(), mjOBJ_CAMERA, i));
-  return names;
+  return model()->sensor_adr[id];
 }
 
 // ---- Episodes ---------------------------------------------------------------------------------
 
 void DmcEnv::ForwardWithoutActuation() {
-  mjModel* m = model_.get();
+  mjModel* m = mutable_model();
   const int flags = m->opt.disableflags;
   m->opt.disableflags |= mjDSBL_ACTUATION;
-  mj_forward(m, data_.get());
+  mj_forward(m, mutable_data());
   m->opt.disableflags = flags;
 }
 
 void DmcEnv::RandomizeJoints(Rng& rng, bool unlimited_hinges) {
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
+  const mjModel* m = model();
+  mjData* d = mutable_data();
   for (int j = 0; j < m->njnt; ++j) {
     const int type = m->jnt_type[j];
     if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
@@ -337,37 +316,19 @@ void DmcEnv::RandomizeJoints(Rng& rng, bool unlimited_hinges) {
 
 TimeStep DmcEnv::DoReset(uint64_t episode_seed) {
   Rng rng(episode_seed);
-  mj_resetData(model_.get(), data_.get());
+  mj_resetData(model(), mutable_data());
   ForwardWithoutActuation();
   InitializeEpisode(rng);
   ForwardWithoutActuation();
-  num_env_steps_ = 0;
-  started_ = true;
-  terminated_ = truncated_ = false;
-  reason_.clear();
-  WriteObservation(obs_.data());
+  BeginEpisode();
+  UpdateObservation();
   return MakeTimeStep(0.0);
 }
 
 TimeStep DmcEnv::Step(const Action& action) {
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
-  // Check everything before touching the state: a rejected action is not a step.
-  if (static_cast<int>(action.values.size()) != m->nu) {
-    throw Error(spec_.name + ": action has " + std::to_string(action.values.size()) +
-                " values, the task needs " + std::to_string(m->nu));
-  }
-  for (size_t i = 0; i < action.values.size(); ++i) {
-    if (!std::isfinite(action.values[i])) {
-      throw Error(spec_.name + ": action value " + std::to_string(i) + " is not finite");
-    }
-  }
-  if (!started_) throw Error(spec_.name + ": Step called before Reset");
-  if (terminated_ || truncated_) {
-    throw Error(spec_.name + ": Step called after the episode ended (" +
-                (terminated_ ? "terminated" : "truncated") + " at step " +
-                std::to_string(num_env_steps_) + "); call Reset first");
-  }
+  CheckStep(action);  // a rejected action is not a step
+  const mjModel* m = model();
+  mjData* d = mutable_data();
 
   // dmc2gym: [-1, 1] maps affinely onto ctrlrange (values beyond are clipped, as MuJoCo would).
   for (int i = 0; i < m->nu; ++i) {
@@ -375,152 +336,27 @@ TimeStep DmcEnv::Step(const Action& action) {
     d->ctrl[i] = ctrl_low_[i] + (a + 1.0) * 0.5 * (ctrl_high_[i] - ctrl_low_[i]);
   }
   // dm_control's step: n_sub_steps physics steps, then mj_step1 so that positions and
-  // velocity-dependent quantities match the new qpos/qvel.
+  // velocity-dependent quantities match the new qpos/qvel. DMC episodes never terminate by
+  // themselves; they are truncated at the time limit.
   const MjWarningCounts before = WarningCounts(d);
   for (int i = 0; i < task_.n_sub_steps; ++i) mj_step(m, d);
   mj_step1(m, d);
-  ++num_env_steps_;
-
-  // A physics warning (MuJoCo has reset the data on bad qacc) ends the episode.
-  const int warning = NewPhysicsWarning(d, before);
-  if (warning >= 0) {
-    terminated_ = true;
-    reason_ = DescribeWarning(d, warning) + " at step " + std::to_string(num_env_steps_);
-  }
-  truncated_ = !terminated_ && num_env_steps_ >= task_.max_steps;
+  EndStep(before, /*unhealthy=*/false);
   const double reward = Reward();
-  WriteObservation(obs_.data());
+  UpdateObservation();
   return MakeTimeStep(reward);
 }
 
 TimeStep DmcEnv::SetPhysicsState(std::span<const double> qpos, std::span<const double> qvel) {
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
+  const mjModel* m = model();
+  mjData* d = mutable_data();
   SEER_CHECK(static_cast<int>(qpos.size()) == m->nq && static_cast<int>(qvel.size()) == m->nv)
-      << spec_.name << ": SetPhysicsState needs " << m->nq << " qpos and " << m->nv << " qvel";
+      << spec().name << ": SetPhysicsState needs " << m->nq << " qpos and " << m->nv << " qvel";
   std::copy(qpos.begin(), qpos.end(), d->qpos);
   std::copy(qvel.begin(), qvel.end(), d->qvel);
   mj_forward(m, d);
-  WriteObservation(obs_.data());
+  UpdateObservation();
   return MakeTimeStep(Reward());
-}
-
-TimeStep DmcEnv::MakeTimeStep(double reward) const {
-  TimeStep ts;
-  ts.observation.dtype = DType::kFloat32;
-  ts.observation.f32 = obs_.data();
-  ts.observation.size = static_cast<int64_t>(obs_.size());
-  ts.reward = reward;
-  ts.terminated = terminated_;
-  ts.truncated = truncated_;
-  ts.info.reason = reason_;
-  return ts;
-}
-
-// ---- Rendering --------------------------------------------------------------------------------
-
-Image DmcEnv::Render(int width, int height) const { return Render(width, height, ""); }
-
-Image DmcEnv::Render(int width, int height, std::string_view camera, bool show_robot) const {
-  RenderRequest request{width, height, CameraId(camera), show_robot};
-  if (width < 1 || height < 1) {
-    throw Error(spec_.name + ": Render needs a positive size, got " + std::to_string(width) + "x" +
-                std::to_string(height));
-  }
-  if (!renderer_) renderer_ = std::make_unique<MjRenderer>(model_.get());
-  return renderer_->Render(data_.get(), request);
-}
-
-// ---- State ------------------------------------------------------------------------------------
-
-std::vector<uint8_t> DmcEnv::DoState() const {
-  // Everything the next step depends on (qpos, qvel, act, ctrl, qacc_warmstart, time), and the
-  // sensor readings, whose acceleration-stage values (IMU, toe loads) come from the last
-  // substep and cannot be recomputed from the state.
-  const mjModel* m = model_.get();
-  const mjData* d = data_.get();
-  auto vec = [](const mjtNum* p, int n) { return std::vector<double>(p, p + n); };
-  ByteWriter w;
-  w.Put<uint32_t>(kStateVersion);
-  w.Put<uint8_t>(started_);
-  w.Put<uint8_t>(terminated_);
-  w.Put<uint8_t>(truncated_);
-  w.Put<int32_t>(num_env_steps_);
-  w.PutString(reason_);
-  w.Put<double>(d->time);
-  w.PutVector(vec(d->qpos, m->nq));
-  w.PutVector(vec(d->qvel, m->nv));
-  w.PutVector(vec(d->act, m->na));
-  w.PutVector(vec(d->ctrl, m->nu));
-  w.PutVector(vec(d->qacc_warmstart, m->nv));
-  w.PutVector(vec(d->sensordata, m->nsensordata));
-  return w.Take();
-}
-
-TimeStep DmcEnv::DoRestore(std::span<const uint8_t> state) {
-  // Read and check everything into locals first, so bad data leaves the env unchanged.
-  const mjModel* m = model_.get();
-  ByteReader r(state, spec_.name + " state");
-  const uint32_t version = r.Get<uint32_t>();
-  const uint8_t started = r.Get<uint8_t>();
-  const uint8_t terminated = r.Get<uint8_t>();
-  const uint8_t truncated = r.Get<uint8_t>();
-  const int32_t steps = r.Get<int32_t>();
-  std::string reason = r.GetString();
-  const double time = r.Get<double>();
-  const auto qpos = r.GetVector<double>();
-  const auto qvel = r.GetVector<double>();
-  const auto act = r.GetVector<double>();
-  const auto ctrl = r.GetVector<double>();
-  const auto warmstart = r.GetVector<double>();
-  const auto sensordata = r.GetVector<double>();
-  r.ExpectEnd();
-
-  const std::string bad = spec_.name + " state: ";
-  if (version != kStateVersion) throw Error(bad + "unknown layout version");
-  if (started > 1 || terminated > 1 || truncated > 1 || (terminated && truncated) || steps < 0 ||
-      steps > task_.max_steps || (truncated && steps != task_.max_steps) ||
-      (!started && (terminated || truncated || steps != 0))) {
-    throw Error(bad + "invalid episode flags or step count");
-  }
-  if (static_cast<int>(qpos.size()) != m->nq || static_cast<int>(qvel.size()) != m->nv ||
-      static_cast<int>(act.size()) != m->na || static_cast<int>(ctrl.size()) != m->nu ||
-      static_cast<int>(warmstart.size()) != m->nv ||
-      static_cast<int>(sensordata.size()) != m->nsensordata) {
-    throw Error(bad + "array sizes do not match " + task_.model);
-  }
-  auto finite = [](const std::vector<double>& v) {
-    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-  };
-  if (!std::isfinite(time) || !finite(qpos) || !finite(qvel) || !finite(act) || !finite(ctrl) ||
-      !finite(warmstart) || !finite(sensordata)) {
-    throw Error(bad + "non-finite physics values");
-  }
-
-  // Rebuild the data: the state, then positions and velocities (mj_step1), then the saved
-  // sensor readings and the solver's warm start.
-  mjData* d = data_.get();
-  mj_resetData(m, d);
-  d->time = time;
-  std::copy(qpos.begin(), qpos.end(), d->qpos);
-  std::copy(qvel.begin(), qvel.end(), d->qvel);
-  std::copy(act.begin(), act.end(), d->act);
-  std::copy(ctrl.begin(), ctrl.end(), d->ctrl);
-  mj_step1(m, d);
-  std::copy(sensordata.begin(), sensordata.end(), d->sensordata);
-  std::copy(warmstart.begin(), warmstart.end(), d->qacc_warmstart);
-
-  started_ = started;
-  terminated_ = terminated;
-  truncated_ = truncated;
-  num_env_steps_ = steps;
-  reason_ = std::move(reason);
-  if (started_) {
-    WriteObservation(obs_.data());
-  } else {
-    std::fill(obs_.begin(), obs_.end(), 0.0f);
-  }
-  return MakeTimeStep(0.0);
 }
 
 }  // namespace seer

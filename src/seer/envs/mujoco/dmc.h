@@ -20,8 +20,7 @@
 #include <vector>
 
 #include "seer/core/env.h"
-#include "seer/envs/mujoco/physics.h"
-#include "seer/envs/mujoco/renderer.h"
+#include "seer/envs/mujoco/mujoco_env.h"
 
 namespace seer {
 
@@ -41,25 +40,16 @@ struct DmcTask {
 // The registered tasks, in `seer env list` order.
 const std::vector<DmcTask>& DmcTasks();
 
-class DmcEnv : public Env {
+// The episode machinery, rendering and State / Restore come from MujocoEnv (mujoco_env.h);
+// the state also holds the sensor readings, which the quadruped's IMU and toe loads need.
+class DmcEnv : public MujocoEnv {
  public:
   static std::unique_ptr<DmcEnv> Make(const DmcTask& task);
   ~DmcEnv() override;
 
-  const EnvSpec& spec() const override { return spec_; }
   TimeStep Step(const Action& action) override;
-  // Renders from the task's default camera.
-  Image Render(int width, int height) const override;
-  // Renders from a named camera (empty: the default), optionally without the robot.
-  Image Render(int width, int height, std::string_view camera, bool show_robot = true) const;
-  std::vector<std::string> CameraNames() const;
 
   const DmcTask& task() const { return task_; }
-  const mjModel* model() const { return model_.get(); }
-  const mjData* data() const { return data_.get(); }
-  // Seconds of simulated time per agent step (timestep x n_sub_steps).
-  double control_timestep() const { return model_->opt.timestep * task_.n_sub_steps; }
-  int num_env_steps() const { return num_env_steps_; }
 
   // For tests: sets qpos and qvel (sizes nq and nv), recomputes everything with mj_forward and
   // returns the moment with the task's reward for that state. The episode (if any) goes on.
@@ -71,8 +61,6 @@ class DmcEnv : public Env {
   explicit DmcEnv(DmcTask task);
 
   TimeStep DoReset(uint64_t episode_seed) override;
-  std::vector<uint8_t> DoState() const override;
-  TimeStep DoRestore(std::span<const uint8_t> state) override;
 
   // The task's randomisation of the initial state (data already reset and forwarded).
   virtual void InitializeEpisode(Rng& rng) = 0;
@@ -80,8 +68,6 @@ class DmcEnv : public Env {
   virtual void WriteObservation(float* out) const = 0;
 
   // Helpers for the tasks.
-  mjModel* mutable_model() { return model_.get(); }
-  mjData* mutable_data() { return data_.get(); }
   int BodyId(std::string_view name) const;
   int JointId(std::string_view name) const;
   int SensorAdr(std::string_view name, int dim) const;
@@ -92,21 +78,10 @@ class DmcEnv : public Env {
   void RandomizeJoints(Rng& rng, bool unlimited_hinges);
 
  private:
-  TimeStep MakeTimeStep(double reward) const;
-  int CameraId(std::string_view name) const;
+  void UpdateObservation() final { WriteObservation(observation_buffer()); }
 
   DmcTask task_;
-  EnvSpec spec_;
-  MjModelPtr model_;
-  MjDataPtr data_;
-  std::vector<float> obs_;
-  std::vector<double> ctrl_low_, ctrl_high_;      // per actuator
-  mutable std::unique_ptr<MjRenderer> renderer_;  // made on the first Render
-  int num_env_steps_ = 0;
-  bool started_ = false;
-  bool terminated_ = false;
-  bool truncated_ = false;
-  std::string reason_;  // why the episode ended early (a physics warning)
+  std::vector<double> ctrl_low_, ctrl_high_;  // per actuator
 };
 
 }  // namespace seer

@@ -33,8 +33,7 @@
 #include <vector>
 
 #include "seer/core/env.h"
-#include "seer/envs/mujoco/physics.h"
-#include "seer/envs/mujoco/renderer.h"
+#include "seer/envs/mujoco/mujoco_env.h"
 
 namespace seer {
 
@@ -62,25 +61,15 @@ const GymMujocoTask& GymMujocoTaskByName(std::string_view name);
 // D4RL's normalised score, 100 · (return − ref_min) / (ref_max − ref_min).
 double D4rlNormalizedScore(const GymMujocoTask& task, double episode_return);
 
-class GymMujocoEnv : public Env {
+// The episode machinery, rendering and State / Restore come from MujocoEnv (mujoco_env.h).
+class GymMujocoEnv : public MujocoEnv {
  public:
   static std::unique_ptr<GymMujocoEnv> Make(const GymMujocoTask& task);
   ~GymMujocoEnv() override;
 
-  const EnvSpec& spec() const override { return spec_; }
   TimeStep Step(const Action& action) override;
-  // Renders from the task's default camera.
-  Image Render(int width, int height) const override;
-  // Renders from a named camera (empty: the default), optionally without the robot.
-  Image Render(int width, int height, std::string_view camera, bool show_robot = true) const;
-  std::vector<std::string> CameraNames() const;
 
   const GymMujocoTask& task() const { return task_; }
-  const mjModel* model() const { return model_.get(); }
-  const mjData* data() const { return data_.get(); }
-  // Seconds of simulated time per agent step (timestep x frame_skip), gym's dt.
-  double control_timestep() const { return model_->opt.timestep * task_.frame_skip; }
-  int num_env_steps() const { return num_env_steps_; }
 
   // The task's health test on the current physics state.
   bool IsHealthy() const;
@@ -94,24 +83,9 @@ class GymMujocoEnv : public Env {
   explicit GymMujocoEnv(GymMujocoTask task);
 
   TimeStep DoReset(uint64_t episode_seed) override;
-  std::vector<uint8_t> DoState() const override;
-  TimeStep DoRestore(std::span<const uint8_t> state) override;
-
-  void WriteObservation();
-  TimeStep MakeTimeStep(double reward) const;
-  int CameraId(std::string_view name) const;
+  void UpdateObservation() override;
 
   GymMujocoTask task_;
-  EnvSpec spec_;
-  MjModelPtr model_;
-  MjDataPtr data_;
-  std::vector<float> obs_;
-  mutable std::unique_ptr<MjRenderer> renderer_;  // made on the first Render
-  int num_env_steps_ = 0;
-  bool started_ = false;
-  bool terminated_ = false;
-  bool truncated_ = false;
-  std::string reason_;  // why the episode ended early other than by falling (a physics warning)
 };
 
 }  // namespace seer

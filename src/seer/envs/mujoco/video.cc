@@ -11,8 +11,7 @@
 #include <vector>
 
 #include "seer/core/error.h"
-#include "seer/envs/mujoco/dmc.h"
-#include "seer/envs/mujoco/gym_mujoco.h"
+#include "seer/envs/mujoco/mujoco_env.h"
 
 namespace seer {
 namespace {
@@ -112,17 +111,15 @@ VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::strin
   if (options.policy != "random" && options.policy != "zero") {
     throw Error("--policy: unknown policy '" + options.policy + "' (policies: random, zero)");
   }
-  const auto* dmc = dynamic_cast<const DmcEnv*>(&env);
-  const auto* gym = dynamic_cast<const GymMujocoEnv*>(&env);
-  if (dmc == nullptr && gym == nullptr && !options.camera.empty()) {
+  const auto* mujoco = dynamic_cast<const MujocoEnv*>(&env);
+  if (mujoco == nullptr && !options.camera.empty()) {
     throw Error("--camera applies to MuJoCo tasks only");
   }
   // Frame rate and how many env steps each frame spans (DMC: about real time).
   VideoSummary summary;
   summary.fps = options.fps > 0 ? options.fps : kDefaultFps;
-  if (dmc != nullptr || gym != nullptr) {
-    const double control_hz =
-        1.0 / (dmc != nullptr ? dmc->control_timestep() : gym->control_timestep());
+  if (mujoco != nullptr) {
+    const double control_hz = 1.0 / mujoco->control_timestep();
     if (options.fps > 0) {
       summary.step_stride = std::max(1, static_cast<int>(std::lround(control_hz / options.fps)));
     } else {
@@ -131,8 +128,7 @@ VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::strin
     }
   }
   auto render = [&] {
-    if (dmc != nullptr) return dmc->Render(options.width, options.height, options.camera);
-    if (gym != nullptr) return gym->Render(options.width, options.height, options.camera);
+    if (mujoco != nullptr) return mujoco->Render(options.width, options.height, options.camera);
     return env.Render(options.width, options.height);
   };
 
