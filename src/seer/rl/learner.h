@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 
 #include "seer/replay/replay_buffer.h"
 #include "seer/rl/agent.h"
@@ -34,6 +35,22 @@ class Learner : public Agent {
   virtual void ResetCritic(Rng& rng) = 0;
   // Q-values of the current critic for a batch of observations [B, A] (diagnostics).
   virtual torch::Tensor QValues(const torch::Tensor& obs) = 0;
+};
+
+// MRN's inner problem (rl/mrn.h, docs/algorithms/mrn.md) on an agent's twin critic: the TD
+// target y = r_hat + γ · not_done · V̄(s′) with r_hat's graph kept (V̄ from the target critics and
+// the actor, detached), one differentiable plain-SGD step (lr = the critic's) on a copy of the
+// critic's parameters, and the virtual critic's (Q_1′, Q_2′) at (outer_obs, outer_act), [P] each.
+// outer_act: [P, act_size] floats (a discrete action is its index). The agent's networks,
+// optimizers, gradients and streams are untouched; random draws, if any, come from `rng`.
+class MetaCritic {
+ public:
+  virtual ~MetaCritic() = default;
+  virtual std::pair<torch::Tensor, torch::Tensor> MrnVirtualQ(const ReplayBatch& batch,
+                                                              const torch::Tensor& r_hat,
+                                                              const torch::Tensor& outer_obs,
+                                                              const torch::Tensor& outer_act,
+                                                              Rng& rng) = 0;
 };
 
 }  // namespace seer

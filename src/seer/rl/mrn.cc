@@ -42,4 +42,43 @@ std::pair<torch::Tensor, torch::Tensor> MrnVirtualQ(const std::vector<torch::Ten
   return FunctionalTwinQ(DifferentiableSgdStep(inner, params, lr), x_outer);
 }
 
+size_t QNetworkParameterCount(const QNetworkOptions& o) {
+  return o.obs_shape.size() == 3 ? 6 : 4;
+}
+
+torch::Tensor FunctionalQNetwork(const QNetworkOptions& o, const std::vector<torch::Tensor>& params,
+                                 size_t begin, const torch::Tensor& obs) {
+  SEER_CHECK(begin + QNetworkParameterCount(o) <= params.size()) << "FunctionalQNetwork: bad range";
+  // The module's own sequence: HWC images to NCHW, 3×3 convolution, ReLU, flatten; then two
+  // linear layers with a ReLU between.
+  torch::Tensor x = obs;
+  size_t i = begin;
+  if (o.obs_shape.size() == 3) {
+    const auto& s = o.obs_shape;
+    x = torch::relu(torch::conv2d(x.view({-1, s[0], s[1], s[2]}).permute({0, 3, 1, 2}),
+                                  params[i], params[i + 1]))
+            .flatten(1);
+    i += 2;
+  }
+  namespace F = torch::nn::functional;
+  x = torch::relu(F::linear(x, params[i], params[i + 1]));
+  return F::linear(x, params[i + 2], params[i + 3]);
+}
+
+std::pair<torch::Tensor, torch::Tensor> MrnVirtualQDiscrete(
+    const QNetworkOptions& o, const std::vector<torch::Tensor>& params,
+    const torch::Tensor& obs_inner, const torch::Tensor& act_inner, const torch::Tensor& target,
+    const torch::Tensor& obs_outer, const torch::Tensor& act_outer, double lr) {
+  const size_t n = QNetworkParameterCount(o);
+  SEER_CHECK(params.size() == 2 * n) << "MrnVirtualQDiscrete: two QNetworks' tensors expected";
+  auto q_at = [&](const std::vector<torch::Tensor>& p, size_t begin, const torch::Tensor& obs,
+                  const torch::Tensor& act) {
+    return FunctionalQNetwork(o, p, begin, obs).gather(1, act.unsqueeze(1)).squeeze(1);
+  };
+  const auto q1 = q_at(params, 0, obs_inner, act_inner), q2 = q_at(params, n, obs_inner, act_inner);
+  const auto inner = (q1 - target).pow(2).mean() + (q2 - target).pow(2).mean();
+  const auto theta = DifferentiableSgdStep(inner, params, lr);
+  return {q_at(theta, 0, obs_outer, act_outer), q_at(theta, n, obs_outer, act_outer)};
+}
+
 }  // namespace seer

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "seer/nn/mlp.h"
+#include "seer/rl/q_network.h"
 
 namespace seer {
 
@@ -39,5 +40,24 @@ std::pair<torch::Tensor, torch::Tensor> MrnVirtualQ(const std::vector<torch::Ten
                                                     const torch::Tensor& x_inner,
                                                     const torch::Tensor& target,
                                                     const torch::Tensor& x_outer, double lr);
+
+// ---- Discrete actions (SAC-discrete's twin QNetworks) ------------------------------------------
+
+// The number of parameter tensors of a QNetwork with options `o` (conv W, b for images; fc1 W, b;
+// fc2 W, b).
+size_t QNetworkParameterCount(const QNetworkOptions& o);
+// A QNetwork's forward (q_network.h) from params[begin .. begin + QNetworkParameterCount(o)) in
+// its parameters() order: obs [B, obs_size] floats → [B, |A|].
+torch::Tensor FunctionalQNetwork(const QNetworkOptions& o, const std::vector<torch::Tensor>& params,
+                                 size_t begin, const torch::Tensor& obs);
+
+// The discrete virtual critic: params = Q_1's then Q_2's tensors. One differentiable SGD step on
+// (Q_1(s)[a] − y)² + (Q_2(s)[a] − y)² (means over the batch, as SAC-discrete's critic loss) at
+// (obs_inner, act_inner [B] int64) toward `target` [B], then (Q_1′(s)[a], Q_2′(s)[a]) at
+// (obs_outer, act_outer [P] int64), [P] each.
+std::pair<torch::Tensor, torch::Tensor> MrnVirtualQDiscrete(
+    const QNetworkOptions& o, const std::vector<torch::Tensor>& params,
+    const torch::Tensor& obs_inner, const torch::Tensor& act_inner, const torch::Tensor& target,
+    const torch::Tensor& obs_outer, const torch::Tensor& act_outer, double lr);
 
 }  // namespace seer

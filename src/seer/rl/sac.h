@@ -155,7 +155,7 @@ TwinCritic MakeTwinCritic(const StepLayout& layout, int64_t hidden, int depth, d
 // SEER's continuous regularizer with its arguments checked (τ_reg > 0).
 ContinuousRegularizer MakeContinuousRegularizer(ContinuousQ q_xi, double eta, double tau_reg);
 
-class SacAgent : public Learner {
+class SacAgent : public Learner, public MetaCritic {
  public:
   SacAgent(const StepLayout& layout, SacConfig config, Rng& rng);
 
@@ -186,15 +186,13 @@ class SacAgent : public Learner {
   // The update stat holding the KL term (logged when the regularizer is active).
   static constexpr const char* kRegularizerStat = "kl";
 
-  // MRN's inner step (rl/mrn.h): the TD target y = r_hat + γ · not_done · (min Q̄(s′, ã′) −
-  // α log π(ã′|s′)) with r_hat's graph kept (the rest detached, ã′ drawn with noise from `rng`),
-  // one differentiable plain-SGD step (lr = the critic's) on a copy of the critic's parameters,
-  // and the virtual critic's (Q_1′, Q_2′) at (outer_obs, outer_act). The agent's networks,
-  // optimizers, gradients and streams are untouched.
+  // MRN's inner step (MetaCritic): V̄(s′) = min Q̄(s′, ã′) − α log π(ã′|s′), ã′ drawn with
+  // noise from `rng`.
   std::pair<torch::Tensor, torch::Tensor> MrnVirtualQ(const ReplayBatch& batch,
                                                       const torch::Tensor& r_hat,
                                                       const torch::Tensor& outer_obs,
-                                                      const torch::Tensor& outer_act, Rng& rng);
+                                                      const torch::Tensor& outer_act,
+                                                      Rng& rng) override;
 
   // The critic's pair (Q_1, Q_2) on a batch (no gradient).
   std::pair<torch::Tensor, torch::Tensor> Critic(const torch::Tensor& obs, const torch::Tensor& act);

@@ -7,6 +7,7 @@
 #include "seer/nn/init.h"
 #include "seer/rl/discrete_kl.h"
 #include "seer/rl/dqn.h"
+#include "seer/rl/mrn.h"
 
 namespace seer {
 
@@ -29,6 +30,28 @@ SacDiscreteAgent::SacDiscreteAgent(const StepLayout& layout, std::vector<int64_t
                                                     torch::optim::AdamOptions(config_.lr));
   target_entropy_ = config_.target_entropy_scale * std::log(static_cast<double>(layout_.num_actions));
   BuildCritics(rng);
+}
+
+std::pair<torch::Tensor, torch::Tensor> SacDiscreteAgent::MrnVirtualQ(
+    const ReplayBatch& b, const torch::Tensor& r_hat, const torch::Tensor& outer_obs,
+    const torch::Tensor& outer_act, Rng& /*rng*/) {
+  // The target as the critic update's, with r̂'s graph kept and everything else detached.
+  torch::Tensor next_value;
+  {
+    torch::NoGradGuard ng;
+    const double alpha = log_alpha_.exp().item<double>();
+    const auto min_q = torch::min(q1_target_->forward(b.next_obs), q2_target_->forward(b.next_obs));
+    next_value = SoftValue(actor_->forward(b.next_obs), min_q, alpha);
+  }
+  const auto target = r_hat + config_.gamma * b.not_done * next_value;
+  // The virtual critic: copies of Q_1's and Q_2's tensors, leaves of their own graph.
+  std::vector<torch::Tensor> theta;
+  for (const auto* q : {&q1_, &q2_}) {
+    for (const auto& p : (*q)->parameters()) theta.push_back(p.detach().clone().requires_grad_(true));
+  }
+  const QNetworkOptions o{shape_, layout_.num_actions, config_.conv_channels, config_.hidden};
+  const auto act_outer = outer_act.reshape({-1}).to(torch::kLong);
+  return MrnVirtualQDiscrete(o, theta, b.obs, b.action, target, outer_obs, act_outer, config_.lr);
 }
 
 void SacDiscreteAgent::BuildCritics(Rng& rng) {

@@ -28,7 +28,7 @@ struct SacDiscreteConfig {
 // V(s′) = Σ_a π(a|s′) [min Q̄(s′, a) − α log π(a|s′)] from logits and the min target Q: [B].
 torch::Tensor SoftValue(const torch::Tensor& logits, const torch::Tensor& min_q, double alpha);
 
-class SacDiscreteAgent : public Learner {
+class SacDiscreteAgent : public Learner, public MetaCritic {
  public:
   SacDiscreteAgent(const StepLayout& layout, std::vector<int64_t> obs_shape,
                    SacDiscreteConfig config, Rng& rng);
@@ -41,6 +41,15 @@ class SacDiscreteAgent : public Learner {
   void Save(ArchiveWriter& archive, const std::string& prefix) const override;
   void Load(const ArchiveReader& archive, const std::string& prefix) override;
   double alpha() const { return log_alpha_.exp().item<double>(); }
+
+  // MRN's inner step (MetaCritic) on the twin critics: V̄(s′) = Σ_a′ π(a′|s′) [min Q̄(s′, a′) −
+  // α log π(a′|s′)] exactly (no draw; `rng` is unused), the inner loss the critic's own
+  // (Q_1(s)[a] − y)² + (Q_2(s)[a] − y)², the SGD step with the agent's lr.
+  std::pair<torch::Tensor, torch::Tensor> MrnVirtualQ(const ReplayBatch& batch,
+                                                      const torch::Tensor& r_hat,
+                                                      const torch::Tensor& outer_obs,
+                                                      const torch::Tensor& outer_act,
+                                                      Rng& rng) override;
 
  private:
   void BuildCritics(Rng& rng);

@@ -257,9 +257,9 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
     if (!config_.pref.enabled) {
       throw Error("config key 'mrn.enabled': MRN needs preference learning (pref.enabled=true)");
     }
-    if (!dynamic_cast<SacAgent*>(p.agent.get())) {
-      throw Error("config key 'mrn.enabled': MRN's bi-level step is implemented for SAC only "
-                  "(agent.kind=sac), not '" + a.kind + "' (docs/algorithms/mrn.md)");
+    if (!dynamic_cast<MetaCritic*>(p.agent.get())) {
+      throw Error("config key 'mrn.enabled': MRN's bi-level step needs a twin critic: "
+                  "agent.kind=sac or sac_discrete, not '" + a.kind + "' (docs/algorithms/mrn.md)");
     }
     p.mrn_rng = root.Derive("mrn");
   }
@@ -518,7 +518,7 @@ void Trainer::MetaStep(ReplayBatch& batch) {
   // The ordinary critic, actor and α steps follow on the same batch with the new r̂.
   Parts& p = *parts_;
   p.last_meta_step = step_;
-  auto* sac = dynamic_cast<SacAgent*>(p.agent.get());
+  auto* critic = dynamic_cast<MetaCritic*>(p.agent.get());
   const auto& pc = config_.pref;
   const int64_t per_session = std::max<int64_t>(1, pc.budget / pc.sessions);
   const int64_t P = std::min(per_session, p.dataset->size());
@@ -539,7 +539,7 @@ void Trainer::MetaStep(ReplayBatch& batch) {
   }
   const auto outer_obs = DecodeObservations(rows, p.layout);
   const auto r_hat = p.reward_model->MeanRewardWithGrad(batch.obs, batch.action);
-  const auto [q1, q2] = sac->MrnVirtualQ(batch, r_hat, outer_obs, acts, p.mrn_rng);
+  const auto [q1, q2] = critic->MrnVirtualQ(batch, r_hat, outer_obs, acts, p.mrn_rng);
   const auto lab = torch::tensor(labels, torch::kLong);
   const auto outer = PreferenceLoss(q1.view({P, 2}), lab, pc.label_smoothing) +
                      PreferenceLoss(q2.view({P, 2}), lab, pc.label_smoothing);

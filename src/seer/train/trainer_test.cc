@@ -460,6 +460,29 @@ void ExpectResumeEqualsUninterrupted(const std::string& method) {
 TEST(Trainer, SurfResumeEqualsUninterrupted) { ExpectResumeEqualsUninterrupted("surf"); }
 TEST(Trainer, MrnResumeEqualsUninterrupted) { ExpectResumeEqualsUninterrupted("mrn"); }
 
+TEST(Trainer, DiscreteMrnWithZeroOuterWeightIsPebble) {
+  // SAC-discrete on Sokoban rooms (the conv QNetwork): the discrete virtual critic runs every
+  // 200 env steps while the budget lasts, and with outer weight 0 changes nothing.
+  const auto root = Root("mrn_discrete_is_pebble");
+  const std::vector<std::string> common = {"train.steps=1600", "train.seed_steps=200",
+                                           "pref.budget=40", "pref.feedback_every=400",
+                                           "pref.reward_epochs=5", "train.eval_every=800"};
+  auto pebble = common, mrn = common;
+  pebble.push_back("method=pebble");
+  for (const char* k : {"method=mrn", "mrn.meta_steps=200", "mrn.outer_weight=0"}) mrn.push_back(k);
+  NewRun(root, "pebble", pebble)->Run();
+  NewRun(root, "mrn", mrn)->Run();
+  const fs::path a = root / "sokoban-push-5x5-1/pebble/pebble";
+  const fs::path b = root / "sokoban-push-5x5-1/mrn/mrn";
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+    EXPECT_EQ(Read(a / f), Read(b / f)) << f;
+  }
+  ExpectSameColumns(a / "updates.csv", b / "updates.csv");
+  const CsvTable u = ReadCsv((b / "updates.csv").string());
+  ASSERT_GE(u.Column("mrn_meta_loss"), 0);
+  EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("mrn_meta_loss")]));
+}
+
 TEST(Trainer, MrnNeedsSac) {
   const auto root = Root("mrn_td3");
   try {
