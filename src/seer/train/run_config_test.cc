@@ -77,13 +77,19 @@ TEST(RunConfig, SurfAndMrnPresets) {
   EXPECT_TRUE(mrn.mrn.enabled);
   EXPECT_EQ(mrn.mrn.meta_steps, 1000);
   EXPECT_DOUBLE_EQ(mrn.mrn.outer_weight, 0.1);
-  // Discrete: SURF on SAC-discrete (PEBBLE's discrete backbone); no discrete MRN yet.
+  // Discrete: SURF and MRN on SAC-discrete (PEBBLE's discrete backbone).
   const RunConfig dsurf =
       ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", "method=surf"});
   EXPECT_EQ(dsurf.agent.kind, "sac_discrete");
   EXPECT_TRUE(dsurf.surf.enabled);
   EXPECT_EQ(dsurf.surf.inv_label_ratio, 10);
-  EXPECT_THROW(ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", "method=mrn"}), Error);
+  const RunConfig dmrn = ComposeRunConfig(ConfigDir(), {"task=sokoban-push-7x7-2", "method=mrn"});
+  EXPECT_EQ(dmrn.agent.kind, "sac_discrete");
+  EXPECT_DOUBLE_EQ(dmrn.agent.target_entropy_scale, 0.5);
+  EXPECT_TRUE(dmrn.mrn.enabled);
+  EXPECT_EQ(dmrn.mrn.meta_steps, 1000);
+  EXPECT_DOUBLE_EQ(dmrn.mrn.outer_weight, 0.1);
+  EXPECT_EQ(dmrn.pref.budget, 1000);  // the task's budget
 }
 
 TEST(RunConfig, UnknownTaskAndMethod) {
