@@ -7,13 +7,18 @@
 // seer (DQN + graph Q̂ + KL), pebble-dqn (the same DQN, no Q̂) and pebble (SAC-discrete). seer and
 // pebble-dqn do the same environment steps and DQN updates there: the difference is SEER's own
 // work (graph inserts, lookups, the KL), the like-for-like overhead the paper's time table
-// reports (+2.2% over PEBBLE on Push-7x7-2).
+// reports (+2.2% over PEBBLE on Push-7x7-2). surf and mrn (both on SAC-discrete, as pebble) are
+// pebble there, so a second window, *feedback phase*, times steps 3000–11000 of a schedule that
+// asks 200 labels in 10 sessions a thousand steps apart: eight sessions of reward training
+// (SURF's pseudo-labels and crops; MRN's meta steps every 1000 steps, each relabeling the
+// replay) with the steps between them.
 //
 // Continuous (dmc-cheetah-run, the cpu preset: SAC 256×2, batch 256, an update per step), three
 // windows, each named for what it holds: *unsupervised* (steps 1000–4999: kNN state-entropy
 // reward, no Q_ξ, no KL), *first session* (steps 4999–5001: the first feedback session with
 // reward training, relabel, PEBBLE's critic reset and its 100 updates, then two steps), and
-// *steady* (steps 5001–7001: r̂, and for seer Q_ξ/V_ξ + KL). The windows run as resumed segments
+// *steady* (steps 5001–7001: r̂, and for seer Q_ξ/V_ξ + KL; for mrn two meta steps, at 6000 and
+// 7000). The windows run as resumed segments
 // of one run (checkpoint loading is outside the timers). For seer, the output also counts the
 // arithmetic SEER adds per step (the Q_ξ/V_ξ update and the KL term's Q_ξ passes) in FLOP, so its
 // measured overhead can be set against what it must cost.
@@ -88,6 +93,28 @@ BENCHMARK_CAPTURE(BM_SokobanSteady, seer, std::string("seer"))->UseManualTime()-
 BENCHMARK_CAPTURE(BM_SokobanSteady, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_SokobanSteady, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
+void BM_SokobanFeedback(benchmark::State& state, const std::string& method) {
+  for (auto _ : state) {
+    double total = 0;
+    for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
+      const auto s = Segments(
+          {"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
+           "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=200",
+           "pref.sessions=10", "pref.feedback_every=1000"},
+          {3000, 11000}, "sokoban_feedback");
+      g_seconds["sokoban-push-7x7-2 feedback phase (steps 3000-11000, 8 sessions)"][method]
+          .push_back(s[0] / 8.0);
+      total += s[0];
+    }
+    state.SetIterationTime(total);
+  }
+}
+BENCHMARK_CAPTURE(BM_SokobanFeedback, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanFeedback, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanFeedback, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanFeedback, surf, std::string("surf"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SokobanFeedback, mrn, std::string("mrn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
 void BM_ContinuousWindows(benchmark::State& state, const std::string& method) {
   for (auto _ : state) {
     double total = 0;
@@ -106,6 +133,8 @@ void BM_ContinuousWindows(benchmark::State& state, const std::string& method) {
 }
 BENCHMARK_CAPTURE(BM_ContinuousWindows, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ContinuousWindows, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ContinuousWindows, surf, std::string("surf"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ContinuousWindows, mrn, std::string("mrn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
