@@ -15,12 +15,15 @@ torch::Tensor DecodeObservations(const torch::Tensor& rows, const StepLayout& la
 ReplayBuffer::ReplayBuffer(const StepLayout& layout, int64_t capacity)
     : layout_(layout), capacity_(capacity) {
   SEER_CHECK(capacity >= 1) << "replay capacity must be >= 1";
-  obs_ = torch::zeros({capacity, layout.obs_bytes()}, torch::kUInt8);
-  next_obs_ = torch::zeros({capacity, layout.obs_bytes()}, torch::kUInt8);
-  act_ = torch::zeros({capacity, layout.act_size}, torch::kFloat32);
-  reward_ = torch::zeros({capacity}, torch::kFloat32);
-  true_reward_ = torch::zeros({capacity}, torch::kFloat32);
-  not_done_ = torch::zeros({capacity}, torch::kFloat32);
+  // Uninitialised: only rows [0, size) are ever read (sampling, relabeling, saving), and each is
+  // written before it counts. Zeroing would touch every page of the capacity at start-up (1M
+  // CraftEnv rows: 0.9 GB, about 3 s of page faults per run and per resume) for nothing.
+  obs_ = torch::empty({capacity, layout.obs_bytes()}, torch::kUInt8);
+  next_obs_ = torch::empty({capacity, layout.obs_bytes()}, torch::kUInt8);
+  act_ = torch::empty({capacity, layout.act_size}, torch::kFloat32);
+  reward_ = torch::empty({capacity}, torch::kFloat32);
+  true_reward_ = torch::empty({capacity}, torch::kFloat32);
+  not_done_ = torch::empty({capacity}, torch::kFloat32);
 }
 
 void ReplayBuffer::Add(const uint8_t* obs, const Action& action, float reward, float true_reward,
