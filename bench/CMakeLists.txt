@@ -27,3 +27,7 @@ target_precompile_headers(loop_bench REUSE_FROM seer_torch_pch)
 add_executable(sac_bench sac_bench.cc)
 target_link_libraries(sac_bench PRIVATE seer_rl seer_qhat_continuous seer_replay_buffer benchmark::benchmark)
 target_precompile_headers(sac_bench REUSE_FROM seer_torch_pch)
+
+add_executable(offline_bench offline_bench.cc)
+target_link_libraries(offline_bench PRIVATE seer_train benchmark::benchmark)
+target_precompile_headers(offline_bench REUSE_FROM seer_torch_pch)

@@ -10,7 +10,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev libosmesa6-dev libwebp-dev
-  libsqlite3-dev
+  libsqlite3-dev libcpp-httplib-dev chromium
   libhdf5-dev hdf5-tools python3-h5py python3-numpy
 )
 
@@ -41,3 +41,18 @@ for lib in libblas.so.3 liblapack.so.3; do
     $sudo update-alternatives --set "$name" "$target"
   fi
 done
+
+# The label page's browser test (tests/browser): playwright-core, pinned by package-lock.json,
+# drives Debian's /usr/bin/chromium (installed above); no browser is ever downloaded. Uses the
+# machine's node and npm; Debian's nodejs only when node is missing (its npm conflicts with a
+# preinstalled Node). Reinstalls only when the lock file changed.
+if ! command -v node >/dev/null; then
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends nodejs npm
+fi
+browser_dir="$(dirname "$0")/../tests/browser"
+if ! cmp -s "$browser_dir/package-lock.json" "$browser_dir/node_modules/.seer-lock"; then
+  echo "setup: npm ci in tests/browser"
+  (cd "$browser_dir" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 PUPPETEER_SKIP_DOWNLOAD=1 \
+     npm ci --no-audit --no-fund --loglevel=error)
+  cp "$browser_dir/package-lock.json" "$browser_dir/node_modules/.seer-lock"
+fi

@@ -10,3 +10,15 @@ if(SEER_BUILD_TESTS)
   add_test(NAME install_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(install_test PROPERTIES TIMEOUT 600)
 endif()
+
+# The label page in Debian's headless chromium (tests/browser; scripts/setup.sh runs npm ci).
+find_program(SEER_NODE node)
+if(SEER_BUILD_TESTS AND SEER_NODE)
+  add_test(NAME label_browser_test
+           COMMAND ${SEER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/label_page.test.js
+                   --seer $<TARGET_FILE:seer> --fixture $<TARGET_FILE:seer_label_fixture>
+                   --out ${PROJECT_BINARY_DIR}/label-page.png)
+  set_tests_properties(label_browser_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+elseif(SEER_BUILD_TESTS)
+  message(WARNING "node not found: label_browser_test is not registered (run scripts/setup.sh)")
+endif()

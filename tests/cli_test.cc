@@ -232,4 +232,97 @@ TEST(Cli, LiveProgressLineOnATerminal) {
   EXPECT_NE(out.find("| feedback 0/0"), std::string::npos);
 }
 
+// `seer offline`: a run on the committed hopper fixture, `seer offline eval`, --resume, a report
+// on the offline run; bad input stops with the file and the key named and writes nothing.
+TEST(Cli, OfflineRunEvalResumeAndReport) {
+  const fs::path root = Temp("offline");
+  const std::string fixture =
+      std::string(std::getenv("SEER_SOURCE_DIR")) + "/src/seer/data/testdata/hopper_tiny.hdf5";
+  const std::string common = " dataset=" + fixture +
+                             " train.steps=20 train.eval_every=10 train.eval_episodes=1 "
+                             "train.batch=8 runs_dir=" + (root / "runs").string();
+  for (const std::string method : {"iql", "td3bc"}) {
+    const Result r = RunSeer("offline task=gym-hopper method=" + method + " name=a iql.hidden=16 "
+                             "td3bc.hidden=16" + common);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const fs::path run = root / "runs/gym-hopper" / method / "a";
+    const seer::CsvTable eval = seer::ReadCsv((run / "eval.csv").string());
+    ASSERT_EQ(eval.rows.size(), 2u);
+    EXPECT_GE(eval.Column("d4rl_score"), 0);
+    const Result e = RunSeer("offline eval " + run.string());
+    ASSERT_EQ(e.code, 0) << e.out;
+    EXPECT_NE(e.out.find("D4RL score"), std::string::npos) << e.out;
+    const Result c = RunSeer("offline --resume " + run.string() + " train.steps=30");
+    ASSERT_EQ(c.code, 0) << c.out;
+    EXPECT_EQ(seer::ReadCsv((run / "eval.csv").string()).rows.size(), 3u);
+  }
+  const Result rep = RunSeer("report " + (root / "runs").string() + " --metric d4rl_score --out " +
+                             (root / "r.md").string());
+  ASSERT_EQ(rep.code, 0) << rep.out;
+  EXPECT_NE(rep.out.find("| gym-hopper | td3bc | 1 |"), std::string::npos) << rep.out;
+  EXPECT_EQ(RunSeer("plot " + (root / "runs").string() + " --out " + (root / "p.png").string()).code, 0);
+}
+
+TEST(Cli, OfflineBadInputWritesNothing) {
+  const fs::path root = Temp("offline_bad");
+  const std::string data = std::string(std::getenv("SEER_SOURCE_DIR")) + "/src/seer/data/testdata/";
+  // Another task's dimensions; NaN values; a key of the wrong dtype.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"task=debug-pointmass dataset=" + data + "hopper_tiny.hdf5", "observations"},
+      {"task=gym-hopper dataset=" + data + "bad_nan.hdf5", "observations"},
+      {"task=gym-hopper dataset=" + data + "bad_rewards_dtype.hdf5", "rewards"}};
+  for (const auto& [args, key] : cases) {
+    const Result r = RunSeer("offline " + args + " runs_dir=" + (root / "runs").string());
+    EXPECT_EQ(r.code, 2) << r.out;
+    const std::string file = args.substr(args.rfind('/') + 1);
+    EXPECT_NE(r.out.find("error: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(file), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("'" + key + "'"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(root / "runs")) << args;
+  }
+}
+
+// seer dataset labels: a scripted-teacher label file (the same seed gives the same bytes), and
+// bad input named with its file and line, writing nothing.
+TEST(Cli, DatasetLabelsWritesAndRefuses) {
+  const fs::path root = Temp("dataset_labels");
+  const std::string data =
+      std::string(std::getenv("SEER_SOURCE_DIR")) + "/src/seer/data/testdata/hopper_tiny.hdf5";
+  const std::string a = (root / "a.labels").string(), b = (root / "b.labels").string();
+  const std::string common = "dataset labels --dataset " + data + " --task gym-hopper --pairs 20" +
+                             " --teacher mistake --segment 2 --seed 4 --out ";
+  Result r = RunSeer(common + a);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("oracle agreement"), std::string::npos) << r.out;
+  ASSERT_EQ(RunSeer(common + b).code, 0);
+  EXPECT_EQ(RunSeer("dataset labels --help").code, 0);
+  std::FILE* fa = std::fopen(a.c_str(), "rb");
+  std::FILE* fb = std::fopen(b.c_str(), "rb");
+  ASSERT_TRUE(fa && fb);
+  std::string ta(4096, '\0'), tb(4096, '\0');
+  ta.resize(std::fread(ta.data(), 1, ta.size(), fa));
+  tb.resize(std::fread(tb.data(), 1, tb.size(), fb));
+  std::fclose(fa);
+  std::fclose(fb);
+  EXPECT_EQ(ta, tb);
+  EXPECT_NE(ta.find("format: seer-offline-labels 1"), std::string::npos);
+
+  // PT's text with a segment across hopper_tiny's timeout (start 3 with H = 2).
+  const std::string pt = (root / "pt.txt").string(), out = (root / "bad.labels").string();
+  std::FILE* f = std::fopen(pt.c_str(), "w");
+  std::fputs("4 5 0\n3 0 1\n", f);
+  std::fclose(f);
+  r = RunSeer("dataset labels --dataset " + data + " --segment 2 --import-pt " + pt + " --out " +
+              out);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(pt + " line 2: segment 1 (start 3): crosses a trajectory end"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  r = RunSeer("dataset labels --dataset " + data + " --task gym-walker2d --out " + out);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("gym-walker2d"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace

@@ -14,13 +14,16 @@
 #include "seer/core/run_dir.h"
 #include "seer/core/source_info.h"
 #include "seer/data/d4rl.h"
+#include "seer/data/dataset_command.h"
 #include "seer/envs/mujoco/video.h"
 #include "seer/envs/registry.h"
 #include "seer/envs/craft/craft.h"
 #include "seer/envs/sokoban/sokoban.h"
+#include "seer/human/serve_command.h"
 #include "seer/nn/runtime.h"
 #include "seer/report/report.h"
 #include "seer/train/run_config.h"
+#include "seer/train/offline_trainer.h"
 #include "seer/train/trainer.h"
 #include "seer/version.h"
 
@@ -93,6 +96,64 @@ int Train(const std::vector<std::string>& overrides, const std::string& resume,
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   return trainer->Run() == Trainer::Outcome::kFinished ? 0 : kExitInterrupted;
+}
+
+// `seer offline key=value ...` / `seer offline --resume RUN`: the offline trainer. The dataset
+// is read and checked before the run directory is made, so bad input leaves nothing behind.
+int Offline(const std::vector<std::string>& overrides, const std::string& resume,
+            const std::string& config_dir, bool print_config) {
+  std::unique_ptr<OfflineTrainer> trainer;
+  if (!resume.empty()) {
+    std::optional<int64_t> steps;
+    for (const auto& arg : overrides) {
+      auto [k, v] = SplitOverride(arg);
+      if (k != "train.steps") {
+        throw Error("--resume keeps the run's config; only train.steps may be given, not '" + k +
+                    "'");
+      }
+      OfflineConfig probe;
+      ConfigBinder b;
+      Bind(b, probe);
+      b.Set(k, v, "command line");
+      steps = probe.train.steps;
+    }
+    RunDir dir = RunDir::Open(resume);
+    SetThreads(LoadOfflineConfig(dir.File("config.yaml")).threads);
+    std::printf("%s\n", Banner().c_str());
+    dir.Log(Banner());
+    trainer = OfflineTrainer::Resume(std::move(dir), steps);
+  } else {
+    std::string yaml, described;
+    OfflineConfig config = ComposeOfflineConfig(config_dir, overrides, &yaml, &described);
+    if (print_config) {
+      std::printf("%s", yaml.c_str());
+      return 0;
+    }
+    SetThreads(config.threads);
+    trainer = std::make_unique<OfflineTrainer>(config);  // reads and checks the dataset
+    std::printf("%s\n", Banner().c_str());
+    std::printf("config:\n%s", described.c_str());
+    if (config.name.empty()) config.name = DefaultRunName(config.seed);
+    RunDir dir = RunDir::Create(config.runs_dir, config.task, config.method, config.name);
+    dir.Log(Banner());
+    dir.Log("config:\n" + described);
+    trainer->Start(std::move(dir), std::string("# written by seer ") + kSeerVersion + ", " +
+                                       SourceDescription() + "\n" + yaml);
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  return trainer->Run() == OfflineTrainer::Outcome::kFinished ? 0 : kExitInterrupted;
+}
+
+// `seer offline eval RUN`: a saved offline policy on held-out episodes.
+int OfflineEvalCommand(const std::string& run, int episodes, const std::string& checkpoint) {
+  SetThreads(1);
+  const OfflineEvalReport r = EvaluateOfflineRun(run, episodes, checkpoint);
+  std::printf("%s (step %ld): return %.3f, D4RL score %.2f, success %.2f over %d held-out "
+              "episodes\n",
+              r.checkpoint.c_str(), r.step, r.eval.mean_return, r.eval.d4rl_score,
+              r.eval.success_rate, r.episodes);
+  return 0;
 }
 
 int EnvList() {
@@ -249,6 +310,25 @@ int Main(int argc, char** argv) {
   train->add_option("--config-dir", config_dir,
                     "folder of YAML presets (default: " + ConfigDir("") + ")");
   train->add_flag("--print-config", print_config, "print the resolved config and exit");
+  auto* offline = app.add_subcommand(
+      "offline",
+      "offline RL on a D4RL-layout dataset: seer offline task=... dataset=FILE "
+      "method=iql|td3bc|mr [labels=FILE]");
+  offline->add_option("overrides", overrides, "configuration as key=value (dataset=FILE ...)");
+  offline->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint");
+  offline->add_option("--config-dir", config_dir,
+                      "folder of YAML presets (default: " + ConfigDir("") + ")");
+  offline->add_flag("--print-config", print_config, "print the resolved config and exit");
+  std::string offline_run, offline_checkpoint;
+  int offline_episodes = 0;
+  auto* offline_eval = offline->add_subcommand("eval", "evaluate a saved offline policy");
+  offline_eval->add_option("run", offline_run, "run directory")->required();
+  offline_eval->add_option("--episodes", offline_episodes,
+                           "held-out episodes (0: the run's train.eval_episodes)")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
+  offline_eval->add_option("--checkpoint", offline_checkpoint,
+                           "checkpoint file (default: the run's newest)");
 
   auto* env = app.add_subcommand("env", "environments: list, show, play, video");
   env->require_subcommand(1);
@@ -284,11 +364,70 @@ int Main(int argc, char** argv) {
                     "camera name (MuJoCo tasks; default: the task's)");
   video->add_option("--fps", video_options.fps, "frame rate (0: real time, at most 50 fps)")
       ->default_val(0);
-  auto* dataset = app.add_subcommand("dataset", "offline datasets in D4RL's HDF5 layout: info");
+  auto* dataset = app.add_subcommand("dataset", "offline datasets in D4RL's HDF5 layout: info, labels, make");
   dataset->require_subcommand(1);
   std::string dataset_file;
   auto* dataset_info = dataset->add_subcommand("info", "keys, sizes, trajectories and returns");
   dataset_info->add_option("file", dataset_file, "HDF5 file")->required();
+  // seer dataset labels: offline preference labels (docs/data.md, docs/formats.md).
+  data::LabelsCommandOptions labels_options;
+  auto* dataset_labels = dataset->add_subcommand(
+      "labels", "segment pairs labelled by a scripted teacher, or PT's labels imported");
+  dataset_labels->add_option("--dataset", labels_options.dataset, "HDF5 file")->required();
+  dataset_labels->add_option("--out", labels_options.out, "label file to write")->required();
+  dataset_labels->add_option("--task", labels_options.task, "check the dataset has its sizes");
+  dataset_labels->add_option("--pairs", labels_options.pairs, "pairs drawn")->default_val(500);
+  dataset_labels->add_option("--teacher", labels_options.teacher,
+                             "oracle | noisy | myopic | mistake | skip | equal")
+      ->default_val("oracle");
+  dataset_labels->add_option("--ties", labels_options.ties, "label of equal returns: equal | first")
+      ->default_val("equal");
+  dataset_labels->add_option("--seed", labels_options.seed, "seed of pairs and teacher")
+      ->default_val(1);
+  dataset_labels->add_option("--segment", labels_options.segment, "segment length H")
+      ->default_val(100);
+  dataset_labels->add_option("--import-pt", labels_options.import_pt,
+                             "PT's labels as text (scripts/pt_labels.py to-text) instead of a "
+                             "teacher");
+  // seer dataset make: D4RL-kind datasets from a SAC run's actor saves.
+  data::MakeOptions make_options;
+  auto* dataset_make = dataset->add_subcommand(
+      "make", "random | medium | medium-replay | expert | medium-expert from a SAC run");
+  dataset_make->add_option("--run", make_options.run,
+                           "SAC run directory (seer train ... train.actor_every=10000)")
+      ->required();
+  dataset_make->add_option("--kind", make_options.kind, "dataset kind")->required();
+  dataset_make->add_option("--out", make_options.out, "HDF5 file to write")->required();
+  dataset_make->add_option("--task", make_options.task, "expected task of the run");
+  dataset_make->add_option("--rows", make_options.rows, "rollout rows (medium-expert: each half)")
+      ->default_val(1000000);
+  dataset_make->add_option("--seed", make_options.seed, "seed of the rollouts")->default_val(0);
+  dataset_make->add_option("--eval-episodes", make_options.eval_episodes,
+                           "held-out episodes per actor save")
+      ->default_val(10);
+  // seer label serve RUN_DIR: the label server and page (docs/human.md).
+  auto* label = app.add_subcommand("label", "human feedback: serve the label page");
+  label->require_subcommand(1);
+  auto* label_serve = label->add_subcommand("serve", "serve RUN_DIR's label store to a browser");
+  std::string label_run;
+  LabelServerOptions label_options;
+  label_serve->add_option("run_dir", label_run, "run directory (its labels.sqlite)")->required();
+  label_serve->add_option("--host", label_options.host, "address to bind")
+      ->default_val("127.0.0.1");
+  label_serve->add_option("--port", label_options.port, "port (0: any free port)")
+      ->default_val(8000)
+      ->check(CLI::Range(0, 65535));
+  label_serve->add_option("--instruction", label_options.instruction,
+                          "the task as the labeller reads it (e.g. \"run on the hind legs\")");
+  label_serve->add_option("--fps", label_options.fps, "label.fps: environment steps per second")
+      ->default_val(30)
+      ->check(CLI::Range(1, 240));
+  label_serve->add_option("--allow-host", label_options.extra_hosts,
+                          "another Host name to accept (repeatable; loopback names always are)");
+  label_serve->add_option("--rate", label_options.rate_per_s,
+                          "requests per second per client address before 429")
+      ->default_val(50)
+      ->check(CLI::PositiveNumber);
   auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
   std::vector<std::string> result_runs;
   std::string result_out, result_metric = "true_episode_reward";
@@ -332,6 +471,10 @@ int Main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (train->parsed()) return Train(overrides, resume, ConfigDir(config_dir), print_config);
+  if (offline_eval->parsed()) {
+    return OfflineEvalCommand(offline_run, offline_episodes, offline_checkpoint);
+  }
+  if (offline->parsed()) return Offline(overrides, resume, ConfigDir(config_dir), print_config);
   if (plot->parsed()) {
     return PlotCommand(result_runs, result_metric, result_by, plot_table, result_finished_at,
                        result_out);
@@ -359,6 +502,9 @@ int Main(int argc, char** argv) {
     return ReportCommand(result_runs, result_by, result_finished_at, report_options, result_out,
                          argc, argv);
   }
+  if (label_serve->parsed()) return LabelServeCommand(label_run, label_options);
+  if (dataset_labels->parsed()) return data::DatasetLabelsCommand(labels_options);
+  if (dataset_make->parsed()) return data::DatasetMakeCommand(make_options);
   if (dataset_info->parsed()) {
     std::printf("%s", data::DatasetInfo(dataset_file).c_str());
     return 0;

@@ -10,7 +10,7 @@ namespace seer {
 
 namespace {
 
-constexpr const char* kFormat = "seer-labels-1";
+constexpr const char* kFormat = "seer-labels-2";
 
 // The schema. A pair holds at most one active label (the partial unique index); a retraction
 // marks its label retracted and keeps both rows.
@@ -27,16 +27,25 @@ CREATE TABLE IF NOT EXISTS pairs(
   swapped INTEGER NOT NULL CHECK (swapped IN (0, 1)),
   gold_of INTEGER REFERENCES pairs(id),
   withdrawn INTEGER NOT NULL DEFAULT 0 CHECK (withdrawn IN (0, 1)),
+  model_p REAL,
   UNIQUE (session_id, position));
+CREATE TABLE IF NOT EXISTS clips(
+  pair_id INTEGER NOT NULL REFERENCES pairs(id),
+  side INTEGER NOT NULL CHECK (side IN (1, 2)),
+  width INTEGER NOT NULL, height INTEGER NOT NULL, frames INTEGER NOT NULL,
+  png BLOB NOT NULL,
+  PRIMARY KEY (pair_id, side));
 CREATE TABLE IF NOT EXISTS labels(
   id INTEGER PRIMARY KEY,
   pair_id INTEGER NOT NULL REFERENCES pairs(id),
+  session_id INTEGER NOT NULL REFERENCES sessions(id),
   labeller TEXT NOT NULL,
   choice TEXT NOT NULL CHECK (choice IN ('left', 'right', 'equal', 'skip')),
   preference TEXT NOT NULL CHECK (preference IN ('first', 'second', 'equal', 'skip')),
   shown_at REAL NOT NULL, answered_at REAL NOT NULL,
   retracted INTEGER NOT NULL DEFAULT 0 CHECK (retracted IN (0, 1)));
 CREATE UNIQUE INDEX IF NOT EXISTS one_active_label ON labels(pair_id) WHERE retracted = 0;
+CREATE INDEX IF NOT EXISTS active_labels_by_session ON labels(session_id) WHERE retracted = 0;
 CREATE TABLE IF NOT EXISTS retractions(
   id INTEGER PRIMARY KEY,
   label_id INTEGER NOT NULL UNIQUE REFERENCES labels(id),
@@ -65,6 +74,10 @@ class Statement {
     sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     return *this;
   }
+  Statement& Bind(int i, const std::vector<uint8_t>& v) {
+    sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
   Statement& BindNull(int i) {
     sqlite3_bind_null(stmt_, i);
     return *this;
@@ -88,6 +101,11 @@ class Statement {
   std::string Text(int col) const {
     const auto* t = sqlite3_column_text(stmt_, col);
     return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  }
+  std::vector<uint8_t> Blob(int col) const {
+    const auto* b = static_cast<const uint8_t*>(sqlite3_column_blob(stmt_, col));
+    return b ? std::vector<uint8_t>(b, b + sqlite3_column_bytes(stmt_, col))
+             : std::vector<uint8_t>();
   }
   int Columns() const { return sqlite3_column_count(stmt_); }
 
@@ -138,7 +156,7 @@ Preference ParsePreference(const std::string& s) {
 
 constexpr const char* kPairColumns =
     "id, session_id, position, first_episode, first_start, first_length, second_episode, "
-    "second_start, second_length, swapped, gold_of, withdrawn";
+    "second_start, second_length, swapped, gold_of, withdrawn, model_p";
 
 StoredPair ReadPair(const Statement& s) {
   StoredPair p;
@@ -150,6 +168,7 @@ StoredPair ReadPair(const Statement& s) {
   p.spec.swapped = s.Int(9) != 0;
   if (!s.IsNull(10)) p.spec.gold_of = s.Int(10);
   p.withdrawn = s.Int(11) != 0;
+  if (!s.IsNull(12)) p.spec.model_p = s.Real(12);
   return p;
 }
 
@@ -254,8 +273,8 @@ int64_t LabelStore::PublishSession(int64_t step, const std::vector<PairSpec>& pa
     const PairSpec& p = pairs[i];
     Statement s(db_,
                 "INSERT INTO pairs(session_id, position, first_episode, first_start, "
-                "first_length, second_episode, second_start, second_length, swapped, gold_of) "
-                "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "first_length, second_episode, second_start, second_length, swapped, gold_of, "
+                "model_p) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 path_);
     s.Bind(1, session)
         .Bind(2, static_cast<int64_t>(i))
@@ -268,7 +287,26 @@ int64_t LabelStore::PublishSession(int64_t step, const std::vector<PairSpec>& pa
         .Bind(9, static_cast<int64_t>(p.swapped));
     if (p.gold_of) s.Bind(10, *p.gold_of);
     else s.BindNull(10);
+    if (p.model_p) s.Bind(11, *p.model_p);
+    else s.BindNull(11);
     s.Step();
+    // The segments' frames, in the same transaction: a pair is never visible without them.
+    const int64_t pair_id = sqlite3_last_insert_rowid(db_);
+    for (int side = 1; side <= 2; ++side) {
+      const auto& clip = side == 1 ? p.first_clip : p.second_clip;
+      if (!clip) continue;
+      Statement(db_,
+                "INSERT INTO clips(pair_id, side, width, height, frames, png) "
+                "VALUES(?, ?, ?, ?, ?, ?)",
+                path_)
+          .Bind(1, pair_id)
+          .Bind(2, static_cast<int64_t>(side))
+          .Bind(3, static_cast<int64_t>(clip->width))
+          .Bind(4, static_cast<int64_t>(clip->height))
+          .Bind(5, static_cast<int64_t>(clip->frames))
+          .Bind(6, clip->png)
+          .Step();
+    }
   }
   t.Commit();
   return session;
@@ -300,6 +338,13 @@ std::optional<int64_t> LabelStore::OpenSession() const {
               path_);
   if (!s.Step()) return std::nullopt;
   return s.Int(0);
+}
+
+std::vector<int64_t> LabelStore::Sessions() const {
+  Statement s(db_, "SELECT id FROM sessions ORDER BY id", path_);
+  std::vector<int64_t> out;
+  while (s.Step()) out.push_back(s.Int(0));
+  return out;
 }
 
 std::optional<StoredPair> LabelStore::Pair(int64_t pair_id) const {
@@ -334,6 +379,36 @@ std::optional<StoredPair> LabelStore::NextUnlabelled(int64_t session_id) const {
   return ReadPair(s);
 }
 
+std::vector<StoredPair> LabelStore::Unlabelled(int64_t session_id, int64_t limit,
+                                               int64_t from_position) const {
+  // Walks the session's pairs in order from `from_position`, probing the active-label index.
+  Statement s(db_,
+              (std::string("SELECT ") + kPairColumns +
+               " FROM pairs p WHERE session_id = ? AND position >= ? AND withdrawn = 0 AND NOT "
+               "EXISTS (SELECT 1 FROM labels l WHERE l.pair_id = p.id AND l.retracted = 0) "
+               "ORDER BY position LIMIT ?")
+                  .c_str(),
+              path_);
+  s.Bind(1, session_id).Bind(2, from_position).Bind(3, limit);
+  std::vector<StoredPair> out;
+  while (s.Step()) out.push_back(ReadPair(s));
+  return out;
+}
+
+std::optional<Clip> LabelStore::PairClip(int64_t pair_id, bool second) const {
+  Statement s(db_,
+              "SELECT width, height, frames, png FROM clips WHERE pair_id = ? AND side = ?",
+              path_);
+  s.Bind(1, pair_id).Bind(2, static_cast<int64_t>(second ? 2 : 1));
+  if (!s.Step()) return std::nullopt;
+  Clip c;
+  c.width = static_cast<int>(s.Int(0));
+  c.height = static_cast<int>(s.Int(1));
+  c.frames = static_cast<int>(s.Int(2));
+  c.png = s.Blob(3);
+  return c;
+}
+
 StoreResult LabelStore::AddLabel(int64_t pair_id, const std::string& labeller,
                                  ScreenChoice choice, double shown_at, double answered_at,
                                  int64_t* label_id) {
@@ -342,15 +417,16 @@ StoreResult LabelStore::AddLabel(int64_t pair_id, const std::string& labeller,
   if (!pair) return StoreResult::kNoSuchPair;
   if (pair->withdrawn || !SessionOpen(pair->session_id)) return StoreResult::kSessionClosed;
   Statement s(db_,
-              "INSERT INTO labels(pair_id, labeller, choice, preference, shown_at, answered_at) "
-              "VALUES(?, ?, ?, ?, ?, ?)",
+              "INSERT INTO labels(pair_id, session_id, labeller, choice, preference, shown_at, "
+              "answered_at) VALUES(?, ?, ?, ?, ?, ?, ?)",
               path_);
   s.Bind(1, pair_id)
-      .Bind(2, labeller)
-      .Bind(3, std::string(ToString(choice)))
-      .Bind(4, std::string(ToString(ToPreference(choice, pair->spec.swapped))))
-      .Bind(5, shown_at)
-      .Bind(6, answered_at);
+      .Bind(2, pair->session_id)
+      .Bind(3, labeller)
+      .Bind(4, std::string(ToString(choice)))
+      .Bind(5, std::string(ToString(ToPreference(choice, pair->spec.swapped))))
+      .Bind(6, shown_at)
+      .Bind(7, answered_at);
   bool constraint = false;
   s.Step(&constraint);
   if (constraint) return StoreResult::kConflict;  // another active label: rolled back
@@ -417,12 +493,101 @@ LabelStore::Counts LabelStore::CountLabels() const {
   return c;
 }
 
+LabelStore::Progress LabelStore::SessionProgress(int64_t session_id) const {
+  // Counts over the two indexes (pairs by session, active labels by session).
+  Progress p;
+  Statement asked(db_, "SELECT COUNT(*) FROM pairs WHERE session_id = ?", path_);
+  asked.Bind(1, session_id);
+  if (asked.Step()) p.asked = asked.Int(0);
+  Statement answered(db_,
+                     "SELECT COUNT(*), COALESCE(SUM(choice = 'skip'), 0) FROM labels "
+                     "WHERE session_id = ? AND retracted = 0",
+                     path_);
+  answered.Bind(1, session_id);
+  if (answered.Step()) {
+    p.answered = answered.Int(0);
+    p.skips = answered.Int(1);
+  }
+  if (!SessionOpen(session_id)) {  // withdrawals happen only at closing
+    Statement w(db_, "SELECT COUNT(*) FROM pairs WHERE session_id = ? AND withdrawn = 1", path_);
+    w.Bind(1, session_id);
+    if (w.Step()) p.withdrawn = w.Int(0);
+  }
+  return p;
+}
+
+LabelStore::Agreement LabelStore::GoldConsistency() const {
+  Agreement a;
+  Statement s(db_,
+              "SELECT COUNT(*), COALESCE(SUM(lg.preference = lo.preference), 0) "
+              "FROM pairs g JOIN labels lg ON lg.pair_id = g.id AND lg.retracted = 0 "
+              "JOIN labels lo ON lo.pair_id = g.gold_of AND lo.retracted = 0 "
+              "WHERE g.gold_of IS NOT NULL AND lg.preference <> 'skip' "
+              "AND lo.preference <> 'skip'",
+              path_);
+  if (s.Step()) {
+    a.compared = s.Int(0);
+    a.agreed = s.Int(1);
+  }
+  return a;
+}
+
+LabelStore::Agreement LabelStore::ModelAgreement() const {
+  Agreement a;
+  Statement s(db_,
+              "SELECT COUNT(*), COALESCE(SUM((p.model_p > 0.5) = (l.preference = 'first')), 0) "
+              "FROM pairs p JOIN labels l ON l.pair_id = p.id AND l.retracted = 0 "
+              "WHERE p.model_p IS NOT NULL AND l.preference IN ('first', 'second')",
+              path_);
+  if (s.Step()) {
+    a.compared = s.Int(0);
+    a.agreed = s.Int(1);
+  }
+  return a;
+}
+
+std::vector<LabelStore::Row> LabelStore::AllLabels() const {
+  std::string cols;
+  for (const char* c : {"id", "session_id", "position", "first_episode", "first_start",
+                        "first_length", "second_episode", "second_start", "second_length",
+                        "swapped", "gold_of", "withdrawn", "model_p"}) {
+    cols += std::string(cols.empty() ? "" : ", ") + "p." + c;
+  }
+  Statement s(db_,
+              ("SELECT " + cols +
+               ", l.id, l.labeller, l.choice, l.preference, l.shown_at, l.answered_at "
+               "FROM labels l JOIN pairs p ON p.id = l.pair_id WHERE l.retracted = 0 "
+               "ORDER BY l.id")
+                  .c_str(),
+              path_);
+  std::vector<Row> out;
+  while (s.Step()) {
+    Row r;
+    r.pair = ReadPair(s);
+    r.label.id = s.Int(13);
+    r.label.pair_id = r.pair.id;
+    r.label.labeller = s.Text(14);
+    r.label.choice = ParseScreenChoice(s.Text(15));
+    r.label.preference = ParsePreference(s.Text(16));
+    r.label.shown_at = s.Real(17);
+    r.label.answered_at = s.Real(18);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 std::string LabelStore::Dump() const {
   std::string out;
-  for (const char* table : {"meta", "sessions", "pairs", "labels", "retractions"}) {
+  for (const char* table : {"meta", "sessions", "pairs", "clips", "labels", "retractions"}) {
     out += std::string("# ") + table + "\n";
-    const std::string order = std::string(table) == "meta" ? "key" : "id";
-    Statement s(db_, (std::string("SELECT * FROM ") + table + " ORDER BY " + order).c_str(), path_);
+    const std::string name = table;
+    // Clips appear by size, not by their bytes (they never change once published).
+    const std::string sql =
+        name == "meta"    ? "SELECT * FROM meta ORDER BY key"
+        : name == "clips" ? "SELECT pair_id, side, width, height, frames, length(png) FROM clips "
+                            "ORDER BY pair_id, side"
+                          : "SELECT * FROM " + name + " ORDER BY id";
+    Statement s(db_, sql.c_str(), path_);
     while (s.Step()) {
       for (int c = 0; c < s.Columns(); ++c) {
         out += (c ? "|" : "") + (s.IsNull(c) ? std::string("NULL") : s.Text(c));

@@ -9,6 +9,8 @@
 // and frees the pair to be labelled once more, only while its session is open. Any other second
 // label of a pair is a conflict (the server answers 409). Closing a session withdraws the pairs
 // still unanswered; the trainer reads a session's labels only after it has closed.
+// Each segment's frames (a PNG sprite sheet) are stored with its pair, in the same transaction,
+// and served by pair id only (docs/human.md).
 #pragma once
 
 #include <cstdint>
@@ -40,10 +42,20 @@ const char* ToString(Preference p);
 // The preference a screen choice means when the page showed segment 2 on the left (`swapped`).
 Preference ToPreference(ScreenChoice c, bool swapped);
 
+// A segment's frames as the page draws them: `frames` images of width × height stacked top to
+// bottom in one PNG (a sprite sheet), frame k at rows [k·height, (k+1)·height).
+struct Clip {
+  int width = 0, height = 0, frames = 0;
+  std::vector<uint8_t> png;
+};
+
 struct PairSpec {
   SegmentRef first, second;  // segment 1 and segment 2 of the pair, in the trainer's order
   bool swapped = false;      // the page shows segment 2 on the left
   std::optional<int64_t> gold_of;  // a repeat of this earlier pair (consistency check)
+  std::optional<double> model_p;   // the reward model's P(segment 1 ≻ segment 2) at publish
+  // Stored frames of each segment (the server serves them by pair id; see docs/human.md).
+  std::optional<Clip> first_clip, second_clip;
 };
 
 struct StoredPair {
@@ -88,11 +100,18 @@ class LabelStore {
   bool SessionOpen(int64_t session_id) const;
   // The newest open session, if any.
   std::optional<int64_t> OpenSession() const;
+  // Session ids in publishing order (session k of n is the k-th of these).
+  std::vector<int64_t> Sessions() const;
 
   std::optional<StoredPair> Pair(int64_t pair_id) const;
   std::vector<StoredPair> SessionPairs(int64_t session_id) const;
   // The first pair of the session, in order, that holds no active label and is not withdrawn.
   std::optional<StoredPair> NextUnlabelled(int64_t session_id) const;
+  // Up to `limit` such pairs, in order, from position `from_position` on.
+  std::vector<StoredPair> Unlabelled(int64_t session_id, int64_t limit,
+                                     int64_t from_position = 0) const;
+  // The stored frames of segment 1 (`second` false) or 2 of a pair; nullopt when none.
+  std::optional<Clip> PairClip(int64_t pair_id, bool second) const;
 
   // One label, one transaction. The preference follows from the pair's swap.
   StoreResult AddLabel(int64_t pair_id, const std::string& labeller, ScreenChoice choice,
@@ -107,6 +126,27 @@ class LabelStore {
     int64_t labels = 0, skips = 0, retractions = 0;
   };
   Counts CountLabels() const;
+  // A session's progress: pairs asked, answered (labels + skips), of which skips.
+  struct Progress {
+    int64_t asked = 0, answered = 0, skips = 0, withdrawn = 0;
+  };
+  Progress SessionProgress(int64_t session_id) const;
+  // Consistency on repeat (gold) pairs: both the pair and its original answered decisively
+  // (first / second / equal); `agreed` of them gave the same preference.
+  struct Agreement {
+    int64_t compared = 0, agreed = 0;
+  };
+  Agreement GoldConsistency() const;
+  // The reward model's agreement with the decisive (first / second) labels of pairs published
+  // with a model probability: `agreed` where P(first ≻ second) > 0.5 matched the label.
+  Agreement ModelAgreement() const;
+
+  // Every active label with its pair, in label order (exports).
+  struct Row {
+    StoredPair pair;
+    StoredLabel label;
+  };
+  std::vector<Row> AllLabels() const;
   // Every row of every table in a fixed order, as text: equal stores give equal dumps (tests hash
   // it to show that a rejected request changed nothing).
   std::string Dump() const;

@@ -183,5 +183,49 @@ TEST_F(LabelStoreTest, ConcurrentWritersNeitherLoseNorDuplicate) {
   EXPECT_EQ(pairs.size(), 200u);
 }
 
+// Gold (repeat) pairs measure consistency; the reward model's stored probability measures its
+// agreement with decisive labels; clips travel with their pairs and show in the dump by size.
+TEST_F(LabelStoreTest, GoldConsistencyModelAgreementAndClips) {
+  LabelStore s = LabelStore::Open(path_);
+  auto pairs = Pairs(3);
+  pairs[0].model_p = 0.9;  // the model prefers segment 1
+  pairs[1].model_p = 0.2;
+  pairs[0].first_clip = Clip{2, 2, 1, {1, 2, 3}};
+  const int64_t first = s.PublishSession(10, pairs, 1.0);
+  const auto stored = s.SessionPairs(first);
+  EXPECT_DOUBLE_EQ(*stored[0].spec.model_p, 0.9);
+  EXPECT_FALSE(stored[2].spec.model_p.has_value());
+  ASSERT_TRUE(s.PairClip(stored[0].id, false).has_value());
+  EXPECT_EQ(s.PairClip(stored[0].id, false)->png, std::vector<uint8_t>({1, 2, 3}));
+  EXPECT_FALSE(s.PairClip(stored[0].id, true).has_value());
+  EXPECT_NE(s.Dump().find("# clips\n" + std::to_string(stored[0].id) + "|1|2|2|1|3\n"),
+            std::string::npos);
+  // Pair 0 shown as published, pair 1 swapped: both answers agree with the model.
+  ASSERT_EQ(s.AddLabel(stored[0].id, "ann", ScreenChoice::kLeft, 1, 2), StoreResult::kOk);
+  ASSERT_EQ(s.AddLabel(stored[1].id, "ann", ScreenChoice::kLeft, 1, 2), StoreResult::kOk);
+  EXPECT_EQ(s.ModelAgreement().compared, 2);
+  EXPECT_EQ(s.ModelAgreement().agreed, 2);
+  // Repeats of pairs 0 and 1: one answered the same, one the other way.
+  std::vector<PairSpec> gold(2);
+  gold[0] = pairs[0];
+  gold[0].gold_of = stored[0].id;
+  gold[0].first_clip.reset();
+  gold[1] = pairs[1];
+  gold[1].gold_of = stored[1].id;
+  gold[1].swapped = false;
+  const auto repeats = s.SessionPairs(s.PublishSession(20, gold, 3.0));
+  ASSERT_EQ(s.AddLabel(repeats[0].id, "ann", ScreenChoice::kLeft, 4, 5), StoreResult::kOk);
+  ASSERT_EQ(s.AddLabel(repeats[1].id, "ann", ScreenChoice::kLeft, 4, 5), StoreResult::kOk);
+  EXPECT_EQ(s.GoldConsistency().compared, 2);
+  EXPECT_EQ(s.GoldConsistency().agreed, 1);
+  EXPECT_EQ(s.Sessions().size(), 2u);
+  const auto progress = s.SessionProgress(first);
+  EXPECT_EQ(progress.asked, 3);
+  EXPECT_EQ(progress.answered, 2);
+  EXPECT_EQ(s.AllLabels().size(), 4u);
+  EXPECT_EQ(s.Unlabelled(first, 10).size(), 1u);
+  EXPECT_EQ(s.Unlabelled(first, 10, 3).size(), 0u);
+}
+
 }  // namespace
 }  // namespace seer

@@ -1,6 +1,9 @@
-add_library(seer_pref teacher.cc dataset.cc query.cc preference_loss.cc reward_model.cc surf.cc
-            surf_loss.cc)
-target_link_libraries(seer_pref PUBLIC seer_replay seer_replay_buffer seer_nn)
+# B-Pref's scripted teachers (torch-free: the offline labels of data/ use them too).
+add_library(seer_teacher teacher.cc)
+target_link_libraries(seer_teacher PUBLIC seer_replay)
+
+add_library(seer_pref dataset.cc query.cc preference_loss.cc reward_model.cc surf.cc surf_loss.cc)
+target_link_libraries(seer_pref PUBLIC seer_teacher seer_replay seer_replay_buffer seer_nn)
 target_precompile_headers(seer_pref REUSE_FROM seer_torch_pch)
 
 seer_test(pref_test

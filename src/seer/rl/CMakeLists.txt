@@ -3,7 +3,8 @@ add_library(seer_agent agent.cc)
 target_link_libraries(seer_agent PUBLIC seer_core)
 
 # Backbones (torch).
-add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc mrn.cc)
+add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc mrn.cc
+            iql.cc td3bc.cc)
 target_link_libraries(seer_rl PUBLIC seer_agent seer_replay_buffer seer_nn)
 target_precompile_headers(seer_rl REUSE_FROM seer_torch_pch)
 
@@ -16,4 +17,10 @@ endif()
 seer_test(rl_continuous_test SOURCES sac_test.cc mrn_test.cc LIBS seer_rl seer_qhat_continuous)
 if(TARGET rl_continuous_test)
   target_precompile_headers(rl_continuous_test REUSE_FROM seer_torch_pch)
+endif()
+
+# Offline learners (IQL, TD3+BC): losses on hand-computed values, updates, save/load.
+seer_test(rl_offline_test SOURCES iql_test.cc td3bc_test.cc LIBS seer_rl)
+if(TARGET rl_offline_test)
+  target_precompile_headers(rl_offline_test REUSE_FROM seer_torch_pch)
 endif()

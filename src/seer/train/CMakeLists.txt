@@ -1,5 +1,5 @@
-add_library(seer_train run_config.cc trainer.cc)
-target_link_libraries(seer_train PUBLIC seer_rl seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_envs seer_core)
+add_library(seer_train run_config.cc trainer.cc offline_data.cc offline_reward.cc offline_trainer.cc)
+target_link_libraries(seer_train PUBLIC seer_data seer_data_labels seer_rl seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_envs seer_core)
 target_precompile_headers(seer_train REUSE_FROM seer_torch_pch)
 
 seer_test(train_test SOURCES trainer_test.cc run_config_test.cc LIBS seer_train)
@@ -7,3 +7,9 @@ if(TARGET train_test)
   target_precompile_headers(train_test REUSE_FROM seer_torch_pch)
 endif()
 include(entropy.cmake)
+
+# The offline trainer (IQL, TD3+BC on D4RL-layout datasets): sampler, resume, bad input, learning.
+seer_test(offline_test SOURCES offline_trainer_test.cc LIBS seer_train)
+if(TARGET offline_test)
+  target_precompile_headers(offline_test REUSE_FROM seer_torch_pch)
+endif()

@@ -40,6 +40,9 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("train.value_tail", &c.train.value_tail,
         "last steps of an episode not counted in the value check")
       .Range(0, 1.0e9);
+  b.Add("train.actor_every", &c.train.actor_every,
+        "steps between saves of the agent to actors/ (0: none; seer dataset make)")
+      .Range(0, 1.0e12);
   b.Add("agent.kind", &c.agent.kind, "agent that acts")
       .Choices({"random", "dqn", "sac_discrete", "sac", "td3"});
   b.Add("agent.lr", &c.agent.lr, "Adam learning rate").Range(1e-8, 1);

@@ -27,6 +27,8 @@ struct TrainSchedule {
                                   // each evaluation (paper's value figure: 10,000); 0 = none
   int64_t value_tail = 500;       // last steps of each such episode left out, so the Monte-Carlo
                                   // return's cut-off tail weighs at most γ^500 (0.7% at 0.99)
+  int64_t actor_every = 0;        // save the agent to actors/step_<N>.ckpt at step 0 and every
+                                  // this many steps (seer dataset make; 0: never)
 };
 
 struct AgentConfig {

@@ -37,6 +37,16 @@ std::atomic<int>& StopSignal() {
 
 namespace {
 
+// The agent at `step` as actors/step_<step>.ckpt with the run's config (train.actor_every;
+// seer dataset make builds its datasets from these).
+void SaveActor(const Agent& agent, const RunDir& dir, int64_t step) {
+  std::filesystem::create_directories(dir.File("actors"));
+  ArchiveWriter a;
+  a.PutText("config.yaml", ReadTextFile(dir.File("config.yaml")));
+  agent.Save(a, "agent/");
+  a.Save(dir.File("actors/step_" + std::to_string(step) + ".ckpt"));
+}
+
 const std::vector<std::string> kTrainColumns = {
     "step",   "episode",        "episode_reward", "true_episode_reward", "episode_length",
     "success", "total_feedback", "labeled_feedback"};
@@ -1035,6 +1045,8 @@ Trainer::Outcome Trainer::Run() {
                 config_.task.c_str(), config_.method.c_str(), config_.agent.kind.c_str(), step_,
                 total, config_.seed, budget);
   Say(buf);
+  const int64_t actor_every = config_.train.actor_every;
+  if (actor_every > 0 && step_ == 0) SaveActor(*p.agent, run_dir_, 0);
   while (step_ < total) {
     if (StopSignal().load() != 0 || (stop_at_step_ && step_ >= *stop_at_step_)) {
       progress.Finish();
@@ -1050,6 +1062,10 @@ Trainer::Outcome Trainer::Run() {
     if (p.learner && step_ >= config_.train.seed_steps &&
         step_ % config_.agent.update_every == 0 && p.replay->size() >= 1) {
       UpdateAgent();
+    }
+    // Before the checkpoint of the same step, so that a resumed run has every earlier save.
+    if (actor_every > 0 && (step_ % actor_every == 0 || step_ == total)) {
+      SaveActor(*p.agent, run_dir_, step_);
     }
     if (step_ % config_.train.eval_every == 0 || step_ == total) {
       WriteUpdateStats();

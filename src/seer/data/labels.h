@@ -1,0 +1,121 @@
+// Offline preference labels: pairs of segments of a D4RL-layout dataset, labelled by B-Pref's
+// scripted teachers on the true reward, or imported from Preference Transformer's human-label
+// files (environments.md §7.4, algorithms.md §c.9). Torch-free; the format is docs/formats.md's
+// "Offline label file".
+//
+// A segment is a window of H consecutive transitions of the qlearning view (QLearningView):
+// transitions [start, start + H), the unit PT's indices use. A window is valid when it lies in
+// one trajectory: its raw rows are consecutive (a dropped timeout row makes a gap) and no
+// transition but the last one is a terminal (the row after a terminal starts another episode).
+//
+// Offline there are no "last training episodes" for B-Pref's thresholds, so the margin is the
+// dataset's mean reward per transition of the qlearning view times H, which is B-Pref's
+// mean-return × H / max_episode_steps when every episode runs to the time limit; thres_skip =
+// margin · ε_skip, thres_equal = margin · ε_equal (one session: no ε² quirk).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "seer/data/d4rl.h"
+#include "seer/pref/label.h"
+
+namespace seer::data {
+
+inline constexpr int64_t kOfflineSegmentLength = 100;  // PT's D4RL segments
+
+// Empty when transitions [start, start + H) of `view` lie in one trajectory; otherwise why not
+// (past the data, or where the window crosses a trajectory end).
+std::string CheckSegment(const TransitionStore& view, int64_t start, int64_t H);
+// Every valid start, increasing.
+std::vector<int64_t> ValidSegmentStarts(const TransitionStore& view, int64_t H);
+
+// XXH64 of the dataset's content (sizes, then the float32 observations, actions and rewards,
+// then terminals and timeouts) as 16 hex digits: the same for a float32 and a float64 file of
+// the same values and for any compression.
+std::string DatasetChecksum(const D4rlDataset& dataset);
+
+struct OfflinePair {
+  int64_t start_1 = 0;  // σ1: transitions [start_1, start_1 + H) of the qlearning view
+  int64_t start_2 = 0;  // σ2
+  Label label = Label::kFirst;  // kFirst, kSecond or kEqual (skipped pairs are not stored)
+};
+
+// Counts over the labelled pairs; agreement is with the rational oracle on the true returns
+// (exact ties: equal with ties "equal", σ1 with ties "first").
+struct OfflineLabelStats {
+  int64_t asked = 0;     // pairs drawn (or read)
+  int64_t skipped = 0;   // the skip teacher's no-answers (not stored)
+  int64_t first = 0, second = 0, equal = 0;
+  int64_t oracle_agree = 0;   // labels equal to the oracle's
+  int64_t strict = 0;         // labels that are not equal
+  int64_t strict_agree = 0;   // of those, equal to the oracle's
+  int64_t labelled() const { return first + second + equal; }
+  double equal_share() const { return labelled() > 0 ? double(equal) / labelled() : 0.0; }
+  double oracle_agreement() const {
+    return labelled() > 0 ? double(oracle_agree) / labelled() : 0.0;
+  }
+  double strict_agreement() const { return strict > 0 ? double(strict_agree) / strict : 0.0; }
+};
+
+struct OfflineLabels {
+  std::string dataset;           // the dataset file as named when the labels were made
+  std::string dataset_checksum;  // DatasetChecksum of it
+  int64_t transitions = 0;       // size of its qlearning view
+  int64_t segment = kOfflineSegmentLength;  // H
+  std::string source;            // "teacher" or "pt-human"
+  std::string teacher;           // teacher preset, or PT's label file for pt-human
+  std::string ties = "equal";    // equal | first: the label of exactly equal returns
+  uint64_t seed = 0;             // seed of the pair draws and the teacher (teacher)
+  double margin = 0;             // H × mean reward per transition
+  double thres_skip = 0, thres_equal = 0;
+  OfflineLabelStats stats;
+  std::vector<OfflinePair> pairs;  // in file order
+};
+
+struct ScriptedLabelOptions {
+  int64_t pairs = 500;                     // pairs drawn
+  std::string teacher = "oracle";          // B-Pref preset (TeacherPresetNames)
+  std::string ties = "equal";              // equal | first (B-Pref)
+  uint64_t seed = 1;
+  int64_t segment = kOfflineSegmentLength;
+};
+
+// Draws `pairs` pairs of segments uniformly (each start uniform over the valid starts, drawn
+// independently) and labels them with the scripted teacher on the true reward. Deterministic in
+// the seed. Throws seer::Error when the dataset has no valid segment.
+OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionStore& view,
+                                 const std::string& dataset_name,
+                                 const ScriptedLabelOptions& options);
+
+// Reads the text that scripts/pt_labels.py writes from PT's pickles (`# ...` comments, then one
+// "start_1 start_2 label" line per pair with PT's 0 / 1 / −1) and checks every pair against the
+// dataset; errors name `pt_path` and the line.
+OfflineLabels ImportPtLabels(const std::string& pt_path, const D4rlDataset& dataset,
+                             const TransitionStore& view, const std::string& dataset_name,
+                             int64_t segment = kOfflineSegmentLength,
+                             const std::string& ties = "equal");
+
+// Recounts `labels.stats` (keeps asked and skipped) against the oracle on `view`'s rewards.
+void RecountStats(const TransitionStore& view, OfflineLabels& labels);
+
+// The file's text and an atomic write of it.
+std::string FormatLabels(const OfflineLabels& labels);
+void WriteLabels(const std::string& path, const OfflineLabels& labels);
+
+// Reads a label file and checks it against the dataset it is used with: the checksum, the
+// transitions, and every pair's segments (in the view, within one trajectory). Errors name
+// `path` and the key or line.
+OfflineLabels ReadLabels(const std::string& path, const D4rlDataset& dataset,
+                         const TransitionStore& view);
+// Only the format (no dataset checks).
+OfflineLabels ParseLabels(const std::string& path);
+
+// The last `n` pairs (all when n ≤ 0 or n ≥ the count), PT's rule for a smaller label budget.
+std::vector<OfflinePair> LastPairs(const OfflineLabels& labels, int64_t n);
+
+// PT's integer for a label: 0 first, 1 second, −1 equal.
+int PtLabel(Label label);
+
+}  // namespace seer::data

@@ -1,0 +1,635 @@
+#include "seer/train/offline_trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "seer/core/archive.h"
+#include "seer/core/bytes.h"
+#include "seer/core/csv.h"
+#include "seer/core/error.h"
+#include "seer/core/fs.h"
+#include "seer/core/progress.h"
+#include "seer/data/d4rl.h"
+#include "seer/data/labels.h"
+#include "seer/envs/mujoco/gym_mujoco.h"
+#include "seer/envs/registry.h"
+#include "seer/report/report.h"
+#include "seer/rl/iql.h"
+#include "seer/rl/td3bc.h"
+#include "seer/train/offline_data.h"
+#include "seer/train/trainer.h"
+
+namespace fs = std::filesystem;
+
+namespace seer {
+
+namespace {
+
+const std::vector<std::string> kEvalColumns = {"step", "true_episode_reward", "d4rl_score",
+                                               "success_rate"};
+const std::vector<std::string> kTrainColumns = {"step", "samples", "epochs"};
+
+// As the online trainer: the evaluation stream depends only on (seed, step).
+Rng OfflineEvalRng(int64_t seed, int64_t step) {
+  return Rng(static_cast<uint64_t>(seed)).Derive("eval@" + std::to_string(step));
+}
+
+// D4RL's normalised score where the task has D4RL's references (gym-MuJoCo), else NaN.
+double D4rlScore(const std::string& task, double episode_return) {
+  for (const GymMujocoTask& g : GymMujocoTasks()) {
+    if (g.name == task) return D4rlNormalizedScore(g, episode_return);
+  }
+  return NAN;
+}
+
+OfflinePreprocessing Preprocessing(const OfflineDataConfig& d) {
+  OfflinePreprocessing p;
+  p.normalize_reward = d.normalize_reward;
+  p.reward_scale = d.reward_scale;
+  p.reward_shift = d.reward_shift;
+  p.action_clip = d.action_clip;
+  p.normalize_states = d.normalize_states;
+  return p;
+}
+
+// labels= belongs to the methods that learn a reward, and they need it.
+void CheckLabelsKey(const OfflineConfig& c) {
+  if (OfflineMethodUsesLabels(c.method) && c.labels.empty()) {
+    throw Error("config key 'labels': required by method '" + c.method +
+                "', which learns its reward from preference labels (an offline label file, "
+                "labels=FILE; seer dataset labels writes one)");
+  }
+  if (!OfflineMethodUsesLabels(c.method) && !c.labels.empty()) {
+    throw Error("config key 'labels': method '" + c.method +
+                "' trains on the dataset's true reward and takes no labels (labels=" + c.labels +
+                "); method=mr learns a reward from them");
+  }
+}
+
+}  // namespace
+
+bool OfflineMethodUsesLabels(const std::string& method) { return method == "mr"; }
+
+void Bind(ConfigBinder& b, OfflineConfig& c) {
+  b.Add("task", &c.task, "registered continuous task whose env evaluates (seer env list)")
+      .Choices(TaskNames());
+  b.Add("dataset", &c.dataset, "D4RL-layout HDF5 file");
+  b.Add("method", &c.method, "offline method (configs/offline/<method>.yaml)")
+      .Choices({"iql", "td3bc", "mr"});
+  b.Add("labels", &c.labels, "offline label file (method mr; seer dataset labels)");
+  b.Add("seed", &c.seed, "seed of every RNG of the run").Range(0, 9.0e15);
+  b.Add("threads", &c.threads, "torch and OpenBLAS threads").Range(1, 256);
+  b.Add("name", &c.name, "run name (empty: <date>-<time>_seed<seed>)");
+  b.Add("runs_dir", &c.runs_dir, "root of run directories");
+  b.Add("train.steps", &c.train.steps, "learner updates of the run").Range(1, 1.0e12);
+  b.Add("train.batch", &c.train.batch, "transitions per update").Range(1, 1.0e6);
+  b.Add("train.eval_every", &c.train.eval_every, "updates between evaluations").Range(1, 1.0e12);
+  b.Add("train.eval_episodes", &c.train.eval_episodes, "held-out episodes per evaluation")
+      .Range(1, 100000);
+  b.Add("train.checkpoint_keep", &c.train.checkpoint_keep, "newest checkpoints kept")
+      .Range(1, 1000);
+  b.Add("train.progress_seconds", &c.train.progress_seconds,
+        "seconds between progress lines when not on a terminal")
+      .Range(0.1, 86400);
+  b.Add("data.normalize_reward", &c.data.normalize_reward,
+        "r * reward_scale / (max - min trajectory return) + reward_shift");
+  b.Add("data.reward_scale", &c.data.reward_scale, "scale of the reward normalisation")
+      .Range(1e-9, 1e12);
+  b.Add("data.reward_shift", &c.data.reward_shift, "added after the reward normalisation")
+      .Range(-1e12, 1e12);
+  b.Add("data.action_clip", &c.data.action_clip, "actions clipped to +-(1 - eps); 0: none")
+      .Range(0, 0.5);
+  b.Add("data.normalize_states", &c.data.normalize_states,
+        "states (s - mean) / (std + 1e-3) over the dataset (TD3+BC)");
+  b.Add("iql.hidden", &c.iql.hidden, "IQL hidden width").Range(1, 1e6);
+  b.Add("iql.depth", &c.iql.depth, "IQL hidden layers").Range(1, 100);
+  b.Add("iql.actor_lr", &c.iql.actor_lr, "IQL actor learning rate (start of the cosine)")
+      .Range(0, 1);
+  b.Add("iql.critic_lr", &c.iql.critic_lr, "IQL critic learning rate").Range(0, 1);
+  b.Add("iql.value_lr", &c.iql.value_lr, "IQL value learning rate").Range(0, 1);
+  b.Add("iql.gamma", &c.iql.gamma, "IQL discount").Range(0, 1);
+  b.Add("iql.tau", &c.iql.tau, "IQL target critic Polyak rate").Range(0, 1);
+  b.Add("iql.expectile", &c.iql.expectile, "IQL expectile tau").Range(1e-6, 1 - 1e-6);
+  b.Add("iql.temperature", &c.iql.temperature, "IQL AWR inverse temperature beta (0: cloning)")
+      .Range(0, 1e6);
+  b.Add("iql.max_weight", &c.iql.max_weight, "IQL clip of the AWR weights").Range(1e-6, 1e12);
+  b.Add("iql.log_std_min", &c.iql.log_std_min, "IQL log-std lower clip").Range(-100, 100);
+  b.Add("iql.log_std_max", &c.iql.log_std_max, "IQL log-std upper clip").Range(-100, 100);
+  b.Add("iql.cosine_schedule", &c.iql.cosine_schedule, "IQL cosine decay of the actor lr");
+  b.Add("iql.schedule_steps", &c.iql.schedule_steps, "IQL cosine length (0: train.steps)")
+      .Range(0, 1e12);
+  b.Add("td3bc.hidden", &c.td3bc.hidden, "TD3+BC hidden width").Range(1, 1e6);
+  b.Add("td3bc.depth", &c.td3bc.depth, "TD3+BC hidden layers").Range(1, 100);
+  b.Add("td3bc.actor_lr", &c.td3bc.actor_lr, "TD3+BC actor learning rate").Range(0, 1);
+  b.Add("td3bc.critic_lr", &c.td3bc.critic_lr, "TD3+BC critic learning rate").Range(0, 1);
+  b.Add("td3bc.gamma", &c.td3bc.gamma, "TD3+BC discount").Range(0, 1);
+  b.Add("td3bc.tau", &c.td3bc.tau, "TD3+BC Polyak rate").Range(0, 1);
+  b.Add("td3bc.policy_noise", &c.td3bc.policy_noise, "TD3+BC target smoothing sigma")
+      .Range(0, 10);
+  b.Add("td3bc.noise_clip", &c.td3bc.noise_clip, "TD3+BC smoothing noise clip").Range(0, 10);
+  b.Add("td3bc.policy_delay", &c.td3bc.policy_delay, "TD3+BC critic updates per actor update")
+      .Range(1, 1e6);
+  b.Add("td3bc.alpha", &c.td3bc.alpha, "TD3+BC alpha of lambda = alpha / mean|Q|")
+      .Range(0, 1e6);
+  b.Add("reward.members", &c.reward.members, "reward model: ensemble members").Range(1, 100);
+  b.Add("reward.hidden", &c.reward.hidden, "reward model: hidden width").Range(1, 1e6);
+  b.Add("reward.depth", &c.reward.depth, "reward model: hidden layers").Range(1, 100);
+  b.Add("reward.lr", &c.reward.lr, "reward model: Adam learning rate").Range(0, 1);
+  b.Add("reward.batch", &c.reward.batch, "reward model: pairs per minibatch").Range(1, 1e6);
+  b.Add("reward.epochs", &c.reward.epochs, "reward model: passes over the labels at most")
+      .Range(1, 1e6);
+  b.Add("reward.stop_accuracy", &c.reward.stop_accuracy,
+        "reward model: stop once the mean training accuracy exceeds this")
+      .Range(0, 1);
+  b.Add("reward.label_smoothing", &c.reward.label_smoothing,
+        "reward model: label smoothing lambda (0: none)")
+      .Range(0, 0.5);
+  b.Add("reward.heldout", &c.reward.heldout,
+        "reward model: share of the labels held out for the accuracy (seeded)")
+      .Range(0, 0.9);
+  b.Add("reward.queries", &c.reward.queries,
+        "reward model: labels used, the file's last N (PT's rule); 0: all")
+      .Range(0, 1e9);
+}
+
+std::vector<std::string> OfflinePresets(const std::string& config_dir) {
+  std::vector<std::string> names;
+  const fs::path dir = fs::path(config_dir) / "offline";
+  if (fs::is_directory(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
+                                   const std::vector<std::string>& overrides,
+                                   std::string* resolved_yaml, std::string* described) {
+  OfflineConfig c;
+  ConfigBinder b;
+  Bind(b, c);
+  // The method chooses the preset that loads before the overrides.
+  for (const auto& arg : overrides) {
+    auto [k, v] = SplitOverride(arg);
+    if (k == "method") b.Set(k, v, "command line");
+  }
+  const std::string method = c.method;
+  const fs::path preset = fs::path(config_dir) / "offline" / (method + ".yaml");
+  if (fs::exists(preset)) b.ApplyYamlFile(preset.string());
+  for (const auto& arg : overrides) b.ApplyOverride(arg);
+  if (c.method != method) throw Error("presets may not change 'method'; choose it on the command line");
+  if (c.dataset.empty()) {
+    throw Error("config key 'dataset': required (a D4RL-layout HDF5 file, dataset=FILE)");
+  }
+  b.Set("dataset", fs::absolute(c.dataset).lexically_normal().string(), "command line");
+  CheckLabelsKey(c);
+  if (!c.labels.empty()) {
+    b.Set("labels", fs::absolute(c.labels).lexically_normal().string(), "command line");
+  }
+  if (resolved_yaml) *resolved_yaml = b.ToYaml();
+  if (described) *described = b.Describe();
+  return c;
+}
+
+OfflineConfig LoadOfflineConfig(const std::string& path) {
+  OfflineConfig c;
+  ConfigBinder b;
+  Bind(b, c);
+  b.ApplyYamlFile(path);
+  return c;
+}
+
+// ---- The learning parts ---------------------------------------------------------------------
+
+struct OfflineTrainer::Parts {
+  StepLayout layout;
+  std::unique_ptr<Env> eval_env;
+  std::unique_ptr<OfflineTransitions> data;  // absent in `seer offline eval`
+  // mr: the qlearning view until it is relabelled and prepared, and the reward model.
+  std::optional<data::TransitionStore> view;
+  std::unique_ptr<OfflineRewardModel> reward;
+  std::optional<OfflineRewardReport> reward_report;
+  std::unique_ptr<Agent> agent;
+  std::function<UpdateStats(const ReplayBatch&)> update;
+  Rng sample_rng;
+  CsvWriter eval_csv, train_csv, updates_csv;
+  std::map<std::string, double> update_sums;
+  std::map<std::string, int64_t> update_counts;
+  std::vector<std::string> update_columns;
+  int64_t period_updates = 0;
+};
+
+namespace {
+
+// The env and the learner of a config (no dataset); throws naming the key on a discrete task.
+void BuildLearner(const OfflineConfig& config, StepLayout* layout,
+                  std::unique_ptr<Env>* env, std::unique_ptr<Agent>* agent,
+                  std::function<UpdateStats(const ReplayBatch&)>* update) {
+  *env = MakeEnv(config.task);
+  const EnvSpec& spec = (*env)->spec();
+  if (!std::holds_alternative<Box>(spec.action)) {
+    throw Error("config key 'task': offline methods need a continuous action space; task '" +
+                config.task + "' is discrete");
+  }
+  *layout = StepLayout::FromSpec(spec);
+  Rng init = Rng(static_cast<uint64_t>(config.seed)).Derive("init");
+  if (config.method == "iql" || config.method == "mr") {
+    IqlConfig c = config.iql;
+    if (c.schedule_steps == 0) c.schedule_steps = config.train.steps;
+    auto a = std::make_unique<IqlAgent>(*layout, c, init);
+    IqlAgent* p = a.get();
+    *update = [p](const ReplayBatch& b) { return p->Update(b); };
+    *agent = std::move(a);
+  } else if (config.method == "td3bc") {
+    auto a = std::make_unique<Td3BcAgent>(*layout, config.td3bc, init);
+    Td3BcAgent* p = a.get();
+    *update = [p](const ReplayBatch& b) { return p->Update(b); };
+    *agent = std::move(a);
+  } else {
+    throw Error("config key 'method': unknown offline method '" + config.method + "' (iql, td3bc, mr)");
+  }
+}
+
+OfflineEval EvaluatePolicy(Env& env, Agent& agent, const std::string& task, int episodes,
+                           Rng& rng) {
+  const EvalResult r = Evaluate(env, agent, episodes, rng);
+  return OfflineEval{r.mean_return, r.success_rate, D4rlScore(task, r.mean_return)};
+}
+
+}  // namespace
+
+OfflineTrainer::OfflineTrainer(OfflineConfig config)
+    : config_(std::move(config)), parts_(std::make_unique<Parts>()) {
+  Parts& p = *parts_;
+  CheckLabelsKey(config_);
+  BuildLearner(config_, &p.layout, &p.eval_env, &p.agent, &p.update);
+  // The dataset: read and checked (layout, dtypes, finite values), then of this task's sizes.
+  const std::string& file = config_.dataset;
+  if (file.empty()) throw Error("config key 'dataset': required (a D4RL-layout HDF5 file)");
+  data::D4rlDataset d = data::ReadD4rl(file);
+  data::ExpectDimensions(d, static_cast<int>(p.layout.obs_size),
+                         static_cast<int>(p.layout.act_size), "dataset '" + file + "'",
+                         config_.task);
+  p.view = data::QLearningView(d);
+  if (OfflineMethodUsesLabels(config_.method)) {
+    // The labels: read and checked against this dataset (checksum, size, every segment); the
+    // segments are copied out of the view now, the reward model is trained in Start.
+    data::OfflineLabels labels;
+    try {
+      labels = data::ReadLabels(config_.labels, d, *p.view);
+    } catch (const Error& e) {
+      throw Error(std::string("config key 'labels': ") + e.what());
+    }
+    const auto pairs = data::LastPairs(labels, config_.reward.queries);
+    p.reward = std::make_unique<OfflineRewardModel>(*p.view, pairs, labels.segment, p.layout,
+                                                    config_.reward,
+                                                    static_cast<uint64_t>(config_.seed));
+  } else {
+    PrepareData();
+  }
+  p.sample_rng = Rng(static_cast<uint64_t>(config_.seed)).Derive("sample");
+}
+
+void OfflineTrainer::PrepareData() {
+  Parts& p = *parts_;
+  SEER_CHECK(p.view.has_value()) << "the dataset is prepared once";
+  try {
+    p.data = std::make_unique<OfflineTransitions>(std::move(*p.view), Preprocessing(config_.data));
+  } catch (const Error& e) {
+    throw Error("dataset '" + config_.dataset + "': " + e.what());
+  }
+  p.view.reset();
+  if (auto* td3bc = dynamic_cast<Td3BcAgent*>(p.agent.get()); td3bc && config_.data.normalize_states) {
+    td3bc->SetStateNormalization(p.data->state_mean(), p.data->state_denom());
+  }
+}
+
+void OfflineTrainer::TrainRewardModel() {
+  Parts& p = *parts_;
+  Say("training the reward model on " + config_.labels + " (" +
+      std::to_string(config_.reward.members) + " members, at most " +
+      std::to_string(config_.reward.epochs) + " epochs)");
+  std::vector<float> rhat;
+  const OfflineRewardReport report = p.reward->Train(*p.view, &rhat);
+  p.reward_report = report;
+  WriteFileAtomic(run_dir_->File("reward_model.csv"), report.Csv());
+  Say(report.Line());
+  // Every transition relabelled with the ensemble mean, then the method's preparation.
+  SetViewRewards(*p.view, rhat);
+  PrepareData();
+  // A checkpoint before the first update: a resume never trains the reward model again.
+  SaveCheckpoint();
+}
+
+OfflineTrainer::~OfflineTrainer() = default;
+
+void OfflineTrainer::Start(RunDir run_dir, const std::string& resolved_yaml) {
+  run_dir_.emplace(std::move(run_dir));
+  WriteFileAtomic(run_dir_->File("config.yaml"), resolved_yaml);
+  OpenMetrics(std::nullopt);
+  // The floor a learner must clear: a uniform random policy on the same held-out episodes.
+  Parts& p = *parts_;
+  auto random = MakeAgent("random", p.eval_env->spec());
+  Rng rng = Rng(static_cast<uint64_t>(config_.seed)).Derive("random-baseline");
+  const OfflineEval r =
+      EvaluatePolicy(*p.eval_env, *random, config_.task, config_.train.eval_episodes, rng);
+  WriteFileAtomic(run_dir_->File(kRandomBaselineFile),
+                  "episodes,true_episode_reward,d4rl_score,success_rate\n" +
+                      std::to_string(config_.train.eval_episodes) + "," +
+                      CsvNumber(r.mean_return) + "," + CsvNumber(r.d4rl_score) + "," +
+                      CsvNumber(r.success_rate) + "\n");
+  char buf[200];
+  std::snprintf(buf, sizeof(buf),
+                "a uniform random policy on the %d held-out episodes: return %.3f, D4RL score %.2f",
+                config_.train.eval_episodes, r.mean_return, r.d4rl_score);
+  Say(buf);
+  if (p.reward && !p.data) TrainRewardModel();
+}
+
+void OfflineTrainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
+  parts_->eval_csv.Open(run_dir_->File("eval.csv"), kEvalColumns, keep_through_step);
+  parts_->train_csv.Open(run_dir_->File("train.csv"), kTrainColumns, keep_through_step);
+}
+
+void OfflineTrainer::Say(const std::string& line) {
+  if (Progress::IsTerminal(stdout)) std::fputs("\r\033[2K", stdout);
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+  if (run_dir_) run_dir_->Log(line);
+}
+
+void OfflineTrainer::EvaluateNow() {
+  Parts& p = *parts_;
+  Rng rng = OfflineEvalRng(config_.seed, step_);
+  const OfflineEval e =
+      EvaluatePolicy(*p.eval_env, *p.agent, config_.task, config_.train.eval_episodes, rng);
+  last_eval_ = e;
+  p.eval_csv.Write({static_cast<double>(step_), e.mean_return, e.d4rl_score, e.success_rate});
+  const double samples = static_cast<double>(step_) * static_cast<double>(config_.train.batch);
+  p.train_csv.Write({static_cast<double>(step_), samples, samples / p.data->size()});
+  char buf[200];
+  std::snprintf(buf, sizeof(buf),
+                "eval step %ld: return %.3f, D4RL score %.2f, success %.2f (%d held-out episodes)",
+                step_, e.mean_return, e.d4rl_score, e.success_rate, config_.train.eval_episodes);
+  Say(buf);
+}
+
+void OfflineTrainer::WriteUpdateStats() {
+  // Means of the update statistics since the last evaluation.
+  Parts& p = *parts_;
+  if (p.period_updates == 0) return;
+  if (p.update_columns.empty()) {
+    std::set<std::string> keys;
+    for (const auto& kv : p.update_sums) keys.insert(kv.first);
+    if (config_.method == "td3bc") keys.insert({"actor_loss", "lambda", "bc_mse"});
+    p.update_columns = {"step", "updates"};
+    p.update_columns.insert(p.update_columns.end(), keys.begin(), keys.end());
+    const bool exists = fs::exists(run_dir_->File("updates.csv"));
+    p.updates_csv.Open(run_dir_->File("updates.csv"), p.update_columns,
+                       exists && resumed_at_ ? resumed_at_ : std::nullopt);
+  }
+  std::vector<double> row = {static_cast<double>(step_), static_cast<double>(p.period_updates)};
+  for (size_t i = 2; i < p.update_columns.size(); ++i) {
+    const auto it = p.update_sums.find(p.update_columns[i]);
+    row.push_back(it == p.update_sums.end() ? NAN
+                                            : it->second / p.update_counts.at(it->first));
+  }
+  p.updates_csv.Write(row);
+  p.update_sums.clear();
+  p.update_counts.clear();
+  p.period_updates = 0;
+}
+
+void OfflineTrainer::SaveCheckpoint() {
+  const Parts& p = *parts_;
+  ArchiveWriter a;
+  a.PutText("config.yaml", ReadTextFile(run_dir_->File("config.yaml")));
+  ByteWriter w;
+  w.Put(step_);
+  w.Put<uint8_t>(last_eval_.has_value());
+  const OfflineEval e = last_eval_.value_or(OfflineEval{});
+  w.Put(e.mean_return);
+  w.Put(e.success_rate);
+  w.Put(e.d4rl_score);
+  w.Put(p.sample_rng.state());
+  w.Put(p.period_updates);
+  w.Put<uint64_t>(p.update_sums.size());
+  for (const auto& [k, v] : p.update_sums) {
+    w.PutString(k);
+    w.Put(v);
+    w.Put(p.update_counts.at(k));
+  }
+  a.Put("offline", w.Take());
+  ByteWriter d;
+  d.Put(p.data->size());
+  d.Put(p.data->fingerprint());
+  a.Put("dataset", d.Take());
+  p.agent->Save(a, "agent/");
+  if (p.reward) {
+    a.Put("reward_model", p.reward->Save());
+    a.Put("reward_report", p.reward_report.value().Serialize());
+  }
+  const std::string file = run_dir_->checkpoint_dir() + "/step_" + std::to_string(step_) + ".ckpt";
+  a.Save(file);
+  run_dir_->CommitCheckpoint(file, config_.train.checkpoint_keep);
+}
+
+void OfflineTrainer::LoadCheckpoint(const ArchiveReader& a) {
+  Parts& p = *parts_;
+  const std::string what = "checkpoint '" + a.path() + "'";
+  ByteReader r(a.Get("offline"), what + " entry 'offline'");
+  step_ = r.Get<int64_t>();
+  const bool has_eval = r.Get<uint8_t>() != 0;
+  OfflineEval e;
+  e.mean_return = r.Get<double>();
+  e.success_rate = r.Get<double>();
+  e.d4rl_score = r.Get<double>();
+  last_eval_ = has_eval ? std::optional<OfflineEval>(e) : std::nullopt;
+  p.sample_rng.set_state(r.Get<Rng::State>());
+  p.period_updates = r.Get<int64_t>();
+  const auto n = r.Get<uint64_t>();
+  p.update_sums.clear();
+  p.update_counts.clear();
+  for (uint64_t i = 0; i < n; ++i) {
+    std::string k = r.GetString();
+    p.update_sums[k] = r.Get<double>();
+    p.update_counts[k] = r.Get<int64_t>();
+  }
+  r.ExpectEnd();
+  if (p.reward) {
+    // mr: the reward model the run trained, the dataset relabelled by it and prepared.
+    if (!a.Has("reward_model") || !a.Has("reward_report")) {
+      throw Error(what + ": no 'reward_model' entry (the run was not trained with method '" +
+                  config_.method + "')");
+    }
+    p.reward->Load(a.Get("reward_model"));
+    p.reward_report =
+        OfflineRewardReport::Deserialize(a.Get("reward_report"), what + " entry 'reward_report'");
+    if (p.view) {
+      SetViewRewards(*p.view, p.reward->Predict(*p.view));
+      PrepareData();
+    }
+  }
+  if (p.data) {
+    ByteReader d(a.Get("dataset"), what + " entry 'dataset'");
+    const auto size = d.Get<int64_t>();
+    const auto fingerprint = d.Get<uint64_t>();
+    d.ExpectEnd();
+    if (size != p.data->size() || fingerprint != p.data->fingerprint()) {
+      throw Error("--resume: dataset '" + config_.dataset + "' is not the one the run trained on (" +
+                  std::to_string(p.data->size()) + " transitions, fingerprint " +
+                  std::to_string(p.data->fingerprint()) + "; the checkpoint's: " +
+                  std::to_string(size) + ", " + std::to_string(fingerprint) + ")");
+    }
+  }
+  p.agent->Load(a, "agent/");
+}
+
+std::unique_ptr<OfflineTrainer> OfflineTrainer::Resume(RunDir run_dir,
+                                                       std::optional<int64_t> new_steps) {
+  OfflineConfig config = LoadOfflineConfig(run_dir.File("config.yaml"));
+  if (new_steps) config.train.steps = *new_steps;
+  const auto candidates = run_dir.CheckpointCandidates();
+  if (candidates.empty()) {
+    throw Error("--resume: '" + run_dir.path() + "' has no checkpoint yet; start it again instead");
+  }
+  // The trainer first (it reads the dataset), then the newest intact checkpoint into it.
+  auto t = std::make_unique<OfflineTrainer>(config);
+  t->run_dir_.emplace(std::move(run_dir));
+  std::vector<std::string> tried, damaged;
+  std::optional<ArchiveReader> archive;
+  for (const auto& c : candidates) {
+    if (c.missing) {
+      tried.push_back(c.path + ": named by checkpoints/LATEST but missing");
+      continue;
+    }
+    try {
+      archive = ArchiveReader::Load(c.path);
+      break;
+    } catch (const Error& e) {
+      tried.push_back(c.path + ": " + e.what());
+      damaged.push_back(c.path);
+    }
+  }
+  if (!archive) {
+    std::string list;
+    for (const auto& s : tried) list += "\n  " + s;
+    throw Error("--resume: no intact checkpoint in '" + t->run_dir_->path() + "'; tried:" + list);
+  }
+  for (const auto& line : tried) t->Say("skipped checkpoint " + line);
+  for (const auto& path : damaged) {
+    std::error_code ec;
+    fs::rename(path, path + ".damaged", ec);
+  }
+  t->LoadCheckpoint(*archive);
+  t->OpenMetrics(t->step_);
+  t->resumed_at_ = t->step_;
+  t->Say("resumed from " + archive->path() + " at step " + std::to_string(t->step_));
+  if (t->parts_->reward_report) t->Say("the run's " + t->parts_->reward_report->Line());
+  if (!tried.empty()) t->run_dir_->CommitCheckpoint(archive->path(), config.train.checkpoint_keep);
+  return t;
+}
+
+OfflineTrainer::Outcome OfflineTrainer::Run() {
+  SEER_CHECK(run_dir_.has_value()) << "OfflineTrainer::Run before Start";
+  Parts& p = *parts_;
+  const int64_t total = config_.train.steps;
+  Progress progress(total, step_, stdout, Progress::IsTerminal(stdout),
+                    config_.train.progress_seconds);
+  const auto start = std::chrono::steady_clock::now();
+  const int64_t start_step = step_;
+  char buf[512];
+  std::snprintf(buf, sizeof(buf),
+                "train %s offline with %s (dataset %s): steps %ld..%ld (updates), batch %ld, seed "
+                "%ld; %ld transitions in %ld trajectories, returns %.3f..%.3f, reward factor %.6g",
+                config_.task.c_str(), config_.method.c_str(), config_.dataset.c_str(), step_,
+                total, config_.train.batch, config_.seed, p.data->size(), p.data->trajectories(),
+                p.data->return_min(), p.data->return_max(), p.data->reward_factor());
+  Say(buf);
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  while (step_ < total) {
+    if (StopSignal().load() != 0 || (stop_at_step_ && step_ >= *stop_at_step_)) {
+      progress.Finish();
+      SaveCheckpoint();
+      Say("stopped at step " + std::to_string(step_) + " after " + FormatDuration(elapsed()) +
+          "; checkpoint written; continue with: seer offline --resume " + run_dir_->path());
+      return Outcome::kInterrupted;
+    }
+    const ReplayBatch batch = p.data->Sample(config_.train.batch, p.sample_rng);
+    for (const auto& [k, v] : p.update(batch)) {
+      if (!std::isfinite(v)) {
+        progress.Finish();
+        throw Error("update " + std::to_string(step_ + 1) + ": '" + k + "' is " +
+                    CsvNumber(v) + "; the last good checkpoint is kept in " +
+                    run_dir_->checkpoint_dir());
+      }
+      p.update_sums[k] += v;
+      ++p.update_counts[k];
+    }
+    ++p.period_updates;
+    ++step_;
+    if (step_ % config_.train.eval_every == 0 || step_ == total) {
+      WriteUpdateStats();
+      EvaluateNow();
+      SaveCheckpoint();
+    }
+    progress.Update(step_, last_eval_ ? std::optional<double>(last_eval_->mean_return)
+                                      : std::nullopt,
+                    0, 0);
+  }
+  progress.Finish();
+  const double wall = elapsed();
+  try {
+    PlotCurves(LoadRuns({run_dir_->path()}), PlotOptions{}, run_dir_->File("curves.png"));
+    Say("wrote " + run_dir_->File("curves.png"));
+  } catch (const Error& e) {
+    Say(std::string("no plot: ") + e.what());
+  }
+  const OfflineEval e = last_eval_.value_or(OfflineEval{NAN, NAN, NAN});
+  std::snprintf(buf, sizeof(buf),
+                "finished %ld updates (%ld this session) in %s (%.0f updates/s); final evaluation "
+                "return %.3f, D4RL score %.2f over %d held-out episodes; run directory %s",
+                step_, step_ - start_step, FormatDuration(wall).c_str(),
+                wall > 0 ? (step_ - start_step) / wall : 0.0, e.mean_return, e.d4rl_score,
+                config_.train.eval_episodes, run_dir_->path().c_str());
+  Say(buf);
+  return Outcome::kFinished;
+}
+
+OfflineEvalReport EvaluateOfflineRun(const std::string& run_path, int episodes,
+                                     const std::string& checkpoint) {
+  const fs::path dir(run_path);
+  const OfflineConfig config = LoadOfflineConfig((dir / "config.yaml").string());
+  OfflineEvalReport report;
+  if (!checkpoint.empty()) {
+    report.checkpoint = checkpoint;
+  } else {
+    const auto latest = RunDir::Open(run_path).LatestCheckpoint();
+    if (!latest) throw Error("'" + run_path + "': the run has no checkpoint yet");
+    report.checkpoint = *latest;
+  }
+  const ArchiveReader a = ArchiveReader::Load(report.checkpoint);
+  ByteReader r(a.Get("offline"), "checkpoint '" + report.checkpoint + "' entry 'offline'");
+  report.step = r.Get<int64_t>();
+  StepLayout layout;
+  std::unique_ptr<Env> env;
+  std::unique_ptr<Agent> agent;
+  std::function<UpdateStats(const ReplayBatch&)> update;
+  BuildLearner(config, &layout, &env, &agent, &update);
+  agent->Load(a, "agent/");
+  report.episodes = episodes > 0 ? episodes : config.train.eval_episodes;
+  Rng rng = OfflineEvalRng(config.seed, report.step);
+  report.eval = EvaluatePolicy(*env, *agent, config.task, report.episodes, rng);
+  return report;
+}
+
+}  // namespace seer

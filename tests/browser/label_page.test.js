@@ -1,0 +1,196 @@
+// Browser test of the label page (issue 20; ecosystem.md §3.4 W9), in Debian's chromium,
+// headless, driven by playwright-core (never a downloaded browser):
+//   1. a fixture store with a session of 20 synthetic pairs; `seer label serve` on a free port;
+//   2. log in through the printed URL (token → cookie), sample both canvases at 3+ moments: the
+//      pixels change, and left and right show the same frame (the frame number is in the red
+//      channel of each frame's top-left block);
+//   3. answer as a person would, with the keyboard, from a rule that looks only at the screen
+//      (the brighter clip is better; equal brightness: "about the same"); undo one answer and
+//      answer it again; a second session is published meanwhile and the page picks it up;
+//   4. the store then holds exactly the 30 labels given (the swap undone, checked against the
+//      fixture's hidden qualities) and one retraction; a screenshot is saved.
+//
+// node label_page.test.js --seer BIN --fixture BIN [--out PNG]
+'use strict';
+
+const { chromium } = require('playwright-core');
+const { spawn, execFileSync } = require('child_process');
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
+
+function arg(name, fallback) {
+  const i = process.argv.indexOf('--' + name);
+  return i > 0 ? process.argv[i + 1] : fallback;
+}
+const SEER = arg('seer');
+const FIXTURE = arg('fixture');
+const OUT = arg('out', '');
+const CHROMIUM = process.env.SEER_CHROMIUM || '/usr/bin/chromium';
+
+function check(cond, msg) {
+  if (!cond) throw new Error('check failed: ' + msg);
+}
+
+// Starts the server and resolves with the login URL it prints once.
+function serve(runDir) {
+  const child = spawn(SEER, ['label', 'serve', runDir, '--port', '0', '--rate', '1000',
+                             '--instruction', 'pick the brighter clip'],
+                      { stdio: ['ignore', 'pipe', 'inherit'] });
+  return new Promise((resolve, reject) => {
+    let out = '';
+    const timer = setTimeout(() => reject(new Error('no URL from the server: ' + out)), 20000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/http:\/\/127\.0\.0\.1:\d+\/login\?token=[0-9a-f]{32}/);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[0] }); }
+    });
+    child.on('exit', (code) => reject(new Error('server exited with ' + code + ': ' + out)));
+  });
+}
+
+// Both canvases in one synchronous read: the frame each shows, a checksum, the brightness.
+async function sample(page) {
+  return page.evaluate(() => {
+    const one = (id) => {
+      const c = document.getElementById(id);
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let sum = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        sum = (sum * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) % 1000000007;
+      }
+      const br = ((c.height - 2) * c.width + (c.width - 2)) * 4;  // bottom-right: the field
+      return { frame: Math.round(d[0] / 10), sum, bright: d[br + 1] };
+    };
+    return { left: one('left'), right: one('right'), pair: document.body.dataset.pair,
+             step: Number(document.body.dataset.frame) };
+  });
+}
+
+async function waitFor(page, fn, arg, what) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout: 15000, polling: 20 });
+  } catch (e) {
+    throw new Error('timed out waiting for ' + what);
+  }
+}
+
+async function main() {
+  check(SEER && FIXTURE, 'usage: --seer BIN --fixture BIN [--out PNG]');
+  const runDir = fs.mkdtempSync(path.join(os.tmpdir(), 'seer-browser-'));
+  const store = path.join(runDir, 'labels.sqlite');
+  execFileSync(FIXTURE, ['publish', store, '--pairs', '20', '--seed', '1']);
+  const { child, url } = await serve(runDir);
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--no-sandbox', '--disable-dev-shm-usage'],  // root in a container; small /dev/shm
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 800, height: 720 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(url);
+    check(!page.url().includes('token='), 'the token leaves the address bar after login');
+    await waitFor(page, () => document.body.dataset.ready === '1', null, 'the first pair');
+
+    // Playback: ≥ 3 moments, pixels change, both sides always on the same frame.
+    const seen = [];
+    for (let i = 0; i < 4; ++i) {
+      const s = await sample(page);
+      check(s.left.frame === s.right.frame,
+            `left and right show one frame (${s.left.frame} vs ${s.right.frame})`);
+      seen.push(s);
+      await page.waitForTimeout(170);
+    }
+    check(new Set(seen.map((s) => s.left.sum)).size >= 2, 'the left canvas changes');
+    check(new Set(seen.map((s) => s.right.sum)).size >= 2, 'the right canvas changes');
+    // Pause and single-step: the step advances by exactly one.
+    await page.keyboard.press('p');
+    const a = await sample(page);
+    await page.keyboard.press('.');
+    const b = await sample(page);
+    check(b.step === a.step + 1 || b.step === 0, `single step (${a.step} → ${b.step})`);
+    await page.keyboard.press('p');
+
+    // Answers by the rule, from the screen only; alternate the two keys of each answer.
+    const given = new Map();  // pair id → screen choice
+    let presses = 0, undone = null, last = null;
+    // Answers the pair on screen (never the one just answered, unless `again`).
+    const answerOne = async (again) => {
+      await waitFor(page, (not) => document.body.dataset.ready === '1' &&
+                                   document.body.dataset.pair &&
+                                   document.body.dataset.pair !== not,
+                    again ? null : String(last), 'a pair to answer');
+      const s = await sample(page);
+      const choice = s.left.bright > s.right.bright ? 'left'
+                   : s.left.bright < s.right.bright ? 'right' : 'equal';
+      const keys = { left: ['ArrowLeft', '1'], right: ['ArrowRight', '2'], equal: ['Space', '='] };
+      const before = await page.evaluate(() => Number(document.body.dataset.given || 0));
+      await page.keyboard.press(keys[choice][presses++ % 2]);
+      await waitFor(page, (n) => Number(document.body.dataset.given || 0) === n + 1, before,
+                    'the answer to be acknowledged');
+      given.set(Number(s.pair), choice);
+      last = Number(s.pair);
+      return last;
+    };
+    for (let i = 0; i < 20; ++i) {
+      const id = await answerOne();
+      if (i === 9) {
+        // Undo the tenth: the same pair comes back, and is answered again.
+        await page.keyboard.press('u');
+        await waitFor(page, (n) => Number(document.body.dataset.given) === n - 1, given.size,
+                      'the undo');
+        await waitFor(page, (p) => document.body.dataset.pair === String(p), id,
+                      'the undone pair to come back');
+        given.delete(id);
+        undone = id;
+        check((await answerOne(true)) === id, 'the undone pair is answered again');
+      }
+    }
+    // Session 1 is done: the page waits; a second session appears without a reload.
+    await waitFor(page, () => !document.getElementById('waiting').hidden, null, 'the wait');
+    execFileSync(FIXTURE, ['publish', store, '--pairs', '10', '--seed', '2']);
+    await waitFor(page, () => document.getElementById('progress').textContent
+                                  .includes('Session 2 of 2'), null, 'session 2 to show');
+    for (let i = 0; i < 10; ++i) {
+      if (i === 5 && OUT) {
+        await waitFor(page, () => document.body.dataset.ready === '1', null, 'the picture');
+        await page.waitForTimeout(250);
+        await page.screenshot({ path: OUT });
+      }
+      await answerOne();
+    }
+    const progress = await page.textContent('#progress');
+    check(progress.includes('10 of 10 answered'), 'progress: ' + progress);
+    check(errors.length === 0, 'no page errors: ' + errors.join('; '));
+
+    // The store holds exactly these labels, each meaning what the screen showed.
+    const dump = JSON.parse(execFileSync(FIXTURE, ['dump', store]).toString());
+    const truth = new Map(fs.readFileSync(store + '.truth.jsonl', 'utf8').trim().split('\n')
+                            .map((l) => JSON.parse(l)).map((t) => [t.pair_id, t]));
+    check(dump.labels.length === 30, 'the store holds 30 labels, not ' + dump.labels.length);
+    check(dump.retractions === 1, 'retractions: ' + dump.retractions);
+    check(dump.sessions === 2, 'two sessions');
+    check(undone !== null, 'one answer was undone');
+    for (const l of dump.labels) {
+      check(given.get(l.pair_id) === l.choice, `pair ${l.pair_id}: stored ${l.choice}, ` +
+                                               `pressed ${given.get(l.pair_id)}`);
+      const t = truth.get(l.pair_id);
+      const want = t.q_first > t.q_second ? 'first' : t.q_first < t.q_second ? 'second' : 'equal';
+      check(l.preference === want, `pair ${l.pair_id}: preference ${l.preference}, truth ${want}`);
+    }
+    check(new Set(dump.labels.map((l) => l.labeller)).size === 1, 'one labeller: the login');
+    console.log(`label page: ok (30 labels, ${dump.labels.filter((l) => l.swapped).length} ` +
+                `of them on swapped pairs, 1 undo${OUT ? ', screenshot ' + OUT : ''})`);
+  } finally {
+    await browser.close();
+    child.kill('SIGTERM');
+    fs.rmSync(runDir, { recursive: true, force: true });
+  }
+}
+
+main().catch((e) => {
+  console.error(e.stack || String(e));
+  process.exit(1);
+});
