@@ -132,13 +132,16 @@ std::string OfflineRewardReport::Csv() const {
 }
 
 std::string OfflineRewardReport::Line() const {
+  // The wall time is not saved in checkpoints: a resumed run's line has none.
+  char time[64] = "";
+  if (seconds > 0) std::snprintf(time, sizeof(time), " in %.1f s", seconds);
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "reward model: %ld pairs (%ld equal), %ld for training, %ld held out (%ld not "
-                "equal); %d epochs in %.1f s, loss %.4f, training accuracy %.3f (ensemble mean "
-                "%.3f), held-out preference accuracy %.3f; r-hat over the dataset: mean %.4f, std "
-                "%.4f, Pearson correlation with the true reward %.4f",
-                pairs, equal_labels, train_pairs, heldout_pairs, heldout_decisive, epochs, seconds,
+                "equal); %d epochs%s, loss %.4f, training accuracy %.3f (ensemble mean %.3f), "
+                "held-out preference accuracy %.3f; r-hat over the dataset: mean %.4f, std %.4f, "
+                "Pearson correlation with the true reward %.4f",
+                pairs, equal_labels, train_pairs, heldout_pairs, heldout_decisive, epochs, time,
                 loss, train_accuracy, train_accuracy_mean, heldout_accuracy, rhat_mean, rhat_std,
                 correlation);
   return buf;
@@ -190,8 +193,8 @@ OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
   rc.stop_accuracy = config.stop_accuracy;
   rc.label_smoothing = config.label_smoothing;
   Rng init = Rng(seed).Derive("reward-init");
-  ensemble_ = std::make_unique<RewardEnsemble>(layout, std::vector<int64_t>{layout.obs_size}, rc,
-                                               init);
+  ensemble_ =
+      std::make_unique<RewardEnsemble>(layout, std::vector<int64_t>{layout.obs_size}, rc, init);
 }
 
 OfflineRewardModel::~OfflineRewardModel() = default;

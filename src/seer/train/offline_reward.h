@@ -38,19 +38,19 @@ struct OfflineRewardConfig {
 
 // What training found (reward_model.csv, log.txt, the checkpoint).
 struct OfflineRewardReport {
-  int64_t pairs = 0;             // labelled pairs used
+  int64_t pairs = 0;  // labelled pairs used
   int64_t train_pairs = 0;
   int64_t heldout_pairs = 0;
   int64_t heldout_decisive = 0;  // held-out pairs not labelled equal (the accuracy's count)
   int64_t equal_labels = 0;      // of all pairs used
   int epochs = 0;
-  double loss = 0;                // mean loss of the last epoch (per member)
-  double train_accuracy = 0;      // members' mean training accuracy of the last epoch
-  double train_accuracy_mean = 0; // the ensemble mean's accuracy on the training pairs
-  double heldout_accuracy = NAN;  // the ensemble mean's accuracy on the held-out pairs
-  double correlation = NAN;       // Pearson of r̂ with the true reward over the view
+  double loss = 0;                     // mean loss of the last epoch (per member)
+  double train_accuracy = 0;           // members' mean training accuracy of the last epoch
+  double train_accuracy_mean = 0;      // the ensemble mean's accuracy on the training pairs
+  double heldout_accuracy = NAN;       // the ensemble mean's accuracy on the held-out pairs
+  double correlation = NAN;            // Pearson of r̂ with the true reward over the view
   double rhat_mean = 0, rhat_std = 0;  // of r̂ over the view (before normalisation)
-  double seconds = 0;             // not saved: wall time differs between runs
+  double seconds = 0;                  // not saved: wall time differs between runs
 
   std::vector<uint8_t> Serialize() const;
   static OfflineRewardReport Deserialize(std::span<const uint8_t> data, const std::string& what);

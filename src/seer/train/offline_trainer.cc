@@ -69,6 +69,12 @@ void CheckLabelsKey(const OfflineConfig& c) {
                 "' trains on the dataset's true reward and takes no labels (labels=" + c.labels +
                 "); method=mr learns a reward from them");
   }
+  // Only TD3+BC's actor normalises the states it acts on; any other learner would train on
+  // normalised states and act on raw ones.
+  if (c.data.normalize_states && c.method != "td3bc") {
+    throw Error("config key 'data.normalize_states': only method td3bc normalises the states it "
+                "acts on, not '" + c.method + "'");
+  }
 }
 
 }  // namespace
@@ -253,7 +259,8 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
     *update = [p](const ReplayBatch& b) { return p->Update(b); };
     *agent = std::move(a);
   } else {
-    throw Error("config key 'method': unknown offline method '" + config.method + "' (iql, td3bc, mr)");
+    throw Error("config key 'method': unknown offline method '" + config.method +
+                "' (iql, td3bc, mr)");
   }
 }
 
@@ -288,6 +295,9 @@ OfflineTrainer::OfflineTrainer(OfflineConfig config)
       throw Error(std::string("config key 'labels': ") + e.what());
     }
     const auto pairs = data::LastPairs(labels, config_.reward.queries);
+    if (pairs.empty()) {
+      throw Error("config key 'labels': " + config_.labels + " holds no labelled pair");
+    }
     p.reward = std::make_unique<OfflineRewardModel>(*p.view, pairs, labels.segment, p.layout,
                                                     config_.reward,
                                                     static_cast<uint64_t>(config_.seed));

@@ -324,6 +324,9 @@ TEST(OfflineTrainer, MrBadInputNamesTheKeyAndWritesNothing) {
     EXPECT_NE(e.find("config key 'labels'"), std::string::npos) << e;
     EXPECT_NE(e.find(std::string("method '") + m + "'"), std::string::npos) << e;
   }
+  // State normalisation with a learner that acts on raw states.
+  e = ErrorOf(With(base, {"method=iql", "dataset=" + a, "data.normalize_states=true"}));
+  EXPECT_NE(e.find("config key 'data.normalize_states'"), std::string::npos) << e;
   // The labels fit their own dataset.
   EXPECT_EQ(ErrorOf(With(base, {"method=mr", "dataset=" + a, "labels=" + labels_a})), "");
   EXPECT_FALSE(fs::exists(root / "runs"));
@@ -375,7 +378,9 @@ void ExpectResumeEqualsUninterrupted(const std::string& name, std::vector<std::s
   const auto root = Root("resume_" + name);
   const std::string data = WritePointMassDataset(root, 20, 0.5, 2);
   const std::string method = settings[0].substr(7);
-  if (method == "mr") settings.push_back("labels=" + WritePointMassLabels(root, data, 40, 2, false));
+  if (method == "mr") {
+    settings.push_back("labels=" + WritePointMassLabels(root, data, 40, 2, false));
+  }
   NewRun(root, data, "full", settings)->Run();
   {
     auto cut = NewRun(root, data, "cut", settings);
@@ -456,7 +461,8 @@ TEST(OfflineReward, HeldOutAccuracyOracleAgainstShuffledLabels) {
   double acc[2], corr[2], decisive[2];
   for (int shuffled = 0; shuffled < 2; ++shuffled) {
     const std::string name = shuffled ? "shuffled" : "oracle";
-    const std::string labels = WritePointMassLabels(root, data, 1000, 7, shuffled, name + ".labels");
+    const std::string labels =
+        WritePointMassLabels(root, data, 1000, 7, shuffled, name + ".labels");
     auto t = NewRun(root, data, name, With(s, {"labels=" + labels}));
     ASSERT_EQ(t->Run(), OfflineTrainer::Outcome::kFinished);
     const CsvTable rm =
