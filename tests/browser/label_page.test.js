@@ -109,6 +109,9 @@ async function main() {
     await page.keyboard.press('p');
     const a = await sample(page);
     await page.keyboard.press('.');
+    // The step is drawn on the next animation frame, which a loaded machine may delay.
+    await waitFor(page, (s) => Number(document.body.dataset.frame) !== s, a.step, 'the single step');
+    await page.waitForTimeout(100);  // a second step would show here if the key stepped twice
     const b = await sample(page);
     check(b.step === a.step + 1 || b.step === 0, `single step (${a.step} → ${b.step})`);
     await page.keyboard.press('p');
