@@ -662,7 +662,9 @@ TEST_F(ServerTest, LoadEightClientsThousandLabelsEach) {
           ++errors;
           return;
         }
-        if (p->status == 200) acked[i].push_back(id);
+        if (p->status != 200) continue;  // e.g. the pair's lease moved on; ask again
+        acked[i].push_back(id);
+        // Every 50th acknowledged label is sent once more, as a double click would: 409.
         if (acked[i].size() % 50 == 0) {
           auto again = cli.Post("/api/label", h, b, "application/json");
           if (again && again->status == 409) ++replays_409;
