@@ -195,6 +195,11 @@ OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
     throw Error("config key 'dataset': required (a D4RL-layout HDF5 file, dataset=FILE)");
   }
   b.Set("dataset", fs::absolute(c.dataset).lexically_normal().string(), "command line");
+  // IQL's cosine length, resolved here so that config.yaml records it: a resume that extends
+  // train.steps keeps the schedule the run started with.
+  if (c.iql.schedule_steps == 0) {
+    b.Set("iql.schedule_steps", std::to_string(c.train.steps), "train.steps");
+  }
   CheckLabelsKey(c);
   if (!c.labels.empty()) {
     b.Set("labels", fs::absolute(c.labels).lexically_normal().string(), "command line");

@@ -238,6 +238,12 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_DOUBLE_EQ(iql.iql.expectile, 0.7);
   EXPECT_DOUBLE_EQ(iql.iql.temperature, 3.0);
   EXPECT_TRUE(fs::path(iql.dataset).is_absolute());
+  // The cosine length is resolved into the config (so a resume with more steps keeps it).
+  std::string yaml;
+  const auto short_run = ComposeOfflineConfig(
+      ConfigDir(), {"dataset=x.hdf5", "method=iql", "train.steps=5000"}, &yaml);
+  EXPECT_EQ(short_run.iql.schedule_steps, 5000);
+  EXPECT_NE(yaml.find("schedule_steps: 5000"), std::string::npos) << yaml;
   const auto td3bc =
       ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=td3bc", "td3bc.alpha=1"});
   EXPECT_TRUE(td3bc.data.normalize_states);
