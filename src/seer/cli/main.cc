@@ -52,24 +52,32 @@ std::string ConfigDir(const std::string& flag) {
 // The runtime banner with the source the program was built from (every run logs it).
 std::string Banner() { return RuntimeBanner() + " | " + SourceDescription(); }
 
+// A resumed run keeps its resolved config; only the step budget may be extended: the value of
+// a train.steps override, checked as the config type `Config` would check it.
+template <typename Config>
+std::optional<int64_t> ResumeSteps(const std::vector<std::string>& overrides) {
+  std::optional<int64_t> steps;
+  for (const auto& arg : overrides) {
+    auto [k, v] = SplitOverride(arg);
+    if (k != "train.steps") {
+      throw Error("--resume keeps the run's config; only train.steps may be given, not '" + k +
+                  "'");
+    }
+    Config probe;
+    ConfigBinder b;
+    Bind(b, probe);
+    b.Set(k, v, "command line");
+    steps = probe.train.steps;
+  }
+  return steps;
+}
+
 int Train(const std::vector<std::string>& overrides, const std::string& resume,
           const std::string& config_dir, bool print_config) {
   std::unique_ptr<Trainer> trainer;
   if (!resume.empty()) {
     // A resumed run keeps its resolved config; only the step budget may be extended.
-    std::optional<int64_t> steps;
-    for (const auto& arg : overrides) {
-      auto [k, v] = SplitOverride(arg);
-      if (k != "train.steps") {
-        throw Error("--resume keeps the run's config; only train.steps may be given, not '" + k +
-                    "'");
-      }
-      RunConfig probe;
-      ConfigBinder b;
-      Bind(b, probe);
-      b.Set(k, v, "command line");
-      steps = probe.train.steps;
-    }
+    const std::optional<int64_t> steps = ResumeSteps<RunConfig>(overrides);
     RunDir dir = RunDir::Open(resume);
     const RunConfig saved = LoadResolvedConfig(dir.File("config.yaml"));
     SetThreads(saved.threads);
@@ -104,19 +112,7 @@ int Offline(const std::vector<std::string>& overrides, const std::string& resume
             const std::string& config_dir, bool print_config) {
   std::unique_ptr<OfflineTrainer> trainer;
   if (!resume.empty()) {
-    std::optional<int64_t> steps;
-    for (const auto& arg : overrides) {
-      auto [k, v] = SplitOverride(arg);
-      if (k != "train.steps") {
-        throw Error("--resume keeps the run's config; only train.steps may be given, not '" + k +
-                    "'");
-      }
-      OfflineConfig probe;
-      ConfigBinder b;
-      Bind(b, probe);
-      b.Set(k, v, "command line");
-      steps = probe.train.steps;
-    }
+    const std::optional<int64_t> steps = ResumeSteps<OfflineConfig>(overrides);
     RunDir dir = RunDir::Open(resume);
     SetThreads(LoadOfflineConfig(dir.File("config.yaml")).threads);
     std::printf("%s\n", Banner().c_str());

@@ -134,4 +134,32 @@ std::string DefaultRunName(int64_t seed) {
   return std::string(buf) + "_seed" + std::to_string(seed);
 }
 
+RunDir::IntactCheckpoint RunDir::OpenNewestIntactCheckpoint() const {
+  const auto candidates = CheckpointCandidates();
+  if (candidates.empty()) {
+    throw Error("--resume: '" + path_ + "' has no checkpoint yet; start it again instead");
+  }
+  std::vector<std::string> tried, damaged;
+  for (const auto& c : candidates) {
+    if (c.missing) {
+      tried.push_back(c.path + ": named by checkpoints/LATEST but missing");
+      continue;
+    }
+    try {
+      IntactCheckpoint found{ArchiveReader::Load(c.path), std::move(tried)};
+      for (const auto& path : damaged) {
+        std::error_code ec;
+        std::filesystem::rename(path, path + ".damaged", ec);
+      }
+      return found;
+    } catch (const Error& e) {
+      tried.push_back(c.path + ": " + e.what());
+      damaged.push_back(c.path);
+    }
+  }
+  std::string list;
+  for (const auto& t : tried) list += "\n  " + t;
+  throw Error("--resume: no intact checkpoint in '" + path_ + "'; tried:" + list);
+}
+
 }  // namespace seer

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "seer/core/archive.h"
+
 namespace seer {
 
 class RunDir {
@@ -40,6 +42,14 @@ class RunDir {
     bool missing = false;
   };
   std::vector<Candidate> CheckpointCandidates() const;
+  // The newest checkpoint whose every entry reads back with its checksum (resume). The damaged
+  // ones before it are renamed to <file>.damaged; `skipped` says why each candidate was passed
+  // over. Throws seer::Error when there is no checkpoint, or none is intact.
+  struct IntactCheckpoint {
+    ArchiveReader archive;
+    std::vector<std::string> skipped;  // "<path>: <why>"
+  };
+  IntactCheckpoint OpenNewestIntactCheckpoint() const;
   // Records `file` (inside checkpoints/) as the newest checkpoint and removes older ones beyond
   // the newest `keep`.
   void CommitCheckpoint(const std::string& file, int keep);

@@ -511,38 +511,14 @@ std::unique_ptr<OfflineTrainer> OfflineTrainer::Resume(RunDir run_dir,
                                                        std::optional<int64_t> new_steps) {
   OfflineConfig config = LoadOfflineConfig(run_dir.File("config.yaml"));
   if (new_steps) config.train.steps = *new_steps;
-  const auto candidates = run_dir.CheckpointCandidates();
-  if (candidates.empty()) {
-    throw Error("--resume: '" + run_dir.path() + "' has no checkpoint yet; start it again instead");
-  }
-  // The trainer first (it reads the dataset), then the newest intact checkpoint into it.
+  // The newest intact checkpoint (the damaged ones before it are named and set aside), then
+  // the trainer (it reads the dataset), then the checkpoint into it.
+  RunDir::IntactCheckpoint found = run_dir.OpenNewestIntactCheckpoint();
+  const ArchiveReader* archive = &found.archive;
+  const auto& tried = found.skipped;
   auto t = std::make_unique<OfflineTrainer>(config);
   t->run_dir_.emplace(std::move(run_dir));
-  std::vector<std::string> tried, damaged;
-  std::optional<ArchiveReader> archive;
-  for (const auto& c : candidates) {
-    if (c.missing) {
-      tried.push_back(c.path + ": named by checkpoints/LATEST but missing");
-      continue;
-    }
-    try {
-      archive = ArchiveReader::Load(c.path);
-      break;
-    } catch (const Error& e) {
-      tried.push_back(c.path + ": " + e.what());
-      damaged.push_back(c.path);
-    }
-  }
-  if (!archive) {
-    std::string list;
-    for (const auto& s : tried) list += "\n  " + s;
-    throw Error("--resume: no intact checkpoint in '" + t->run_dir_->path() + "'; tried:" + list);
-  }
   for (const auto& line : tried) t->Say("skipped checkpoint " + line);
-  for (const auto& path : damaged) {
-    std::error_code ec;
-    fs::rename(path, path + ".damaged", ec);
-  }
   t->LoadCheckpoint(*archive);
   t->OpenMetrics(t->step_);
   t->resumed_at_ = t->step_;

@@ -319,39 +319,13 @@ Trainer::~Trainer() = default;
 
 std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> new_steps) {
   RunConfig config = LoadResolvedConfig(run_dir.File("config.yaml"));
-  const auto candidates = run_dir.CheckpointCandidates();
-  if (candidates.empty()) {
-    throw Error("--resume: '" + run_dir.path() + "' has no checkpoint yet; start it again instead");
-  }
-  // The newest checkpoint whose every entry reads back with its checksum; the damaged ones
-  // before it are named and set aside.
-  std::optional<ArchiveReader> archive;
-  std::vector<std::string> tried, damaged;
-  for (const auto& c : candidates) {
-    if (c.missing) {
-      tried.push_back(c.path + ": named by checkpoints/LATEST but missing");
-      continue;
-    }
-    try {
-      archive = ArchiveReader::Load(c.path);
-      break;
-    } catch (const Error& e) {
-      tried.push_back(c.path + ": " + e.what());
-      damaged.push_back(c.path);
-    }
-  }
-  if (!archive) {
-    std::string list;
-    for (const auto& t : tried) list += "\n  " + t;
-    throw Error("--resume: no intact checkpoint in '" + run_dir.path() + "'; tried:" + list);
-  }
+  // The newest intact checkpoint (the damaged ones before it are named and set aside).
+  RunDir::IntactCheckpoint found = run_dir.OpenNewestIntactCheckpoint();
+  const ArchiveReader* archive = &found.archive;
+  const auto& tried = found.skipped;
   if (new_steps) config.train.steps = *new_steps;
   auto t = std::unique_ptr<Trainer>(new Trainer(config, std::move(run_dir), ""));
   for (const auto& line : tried) t->Say("skipped checkpoint " + line);
-  for (const auto& path : damaged) {
-    std::error_code ec;
-    std::filesystem::rename(path, path + ".damaged", ec);
-  }
   t->LoadCheckpoint(*archive);
   t->OpenMetrics(t->step_);
   t->resumed_at_ = t->step_;
