@@ -31,3 +31,7 @@ target_precompile_headers(sac_bench REUSE_FROM seer_torch_pch)
 add_executable(offline_bench offline_bench.cc)
 target_link_libraries(offline_bench PRIVATE seer_train benchmark::benchmark)
 target_precompile_headers(offline_bench REUSE_FROM seer_torch_pch)
+
+add_executable(discrete_bench discrete_bench.cc)
+target_link_libraries(discrete_bench PRIVATE seer_rl seer_envs benchmark::benchmark)
+target_precompile_headers(discrete_bench REUSE_FROM seer_torch_pch)

@@ -2,7 +2,8 @@
 // --threads=N; each figure the median of $SEER_BENCH_REPS repetitions, default 3).
 //
 // Discrete (sokoban-push-7x7-2, the paper's time-table task, discrete settings: batch 256, an
-// update every 4 steps): a short feedback schedule (40 labels in two sessions, done by step
+// update every 4 steps; and craft-strip, CraftEnv's 225 joint actions, seer and pebble-dqn):
+// a short feedback schedule (40 labels in two sessions, done by step
 // 3000) runs untimed, then the *steady* window, 8000 steps with no reward training, is timed for
 // seer (DQN + graph Q̂ + KL), pebble-dqn (the same DQN, no Q̂) and pebble (SAC-discrete). seer and
 // pebble-dqn do the same environment steps and DQN updates there: the difference is SEER's own
@@ -73,25 +74,36 @@ std::vector<double> Segments(const std::vector<std::string>& overrides,
   return seconds;
 }
 
-void BM_SokobanSteady(benchmark::State& state, const std::string& method) {
+void BM_DiscreteSteady(benchmark::State& state, const std::string& method,
+                       const std::string& task) {
   for (auto _ : state) {
     double total = 0;
     for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
       const auto s = Segments(
-          {"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
+          {"task=" + task, "method=" + method, "train.steps=100000",
            "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=40",
            "pref.sessions=2", "pref.feedback_every=1000", "pref.reward_epochs=20"},
-          {4000, 12000}, "sokoban");
-      g_seconds["sokoban-push-7x7-2 steady (8000 steps, no reward training)"][method].push_back(
-          s[0] / 8.0);
+          {4000, 12000}, "discrete");
+      g_seconds[task + " steady (8000 steps, no reward training)"][method].push_back(s[0] / 8.0);
       total += s[0];
     }
     state.SetIterationTime(total);
   }
 }
+void BM_SokobanSteady(benchmark::State& state, const std::string& method) {
+  BM_DiscreteSteady(state, method, "sokoban-push-7x7-2");
+}
 BENCHMARK_CAPTURE(BM_SokobanSteady, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_SokobanSteady, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_SokobanSteady, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
+// CraftEnv's strip task with joint control (225 actions): SEER's KL runs over 225 logits a
+// state, so its share of the step is largest here.
+void BM_CraftSteady(benchmark::State& state, const std::string& method) {
+  BM_DiscreteSteady(state, method, "craft-strip");
+}
+BENCHMARK_CAPTURE(BM_CraftSteady, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_CraftSteady, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_SokobanFeedback(benchmark::State& state, const std::string& method) {
   for (auto _ : state) {

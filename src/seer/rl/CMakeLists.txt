@@ -3,6 +3,9 @@ add_library(seer_agent agent.cc)
 target_link_libraries(seer_agent PUBLIC seer_core)
 
 # Backbones (torch).
+# The fused KL's row loops are written for the vectoriser (OpenMP simd reductions; no OpenMP
+# runtime): a fixed summation order per build, so runs stay deterministic.
+set_source_files_properties(discrete_kl.cc PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc mrn.cc
             iql.cc td3bc.cc)
 target_link_libraries(seer_rl PUBLIC seer_agent seer_replay_buffer seer_nn)

@@ -2,15 +2,31 @@
 // η · KL(π(s) ‖ π̂(s)) over the recorded actions ∂A(s), with π = softmax of the agent's logits
 // restricted to ∂A(s) (DQN: Q_θ / T; SAC-discrete: the actor's distribution renormalised on
 // ∂A(s)) and π̂ = softmax(Q̂ / T) on ∂A(s). Averaged over the batch states that are in the graph.
+//
+// With z = logits / T, p = softmax over ∂A(s) of z and q that of Q̂ / T, the gradient of one
+// state's KL is, on ∂A(s) (0 off it):
+//   KL(p ‖ q):  ∂/∂z_a = p_a (log p_a − log q_a − KL)
+//   KL(q ‖ p):  ∂/∂z_a = p_a − q_a
+// `DiscreteKl` computes the value and this gradient in one pass over the rows (one autograd
+// node; issue 17: the composition of ~20 small torch ops and their backward was most of SEER's
+// discrete overhead). `DiscreteKlReference` is the same function written with torch ops; the
+// fused one is tested against it.
 #pragma once
 
 #include <torch/torch.h>
 
 namespace seer {
 
-// logits: [B, A] (already divided by the temperature); q_hat_logits: [B, A] likewise; mask: [B, A]
-// bool; valid: [B] bool. Returns the mean KL over valid rows (0 when none). reverse: KL(π̂ ‖ π).
-torch::Tensor DiscreteKl(const torch::Tensor& logits, const torch::Tensor& q_hat_logits,
-                         const torch::Tensor& mask, const torch::Tensor& valid, bool reverse);
+// logits: [B, A] float (divided by `temperature` inside); q_hat: [B, A] float (likewise; a
+// constant target, no gradient); mask: [B, A] bool; valid: [B] bool. Returns the mean KL over the
+// valid rows (0 when none), differentiable in `logits`. reverse: KL(π̂ ‖ π).
+torch::Tensor DiscreteKl(const torch::Tensor& logits, const torch::Tensor& q_hat,
+                         const torch::Tensor& mask, const torch::Tensor& valid, bool reverse,
+                         double temperature = 1.0);
+
+// The same value and gradient composed of torch ops (autograd), for tests and benchmarks.
+torch::Tensor DiscreteKlReference(const torch::Tensor& logits, const torch::Tensor& q_hat,
+                                  const torch::Tensor& mask, const torch::Tensor& valid,
+                                  bool reverse, double temperature = 1.0);
 
 }  // namespace seer

@@ -47,3 +47,49 @@ TEST(DiscreteKl, OnlyValidRowsAndZeroWhenEqual) {
 
 }  // namespace
 }  // namespace seer
+
+namespace seer {
+namespace {
+
+// The fused node against the torch-op composition on random batches: values and gradients, both
+// directions, a temperature, rows outside the graph and states with a single recorded action.
+TEST(DiscreteKl, FusedMatchesReference) {
+  torch::manual_seed(7);
+  for (const bool reverse : {false, true}) {
+    for (const double temperature : {1.0, 0.5}) {
+      const int64_t B = 64, A = 9;
+      const auto x = (torch::randn({B, A}) * 3).requires_grad_(true);
+      const auto x_ref = x.detach().clone().requires_grad_(true);
+      const auto q_hat = torch::randn({B, A}) * 2;
+      auto mask = torch::rand({B, A}) < 0.6;
+      mask.index_put_({torch::indexing::Slice(), 0}, true);  // ∂A(s) never empty here
+      mask[3].fill_(false);
+      mask[3][5] = true;                              // one recorded action: KL 0
+      const auto valid = torch::rand({B}) < 0.8;
+      const auto kl = DiscreteKl(x, q_hat, mask, valid, reverse, temperature);
+      const auto kl_ref = DiscreteKlReference(x_ref, q_hat, mask, valid, reverse, temperature);
+      EXPECT_NEAR(kl.item<double>(), kl_ref.item<double>(), 1e-5 * (1 + kl_ref.item<double>()));
+      EXPECT_GT(kl.item<double>(), 0.0);
+      (2.5 * kl).backward();
+      (2.5 * kl_ref).backward();
+      EXPECT_TRUE(torch::allclose(x.grad(), x_ref.grad(), 1e-4, 1e-6))
+          << "max difference " << (x.grad() - x_ref.grad()).abs().max().item<double>();
+      // No gradient off ∂A(s) or on rows outside the graph.
+      const auto off = ~mask | ~valid.unsqueeze(1);
+      EXPECT_EQ(x.grad().masked_select(off).abs().max().item<float>(), 0.0f);
+    }
+  }
+}
+
+TEST(DiscreteKl, RejectsMismatchedShapes) {
+  const auto z = torch::zeros({2, 3});
+  EXPECT_THROW(DiscreteKl(z, torch::zeros({2, 2}), torch::ones({2, 3}, torch::kBool),
+                          torch::ones({2}, torch::kBool), false),
+               std::exception);
+  EXPECT_THROW(DiscreteKl(z, z, torch::ones({2, 3}, torch::kBool), torch::ones({2}, torch::kBool),
+                          false, 0.0),
+               std::exception);
+}
+
+}  // namespace
+}  // namespace seer

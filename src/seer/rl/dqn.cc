@@ -71,8 +71,8 @@ UpdateStats DqnAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
   auto loss = td;
   UpdateStats s;
   if (reg && reg->eta > 0) {
-    const auto kl = DiscreteKl(q / reg->temperature, reg->q_hat / reg->temperature, reg->mask,
-                               reg->valid, reg->reverse);
+    const auto kl =
+        DiscreteKl(q, reg->q_hat, reg->mask, reg->valid, reg->reverse, reg->temperature);
     loss = loss + reg->eta * kl;
     s["kl"] = kl.item<double>();
     s["graph_share"] = reg->valid.to(torch::kFloat32).mean().item<double>();

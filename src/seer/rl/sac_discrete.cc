@@ -111,8 +111,8 @@ UpdateStats SacDiscreteAgent::Update(const ReplayBatch& b, const DiscreteRegular
   const auto p = logp.exp();
   auto actor_loss = (p * (alpha * logp - min_q)).sum(1).mean();
   if (reg && reg->eta > 0) {
-    const auto kl = DiscreteKl(logits / reg->temperature, reg->q_hat / reg->temperature, reg->mask,
-                               reg->valid, reg->reverse);
+    const auto kl = DiscreteKl(logits, reg->q_hat, reg->mask, reg->valid, reg->reverse,
+                               reg->temperature);
     actor_loss = actor_loss + reg->eta * kl;
     s["kl"] = kl.item<double>();
   }
