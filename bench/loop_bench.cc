@@ -2,7 +2,8 @@
 // --threads=N; each figure the median of $SEER_BENCH_REPS repetitions, default 3).
 //
 // Discrete (sokoban-push-7x7-2, the paper's time-table task, discrete settings: batch 256, an
-// update every 4 steps; and craft-strip, CraftEnv's 225 joint actions, seer and pebble-dqn):
+// update every 4 steps; and craft-strip, CraftEnv's 225 joint actions, seer and pebble-dqn; the
+// methods of a window interleaved repetition by repetition):
 // a short feedback schedule (40 labels in two sessions, done by step
 // 3000) runs untimed, then the *steady* window, 8000 steps with no reward training, is timed for
 // seer (DQN + graph Q̂ + KL), pebble-dqn (the same DQN, no Q̂) and pebble (SAC-discrete). seer and
@@ -74,36 +75,38 @@ std::vector<double> Segments(const std::vector<std::string>& overrides,
   return seconds;
 }
 
-void BM_DiscreteSteady(benchmark::State& state, const std::string& method,
-                       const std::string& task) {
+// The methods of one window run interleaved, repetition by repetition (in a rotating order), so
+// that a change in the machine's load between repetitions falls on every method alike.
+void BM_DiscreteSteady(benchmark::State& state, const std::string& task,
+                       const std::vector<std::string>& methods) {
   for (auto _ : state) {
     double total = 0;
     for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-      const auto s = Segments(
-          {"task=" + task, "method=" + method, "train.steps=100000",
-           "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=40",
-           "pref.sessions=2", "pref.feedback_every=1000", "pref.reward_epochs=20"},
-          {4000, 12000}, "discrete");
-      g_seconds[task + " steady (8000 steps, no reward training)"][method].push_back(s[0] / 8.0);
-      total += s[0];
+      for (size_t k = 0; k < methods.size(); ++k) {
+        const std::string& method = methods[(k + rep) % methods.size()];
+        const auto s = Segments(
+            {"task=" + task, "method=" + method, "train.steps=100000",
+             "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=40",
+             "pref.sessions=2", "pref.feedback_every=1000", "pref.reward_epochs=20"},
+            {4000, 12000}, "discrete");
+        g_seconds[task + " steady (8000 steps, no reward training)"][method].push_back(s[0] / 8.0);
+        total += s[0];
+      }
     }
     state.SetIterationTime(total);
   }
 }
-void BM_SokobanSteady(benchmark::State& state, const std::string& method) {
-  BM_DiscreteSteady(state, method, "sokoban-push-7x7-2");
+void BM_SokobanSteady(benchmark::State& state) {
+  BM_DiscreteSteady(state, "sokoban-push-7x7-2", {"seer", "pebble-dqn", "pebble"});
 }
-BENCHMARK_CAPTURE(BM_SokobanSteady, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SokobanSteady, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SokobanSteady, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_SokobanSteady)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 // CraftEnv's strip task with joint control (225 actions): SEER's KL runs over 225 logits a
 // state, so its share of the step is largest here.
-void BM_CraftSteady(benchmark::State& state, const std::string& method) {
-  BM_DiscreteSteady(state, method, "craft-strip");
+void BM_CraftSteady(benchmark::State& state) {
+  BM_DiscreteSteady(state, "craft-strip", {"seer", "pebble-dqn"});
 }
-BENCHMARK_CAPTURE(BM_CraftSteady, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_CraftSteady, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_CraftSteady)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_SokobanFeedback(benchmark::State& state, const std::string& method) {
   for (auto _ : state) {

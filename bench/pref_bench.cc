@@ -2,7 +2,9 @@
 //   - reward ensemble training, one epoch over 100 and 1000 labels;
 //   - disagreement query selection (128 of 1280 candidates) over 100k stored transitions, with
 //     the members' predictions cached by relabeling (what the trainer does) and recomputed;
-//   - relabeling 1M transitions with the 3-member ensemble.
+//   - relabeling 1M transitions with the 3-member ensemble (per member, and the mean through
+//     Predict's fixed blocks of 64 rows);
+//   - r̂ of new transitions: one step at a time and late, k steps per call (µs per step).
 // Each figure is printed with its achieved GFLOP/s and the ratio to a same-run matrix product of
 // the network's shapes (the arithmetic floor). Peer figures: shared/reference/performance.md.
 #include <benchmark/benchmark.h>
@@ -141,6 +143,48 @@ void BM_RewardOneStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RewardOneStep)->Unit(benchmark::kMicrosecond);
+
+// r̂ of new transitions computed late (the trainer's default, train.late_rewards): k steps at a
+// time, each at its own replay row's place (Predict's fixed blocks of 64 rows). range(0) = k:
+// 1 is train.late_rewards=false (every step); 50 a CraftEnv episode end; 1000 the cap and a DMC
+// episode end. Reports the amortised µs per step.
+void BM_RewardLateSteps(benchmark::State& state) {
+  SetThreads(bench::Threads());
+  const int64_t k = state.range(0);
+  Rng init(9);
+  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
+  std::vector<float> obs(k * kObs, 0.5f), act(k * kAct, 0.1f), out(k);
+  int64_t row = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    model.Predict(reinterpret_cast<const uint8_t*>(obs.data()), act.data(), k, out.data(), row);
+    row += k + 7;  // the next flush starts elsewhere in its block
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["us_per_step"] = 1e6 * s / (static_cast<double>(k) * state.iterations());
+}
+BENCHMARK(BM_RewardLateSteps)->Arg(1)->Arg(50)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// The replay's relabel after a session: the ensemble mean of 1M transitions through Predict's
+// fixed blocks.
+void BM_RelabelMean1M(benchmark::State& state) {
+  SetThreads(bench::Threads());
+  const int64_t n = 1000000;
+  std::vector<uint8_t> obs(n * kObs * 4);
+  std::vector<float> act(n * kAct), out(n);
+  {
+    Rng rng(7);
+    auto* o = reinterpret_cast<float*>(obs.data());
+    for (int64_t i = 0; i < n * kObs; ++i) o[i] = static_cast<float>(rng.Normal());
+    for (auto& x : act) x = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  Rng init(8);
+  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
+  for (auto _ : state) model.Predict(obs.data(), act.data(), n, out.data());
+  Report(state, ForwardFlopsPerRow() * n * 3, 64);
+}
+BENCHMARK(BM_RelabelMean1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 

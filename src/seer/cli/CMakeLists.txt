@@ -13,7 +13,7 @@ target_include_directories(seer_source_info PUBLIC ${PROJECT_SOURCE_DIR}/src)
 
 add_executable(seer main.cc)
 target_link_libraries(seer PRIVATE seer_train seer_nn seer_report seer_data seer_human_server
-                      seer_data_labels seer_data_make seer_source_info)
+                      seer_data_labels seer_data_make seer_label_dataset seer_source_info)
 if(TARGET CLI11::CLI11)
   target_link_libraries(seer PRIVATE CLI11::CLI11)
 endif()

@@ -19,6 +19,7 @@
 #include "seer/envs/registry.h"
 #include "seer/envs/craft/craft.h"
 #include "seer/envs/sokoban/sokoban.h"
+#include "seer/human/label_dataset.h"
 #include "seer/human/serve_command.h"
 #include "seer/nn/runtime.h"
 #include "seer/report/report.h"
@@ -309,7 +310,7 @@ int Main(int argc, char** argv) {
   auto* offline = app.add_subcommand(
       "offline",
       "offline RL on a D4RL-layout dataset: seer offline task=... dataset=FILE "
-      "method=iql|td3bc|mr [labels=FILE]");
+      "method=iql|td3bc|mr|seer [labels=FILE]");
   offline->add_option("overrides", overrides, "configuration as key=value (dataset=FILE ...)");
   offline->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint");
   offline->add_option("--config-dir", config_dir,
@@ -402,7 +403,7 @@ int Main(int argc, char** argv) {
                            "held-out episodes per actor save")
       ->default_val(10);
   // seer label serve RUN_DIR: the label server and page (docs/human.md).
-  auto* label = app.add_subcommand("label", "human feedback: serve the label page");
+  auto* label = app.add_subcommand("label", "human feedback: serve the label page, label a dataset");
   label->require_subcommand(1);
   auto* label_serve = label->add_subcommand("serve", "serve RUN_DIR's label store to a browser");
   std::string label_run;
@@ -424,6 +425,28 @@ int Main(int argc, char** argv) {
                           "requests per second per client address before 429")
       ->default_val(50)
       ->check(CLI::PositiveNumber);
+  // seer label dataset FILE: a person labels an offline dataset's segment pairs (docs/human.md).
+  auto* label_dataset =
+      label->add_subcommand("dataset", "publish a dataset's segment pairs for a person to label "
+                                       "and write the offline label file once answered");
+  LabelDatasetOptions ld;
+  label_dataset->add_option("file", ld.dataset, "HDF5 dataset (D4RL layout)")->required();
+  label_dataset->add_option("--task", ld.task, "its task: renders the segments (gym-hopper, "
+                                               "gym-walker2d)")->required();
+  label_dataset->add_option("--pairs", ld.pairs, "pairs drawn (as seer dataset labels --seed)")
+      ->default_val(100)
+      ->check(CLI::PositiveNumber);
+  label_dataset->add_option("--segment", ld.segment, "segment length H")
+      ->default_val(data::kOfflineSegmentLength)
+      ->check(CLI::PositiveNumber);
+  label_dataset->add_option("--seed", ld.seed, "seed of the pair draws and swaps")->default_val(1);
+  label_dataset->add_option("--dir", ld.dir, "directory of the store (serve it with seer label "
+                                             "serve DIR)")->required();
+  label_dataset->add_option("--out", ld.out, "label file (default DIR/offline_labels.txt)");
+  label_dataset->add_option("--timeout", ld.timeout_s, "seconds to wait (0: until all answered)")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
+  label_dataset->add_option("--size", ld.frame_size, "frame width = height")->default_val(128);
   auto* version = app.add_subcommand("version", "print version, BLAS and thread settings");
   std::vector<std::string> result_runs;
   std::string result_out, result_metric = "true_episode_reward";
@@ -499,6 +522,15 @@ int Main(int argc, char** argv) {
                          argc, argv);
   }
   if (label_serve->parsed()) return LabelServeCommand(label_run, label_options);
+  if (label_dataset->parsed()) {
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    return LabelDatasetCommand(ld, [] { return StopSignal().load() == 0; },
+                               [](const std::string& line) {
+                                 std::printf("%s\n", line.c_str());
+                                 std::fflush(stdout);
+                               });
+  }
   if (dataset_labels->parsed()) return data::DatasetLabelsCommand(labels_options);
   if (dataset_make->parsed()) return data::DatasetMakeCommand(make_options);
   if (dataset_info->parsed()) {

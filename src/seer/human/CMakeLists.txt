@@ -8,6 +8,14 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(seer_human label_store.cc clip.cc feedback_session.cc)
 target_link_libraries(seer_human PUBLIC seer_core PRIVATE SQLite::SQLite3 PNG::PNG)
 
+# The trainer's teacher when a person gives the feedback: renders, publishes, reads back.
+add_library(seer_human_teacher human_teacher.cc)
+target_link_libraries(seer_human_teacher PUBLIC seer_human seer_teacher seer_replay seer_envs)
+
+# seer label dataset: a person labels an offline dataset's segment pairs (rendered from qpos/qvel).
+add_library(seer_label_dataset label_dataset.cc)
+target_link_libraries(seer_label_dataset PUBLIC seer_human seer_data_labels seer_envs)
+
 # The page's files become byte arrays in the program (web_assets.h), regenerated when edited.
 set(web_files ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html ${CMAKE_CURRENT_SOURCE_DIR}/web/app.js
               ${CMAKE_CURRENT_SOURCE_DIR}/web/app.css)
@@ -29,6 +37,8 @@ target_link_libraries(seer_label_fixture PRIVATE seer_human_server seer_envs
                       nlohmann_json::nlohmann_json)
 
 seer_test(human_test SOURCES label_store_test.cc LIBS seer_human)
+seer_test(human_teacher_test SOURCES human_teacher_test.cc LIBS seer_human_teacher)
+seer_test(label_dataset_test SOURCES label_dataset_test.cc LIBS seer_label_dataset)
 seer_test(human_server_test SOURCES server_test.cc
           LIBS seer_human_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 if(TARGET human_server_test)

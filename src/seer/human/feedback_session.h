@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "seer/human/label_store.h"
@@ -17,6 +18,15 @@ struct CollectedSession {
   int64_t asked = 0, withdrawn = 0;
   bool timed_out = false;
 };
+
+// One look at `session_id` (already published): when every pair holds a label, `deadline`
+// (seconds since the epoch; ≤ 0: none) has passed or it was closed elsewhere, closes it and
+// returns its labels; nullopt while it is still being answered. Never blocks.
+std::optional<CollectedSession> PollSession(LabelStore& store, int64_t session_id,
+                                            double deadline);
+
+// Seconds since the epoch (the store's clock).
+double WallClock();
 
 // Waits for `session_id` (already published) until every pair holds a label, `timeout_s`
 // seconds have passed (≤ 0: no limit) or `keep_waiting` returns false; then closes it and

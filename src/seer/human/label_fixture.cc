@@ -7,6 +7,10 @@
 //       the docs' screenshot), not the synthetic ones below
 //   seer_label_fixture dump STORE
 //       prints the active labels, the retraction count and the sessions as JSON
+//   seer_label_fixture answer STORE [--delay-ms D] [--seconds S]
+//       a scripted person at the store (the kill campaign's, scripts/human_kill_campaign.sh):
+//       answers the open session's pairs one every D ms (every 7th pair id skipped, else left
+//       for even ids, right for odd ones) for S seconds (0: until killed)
 //   seer_label_fixture label serve RUN_DIR [--port N] [--rate R] [--instruction TEXT]
 //       the same server as `seer label serve` (LabelServeCommand), without linking the trainer
 //
@@ -20,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "seer/core/error.h"
 #include "seer/core/rng.h"
@@ -147,6 +152,28 @@ int Dump(const std::string& path) {
   return 0;
 }
 
+int Answer(const std::string& path, int delay_ms, int seconds) {
+  LabelStore store = LabelStore::Open(path);
+  const auto start = std::chrono::steady_clock::now();
+  int64_t answered = 0;
+  while (seconds <= 0 || std::chrono::steady_clock::now() - start < std::chrono::seconds(seconds)) {
+    const auto open = store.OpenSession();
+    const auto pair = open ? store.NextUnlabelled(*open) : std::nullopt;
+    if (pair) {
+      const ScreenChoice c = pair->id % 7 == 0   ? ScreenChoice::kSkip
+                             : pair->id % 2 == 0 ? ScreenChoice::kLeft
+                                                 : ScreenChoice::kRight;
+      const double now = std::chrono::duration<double>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count();
+      if (store.AddLabel(pair->id, "web-fixture", c, now, now) == StoreResult::kOk) ++answered;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(pair ? delay_ms : 20));
+  }
+  std::printf("%ld answers\n", answered);
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: seer_label_fixture publish|dump STORE [options]\n");
@@ -164,7 +191,7 @@ int Main(int argc, char** argv) {
     }
     return LabelServeCommand(argv[3], o);
   }
-  int pairs = 10, frames = 20, size = 32;
+  int pairs = 10, frames = 20, size = 32, delay_ms = 50, seconds = 0;
   uint32_t seed = 1;
   std::string task;
   for (int i = 3; i + 1 < argc; i += 2) {
@@ -178,10 +205,13 @@ int Main(int argc, char** argv) {
     else if (k == "--frames") frames = v;
     else if (k == "--size") size = v;
     else if (k == "--seed") seed = static_cast<uint32_t>(v);
+    else if (k == "--delay-ms") delay_ms = v;
+    else if (k == "--seconds") seconds = v;
     else throw Error("unknown option '" + k + "'");
   }
   if (cmd == "publish") return Publish(path, pairs, seed, frames, size, task);
   if (cmd == "dump") return Dump(path);
+  if (cmd == "answer") return Answer(path, delay_ms, seconds);
   throw Error("unknown command '" + cmd + "'");
 }
 

@@ -35,6 +35,11 @@ CREATE TABLE IF NOT EXISTS clips(
   width INTEGER NOT NULL, height INTEGER NOT NULL, frames INTEGER NOT NULL,
   png BLOB NOT NULL,
   PRIMARY KEY (pair_id, side));
+CREATE TABLE IF NOT EXISTS segment_data(
+  pair_id INTEGER NOT NULL REFERENCES pairs(id),
+  side INTEGER NOT NULL CHECK (side IN (1, 2)),
+  data BLOB NOT NULL,
+  PRIMARY KEY (pair_id, side));
 CREATE TABLE IF NOT EXISTS labels(
   id INTEGER PRIMARY KEY,
   pair_id INTEGER NOT NULL REFERENCES pairs(id),
@@ -307,6 +312,15 @@ int64_t LabelStore::PublishSession(int64_t step, const std::vector<PairSpec>& pa
           .Bind(6, clip->png)
           .Step();
     }
+    for (int side = 1; side <= 2; ++side) {
+      const auto& data = side == 1 ? p.first_data : p.second_data;
+      if (!data) continue;
+      Statement(db_, "INSERT INTO segment_data(pair_id, side, data) VALUES(?, ?, ?)", path_)
+          .Bind(1, pair_id)
+          .Bind(2, static_cast<int64_t>(side))
+          .Bind(3, *data)
+          .Step();
+    }
   }
   t.Commit();
   return session;
@@ -336,6 +350,13 @@ bool LabelStore::SessionOpen(int64_t session_id) const {
 std::optional<int64_t> LabelStore::OpenSession() const {
   Statement s(db_, "SELECT id FROM sessions WHERE closed_at IS NULL ORDER BY id DESC LIMIT 1",
               path_);
+  if (!s.Step()) return std::nullopt;
+  return s.Int(0);
+}
+
+std::optional<int64_t> LabelStore::SessionAtStep(int64_t step) const {
+  Statement s(db_, "SELECT id FROM sessions WHERE step = ? ORDER BY id LIMIT 1", path_);
+  s.Bind(1, step);
   if (!s.Step()) return std::nullopt;
   return s.Int(0);
 }
@@ -407,6 +428,14 @@ std::optional<Clip> LabelStore::PairClip(int64_t pair_id, bool second) const {
   c.frames = static_cast<int>(s.Int(2));
   c.png = s.Blob(3);
   return c;
+}
+
+std::optional<std::vector<uint8_t>> LabelStore::PairSegmentData(int64_t pair_id,
+                                                                bool second) const {
+  Statement s(db_, "SELECT data FROM segment_data WHERE pair_id = ? AND side = ?", path_);
+  s.Bind(1, pair_id).Bind(2, static_cast<int64_t>(second ? 2 : 1));
+  if (!s.Step()) return std::nullopt;
+  return s.Blob(0);
 }
 
 StoreResult LabelStore::AddLabel(int64_t pair_id, const std::string& labeller,
@@ -578,15 +607,18 @@ std::vector<LabelStore::Row> LabelStore::AllLabels() const {
 
 std::string LabelStore::Dump() const {
   std::string out;
-  for (const char* table : {"meta", "sessions", "pairs", "clips", "labels", "retractions"}) {
+  for (const char* table :
+       {"meta", "sessions", "pairs", "clips", "segment_data", "labels", "retractions"}) {
     out += std::string("# ") + table + "\n";
     const std::string name = table;
-    // Clips appear by size, not by their bytes (they never change once published).
+    // Clips and segment records appear by size, not by their bytes (they never change once published).
     const std::string sql =
         name == "meta"    ? "SELECT * FROM meta ORDER BY key"
         : name == "clips" ? "SELECT pair_id, side, width, height, frames, length(png) FROM clips "
                             "ORDER BY pair_id, side"
-                          : "SELECT * FROM " + name + " ORDER BY id";
+        : name == "segment_data"
+            ? "SELECT pair_id, side, length(data) FROM segment_data ORDER BY pair_id, side"
+            : "SELECT * FROM " + name + " ORDER BY id";
     Statement s(db_, sql.c_str(), path_);
     while (s.Step()) {
       for (int c = 0; c < s.Columns(); ++c) {

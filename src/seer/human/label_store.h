@@ -56,6 +56,9 @@ struct PairSpec {
   std::optional<double> model_p;   // the reward model's P(segment 1 ≻ segment 2) at publish
   // Stored frames of each segment (the server serves them by pair id; see docs/human.md).
   std::optional<Clip> first_clip, second_clip;
+  // The publisher's own record of each segment (opaque to the store and never served): a
+  // restarted trainer rebuilds the pairs it published from these, whatever it holds in memory.
+  std::optional<std::vector<uint8_t>> first_data, second_data;
 };
 
 struct StoredPair {
@@ -100,6 +103,9 @@ class LabelStore {
   bool SessionOpen(int64_t session_id) const;
   // The newest open session, if any.
   std::optional<int64_t> OpenSession() const;
+  // The first session published at environment step `step`, if any (a session's identity for
+  // the trainer: a resumed run that reaches the step again reuses it).
+  std::optional<int64_t> SessionAtStep(int64_t step) const;
   // Session ids in publishing order (session k of n is the k-th of these).
   std::vector<int64_t> Sessions() const;
 
@@ -112,6 +118,8 @@ class LabelStore {
                                      int64_t from_position = 0) const;
   // The stored frames of segment 1 (`second` false) or 2 of a pair; nullopt when none.
   std::optional<Clip> PairClip(int64_t pair_id, bool second) const;
+  // The publisher's record of segment 1 (`second` false) or 2 of a pair; nullopt when none.
+  std::optional<std::vector<uint8_t>> PairSegmentData(int64_t pair_id, bool second) const;
 
   // One label, one transaction. The preference follows from the pair's swap.
   StoreResult AddLabel(int64_t pair_id, const std::string& labeller, ScreenChoice choice,

@@ -20,6 +20,7 @@ namespace seer {
 namespace {
 
 constexpr int64_t kPredictChunk = 16384;
+constexpr int64_t kRewardBlock = 64;  // Predict's fixed block of rows (below)
 
 // One member network: r̂(s, a) ∈ (−1, 1).
 struct MemberImpl : torch::nn::Module {
@@ -160,20 +161,43 @@ void RewardEnsemble::PredictMembers(const uint8_t* obs, const float* act, int64_
   }
 }
 
-void RewardEnsemble::Predict(const uint8_t* obs, const float* act, int64_t n, float* out) const {
+void RewardEnsemble::Predict(const uint8_t* obs, const float* act, int64_t n, float* out,
+                             int64_t position) const {
   torch::InferenceMode guard;
   const int64_t ob = impl_->layout.obs_bytes(), as = impl_->layout.act_size;
-  for (int64_t r = 0; r < n; r += kPredictChunk) {
-    const int64_t len = std::min(kPredictChunk, n - r);
-    const auto o = impl_->ObsFromPtr(obs + r * ob, len);
-    const auto a = impl_->ActFromPtr(act + r * as, len);
+  // Every r̂ is computed in a block of exactly kRewardBlock rows, row i of the call at place
+  // (position + i) mod kRewardBlock of its block, the other places zero rows whose outputs are
+  // dropped. BLAS's kernels depend on the row count and on a row's place among them (the batch
+  // is its N, tiled in columns with edge cases), so without this a step's r̂ computed alone,
+  // with its episode or in a relabel of the whole buffer would differ in the last bits. With it
+  // a step's r̂ is the same bits however the steps are grouped, as long as each keeps its place
+  // (the trainer passes a step's replay row; tested).
+  std::vector<uint8_t> block_obs;
+  std::vector<float> block_act;
+  int64_t i = 0;
+  while (i < n) {
+    const int64_t place = (position + i) % kRewardBlock;
+    const int64_t len = std::min(kRewardBlock - place, n - i);
+    const uint8_t* o_ptr = obs + i * ob;
+    const float* a_ptr = act + i * as;
+    if (place != 0 || len != kRewardBlock) {
+      block_obs.assign(kRewardBlock * ob, 0);
+      block_act.assign(kRewardBlock * as, 0.0f);
+      std::memcpy(block_obs.data() + place * ob, o_ptr, len * ob);
+      std::memcpy(block_act.data() + place * as, a_ptr, len * as * sizeof(float));
+      o_ptr = block_obs.data();
+      a_ptr = block_act.data();
+    }
+    const auto o = impl_->ObsFromPtr(o_ptr, kRewardBlock);
+    const auto a = impl_->ActFromPtr(a_ptr, kRewardBlock);
     torch::Tensor sum;
     for (auto& m : impl_->members) {
       const auto y = m->forward(o, a);
       sum = sum.defined() ? sum + y : y;
     }
     const auto mean = (sum / static_cast<double>(members())).contiguous();
-    std::memcpy(out + r, mean.data_ptr<float>(), len * sizeof(float));
+    std::memcpy(out + i, mean.data_ptr<float>() + place, len * sizeof(float));
+    i += len;
   }
 }
 

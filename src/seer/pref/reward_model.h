@@ -73,8 +73,11 @@ class RewardEnsemble {
   // Per-member r̂ of n steps (rows of obs bytes and actions), written step-major to
   // out[t * members + m]: the layout of Episode::r_hat. Batched, no autograd.
   void PredictMembers(const uint8_t* obs, const float* act, int64_t n, float* out) const;
-  // Ensemble mean r̂ of n steps into out[n].
-  void Predict(const uint8_t* obs, const float* act, int64_t n, float* out) const;
+  // Ensemble mean r̂ of n steps into out[n]. Computed in fixed blocks of rows (reward_model.cc),
+  // step i of the call at place position + i: a step evaluated at the same place gives the same
+  // bits in any call, whatever the other steps (pass the replay row of the first step).
+  void Predict(const uint8_t* obs, const float* act, int64_t n, float* out,
+               int64_t position = 0) const;
   // Fills Episode::r_hat for every episode of the store (relabeling).
   void Relabel(EpisodeStore& store) const;
 

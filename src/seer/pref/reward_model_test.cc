@@ -244,6 +244,36 @@ TEST(RewardModel, SaveLoadGivesIdenticalPredictionsAndTraining) {
   EXPECT_THROW(b.Load(junk), Error);
 }
 
+// r̂ of a step is the same bits however the steps are grouped: alone (as the trainer computes a
+// new transition's), in an episode, or in a relabel of everything. Without Predict's padding of
+// small chunks the rows computed alone differ in their last bits (BLAS's paths for few rows).
+void ExpectGroupingInvariant(const EpisodeStore& store, const std::vector<int64_t>& shape) {
+  SetThreads(1);
+  RewardModelConfig c;
+  Rng init(5);
+  const RewardEnsemble m(store.layout(), shape, c, init);
+  const int64_t ob = store.layout().obs_bytes(), as = store.layout().act_size;
+  const Episode& e = store.episode(0);
+  const int64_t n = e.length;
+  std::vector<float> all(n);
+  m.Predict(e.obs.data(), e.act.data(), n, all.data());
+  for (const int64_t group : {1, 3, 7, 64, 65}) {
+    std::vector<float> grouped(n);
+    for (int64_t r = 0; r < n; r += group) {
+      m.Predict(e.obs.data() + r * ob, e.act.data() + r * as, std::min(group, n - r),
+                grouped.data() + r, /*position=*/r);
+    }
+    EXPECT_EQ(grouped, all) << "groups of " << group;
+  }
+  // The same steps placed elsewhere may differ in the last bits: the place is part of the
+  // contract. (Not asserted: it depends on the BLAS build.)
+}
+
+TEST(RewardModel, PredictIsTheSameBitsForAnyGrouping) {
+  ExpectGroupingInvariant(SyntheticStore(6), {kObs});
+  ExpectGroupingInvariant(SokobanStore(3), {6, 6, 3});
+}
+
 TEST(RewardModel, SameSeedSameModel) {
   const EpisodeStore store = SyntheticStore(4);
   const Labelled l = OracleLabels(store, 64, 20, 5);

@@ -96,4 +96,19 @@ std::vector<Label> ScriptedTeacher::LabelPairs(const std::vector<SegmentPair>& p
   return out;
 }
 
+void ScriptedSessions::Ask(const FeedbackQueries& queries) {
+  SEER_CHECK(!answers_) << "ScriptedSessions: a session is already pending";
+  FeedbackAnswers a;
+  a.labels = teacher_.LabelPairs(queries.pairs, *rng_);
+  a.pairs = queries.pairs;
+  answers_ = std::move(a);
+}
+
+std::optional<FeedbackAnswers> ScriptedSessions::Answers(bool,
+                                                         const std::function<bool()>&) {
+  std::optional<FeedbackAnswers> out = std::move(answers_);
+  answers_.reset();
+  return out;
+}
+
 }  // namespace seer

@@ -13,6 +13,9 @@
 // session; `square_eps_after_first` reproduces that quirk (off by default, decisions.md item 10).
 #pragma once
 
+#include <functional>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +65,65 @@ class ScriptedTeacher {
   TeacherConfig config_;
   double thres_skip_ = 0.0, thres_equal_ = 0.0;
   int sessions_ = 0;
+};
+
+// Where a feedback session's labels come from (DESIGN §3). The trainer asks a session's queries
+// and later takes its answers; it never knows whether a script, a file or a person answered.
+struct FeedbackQueries {
+  int64_t step = 0;                 // environment step of the session: its identity
+  std::vector<SegmentPair> pairs;   // the selected queries
+  std::vector<double> model_p;      // the reward model's P(σ1 ≻ σ2) per query (empty: none yet)
+};
+
+struct FeedbackAnswers {
+  // The pairs answered (labels and skips), in order: they count toward the budget. A teacher
+  // may answer other pairs than those asked (a person's session published before a restart).
+  std::vector<SegmentPair> pairs;
+  std::vector<seer::Label> labels;
+  int64_t withdrawn = 0;  // asked but never answered: not counted toward the budget
+  int64_t gold = 0;       // repeat pairs answered (consistency only; never in `pairs`)
+};
+
+class Teacher {
+ public:
+  virtual ~Teacher() = default;
+  // Before a session: the mean true return of recent episodes (scripted thresholds).
+  virtual void BeginSession(double mean_recent_return, int64_t segment_length,
+                            int64_t max_episode_steps) {}
+  // Asks for the labels of a session; at most one session is pending at a time.
+  virtual void Ask(const FeedbackQueries& queries) = 0;
+  // The answers of the pending session once it is over. `wait` false: nullopt while it is still
+  // being answered; true: blocks until it is over or `keep_waiting` returns false (nullopt).
+  virtual std::optional<FeedbackAnswers> Answers(bool wait,
+                                                 const std::function<bool()>& keep_waiting) = 0;
+  virtual bool pending() const = 0;
+  // A pending session survives a checkpoint (empty: nothing to keep).
+  virtual std::vector<uint8_t> SaveState() const { return {}; }
+  virtual void LoadState(std::span<const uint8_t> state, const std::string& what) {}
+  // Sessions begun (resume).
+  virtual void set_sessions(int n) {}
+};
+
+// A scripted teacher behind the Teacher interface: it answers every query at once, drawing from
+// `rng` (the run's teacher stream), so the draws are those of ScriptedTeacher::LabelPairs.
+class ScriptedSessions : public Teacher {
+ public:
+  ScriptedSessions(TeacherConfig config, Rng* rng) : teacher_(config), rng_(rng) {}
+  void BeginSession(double mean_recent_return, int64_t segment_length,
+                    int64_t max_episode_steps) override {
+    teacher_.SetThresholds(mean_recent_return, segment_length, max_episode_steps);
+  }
+  void Ask(const FeedbackQueries& queries) override;
+  std::optional<FeedbackAnswers> Answers(bool wait,
+                                         const std::function<bool()>& keep_waiting) override;
+  bool pending() const override { return answers_.has_value(); }
+  void set_sessions(int n) override { teacher_.set_sessions(n); }
+  const ScriptedTeacher& teacher() const { return teacher_; }
+
+ private:
+  ScriptedTeacher teacher_;
+  Rng* rng_;
+  std::optional<FeedbackAnswers> answers_;
 };
 
 }  // namespace seer

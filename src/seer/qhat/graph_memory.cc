@@ -223,8 +223,8 @@ uint32_t GraphMemory::FindOrAddEdge(uint32_t sa, uint32_t succ) {
 
 // ---- Insertion and FIFO eviction. ----
 
-void GraphMemory::Insert(std::span<const uint8_t> s, int64_t a, float r_hat,
-                         std::span<const uint8_t> s_next, bool terminal) {
+uint32_t GraphMemory::Insert(std::span<const uint8_t> s, int64_t a, float r_hat,
+                             std::span<const uint8_t> s_next, bool terminal) {
   if (stride_ == 0) {
     SEER_CHECK(!s.empty()) << "graph memory: empty observation";
     stride_ = static_cast<int64_t>(s.size());
@@ -263,6 +263,14 @@ void GraphMemory::Insert(std::span<const uint8_t> s, int64_t a, float r_hat,
     ++oldest_seq_;
     Evict(old);
   }
+  return sa;
+}
+
+void GraphMemory::SetReward(uint32_t state_action, float r_hat) {
+  SEER_CHECK(state_action < state_actions_.size() && state_actions_[state_action].total_n > 0)
+      << "graph memory: SetReward of a state-action that is not live";
+  SEER_CHECK(std::isfinite(r_hat)) << "graph memory: r_hat " << r_hat;
+  state_actions_[state_action].r_hat = r_hat;
 }
 
 void GraphMemory::Evict(uint32_t ring_entry) {

@@ -115,9 +115,14 @@ class GraphMemory {
 
   // Records the transition (s, a, r̂(s,a), s′): adds missing vertices, a ∈ ∂A(s) with Q̂ = 0, the
   // edge with N = 0; then N(s,a,s′) += 1 and r̂(s,a) = r_hat. `terminal`: the episode ended at s′
-  // (not a time limit). The oldest transition leaves when capacity is exceeded.
-  void Insert(std::span<const uint8_t> s, int64_t a, float r_hat, std::span<const uint8_t> s_next,
-              bool terminal);
+  // (not a time limit). The oldest transition leaves when capacity is exceeded. Returns the id
+  // of (s, a), for SetReward.
+  uint32_t Insert(std::span<const uint8_t> s, int64_t a, float r_hat,
+                  std::span<const uint8_t> s_next, bool terminal);
+  // r̂(s, a) = r_hat for an (s, a) returned by Insert since which fewer than capacity transitions
+  // were inserted (so it is still live): the trainer inserts a new transition before its r̂ is
+  // computed (late, in blocks) and sets it before the next EndEpisode, sweep or relabel.
+  void SetReward(uint32_t state_action, float r_hat);
   // Episode end: updates the states of the transitions inserted since the last EndEpisode() in
   // reverse order (all their actions), then vertices drawn uniformly (from those with ∂A
   // non-empty) until update_batch updates were made.

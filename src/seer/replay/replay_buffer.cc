@@ -28,6 +28,13 @@ ReplayBuffer::ReplayBuffer(const StepLayout& layout, int64_t capacity)
 
 void ReplayBuffer::Add(const uint8_t* obs, const Action& action, float reward, float true_reward,
                        const uint8_t* next_obs, bool terminated) {
+  SEER_CHECK(pending_ == 0) << "replay buffer: Add while " << pending_
+                            << " rewards are pending (pending rows must be the newest)";
+  Append(obs, action, reward, true_reward, next_obs, terminated);
+}
+
+void ReplayBuffer::Append(const uint8_t* obs, const Action& action, float reward,
+                          float true_reward, const uint8_t* next_obs, bool terminated) {
   const int64_t i = next_, ob = layout_.obs_bytes();
   std::memcpy(obs_.data_ptr<uint8_t>() + i * ob, obs, ob);
   std::memcpy(next_obs_.data_ptr<uint8_t>() + i * ob, next_obs, ob);
@@ -56,24 +63,65 @@ ReplayBatch ReplayBuffer::Gather(const torch::Tensor& rows) const {
   return b;
 }
 
-ReplayBatch ReplayBuffer::Sample(int64_t batch, Rng& rng) const {
+torch::Tensor ReplayBuffer::SampleRows(int64_t batch, Rng& rng) const {
   SEER_CHECK(size_ > 0) << "sampling from an empty replay buffer";
   auto rows = torch::empty({batch}, torch::kLong);
   int64_t* r = rows.data_ptr<int64_t>();
   for (int64_t i = 0; i < batch; ++i) r[i] = static_cast<int64_t>(rng.Below(size_));
-  return Gather(rows);
+  return rows;
 }
 
-void ReplayBuffer::Relabel(
-    const std::function<void(const uint8_t*, const float*, int64_t, float*)>& fn, int64_t chunk) {
+ReplayBatch ReplayBuffer::Sample(int64_t batch, Rng& rng) const {
+  return Gather(SampleRows(batch, rng));
+}
+
+void ReplayBuffer::AddPending(const uint8_t* obs, const Action& action, float true_reward,
+                              const uint8_t* next_obs, bool terminated) {
+  SEER_CHECK(pending_ < capacity_) << "replay buffer: every row is pending";
+  Append(obs, action, 0.0f, true_reward, next_obs, terminated);
+  ++pending_;
+}
+
+bool ReplayBuffer::AnyPending(const torch::Tensor& rows) const {
+  if (pending_ == 0) return false;
+  // Row i is pending when it is among the newest `pending_`: (next_ − 1 − i) mod cap < pending_.
+  const int64_t* r = rows.data_ptr<int64_t>();
+  for (int64_t k = 0; k < rows.numel(); ++k) {
+    if ((next_ - 1 - r[k] + 2 * capacity_) % capacity_ < pending_) return true;
+  }
+  return false;
+}
+
+std::vector<int64_t> ReplayBuffer::ResolvePending(const RowsFn& fn) {
+  std::vector<int64_t> rows;
+  rows.reserve(pending_);
+  // The pending rows run from next_ − pending_ (mod cap) to next_ − 1: at most two runs.
+  int64_t first = (next_ - pending_ + capacity_) % capacity_, left = pending_;
+  const int64_t ob = layout_.obs_bytes();
+  while (left > 0) {
+    const int64_t n = std::min(left, capacity_ - first);
+    fn(first, obs_.data_ptr<uint8_t>() + first * ob,
+       act_.data_ptr<float>() + first * layout_.act_size, n, reward_.data_ptr<float>() + first);
+    for (int64_t i = 0; i < n; ++i) rows.push_back(first + i);
+    first = (first + n) % capacity_;
+    left -= n;
+  }
+  pending_ = 0;
+  return rows;
+}
+
+void ReplayBuffer::Relabel(const RowsFn& fn, int64_t chunk) {
+  SEER_CHECK(pending_ == 0) << "replay buffer: relabel with " << pending_
+                            << " pending rewards (resolve them first)";
   for (int64_t r = 0; r < size_; r += chunk) {
     const int64_t n = std::min(chunk, size_ - r);
-    fn(obs_.data_ptr<uint8_t>() + r * layout_.obs_bytes(),
+    fn(r, obs_.data_ptr<uint8_t>() + r * layout_.obs_bytes(),
        act_.data_ptr<float>() + r * layout_.act_size, n, reward_.data_ptr<float>() + r);
   }
 }
 
 std::vector<uint8_t> ReplayBuffer::Save() const {
+  SEER_CHECK(pending_ == 0) << "replay buffer: saving with " << pending_ << " pending rewards";
   ByteWriter w;
   w.Put(layout_);
   w.Put(capacity_);
@@ -91,6 +139,7 @@ std::vector<uint8_t> ReplayBuffer::Save() const {
 }
 
 void ReplayBuffer::Load(std::span<const uint8_t> data) {
+  pending_ = 0;  // a saved buffer holds none
   ByteReader r(data, "replay buffer");
   const auto layout = r.Get<StepLayout>();
   const auto capacity = r.Get<int64_t>();

@@ -43,12 +43,27 @@ class ReplayBuffer {
   int64_t newest() const { return (next_ + capacity_ - 1) % capacity_; }
 
   ReplayBatch Sample(int64_t batch, Rng& rng) const;
-  // A batch of the given rows.
+  // `batch` rows drawn uniformly (the draws Sample makes), and a batch of given rows.
+  torch::Tensor SampleRows(int64_t batch, Rng& rng) const;
   ReplayBatch Gather(const torch::Tensor& rows) const;
 
-  // Replaces the reward column: fn(obs_bytes, actions, n, out) over the stored rows, in chunks.
-  void Relabel(const std::function<void(const uint8_t*, const float*, int64_t, float*)>& fn,
-               int64_t chunk = 65536);
+  // Rows whose reward is computed late (r̂ of new transitions, in blocks; issue 17). A pending row
+  // holds reward 0 until ResolvePending writes it; pending rows are always the newest ones.
+  // AddPending is Add with the reward left pending; Add itself refuses while rows are pending.
+  void AddPending(const uint8_t* obs, const Action& action, float true_reward,
+                  const uint8_t* next_obs, bool terminated);
+  int64_t pending() const { return pending_; }
+  // Whether any of `rows` is pending.
+  bool AnyPending(const torch::Tensor& rows) const;
+  // fn(first_row, obs_bytes, actions, n, out) over the pending rows (contiguous runs of rows,
+  // oldest first), which then hold their rewards; returns those rows in the order they were
+  // added.
+  using RowsFn = std::function<void(int64_t, const uint8_t*, const float*, int64_t, float*)>;
+  std::vector<int64_t> ResolvePending(const RowsFn& fn);
+
+  // Replaces the reward column: fn(first_row, obs_bytes, actions, n, out) over the stored rows,
+  // in chunks. No row may be pending (resolve them first: their owner accounts for them).
+  void Relabel(const RowsFn& fn, int64_t chunk = 65536);
 
   // Raw stored observation rows (bytes) — kNN entropy and the graph read them.
   const torch::Tensor& obs_rows() const { return obs_; }
@@ -57,13 +72,17 @@ class ReplayBuffer {
   const torch::Tensor& rewards() const { return reward_; }
   const StepLayout& layout() const { return layout_; }
 
-  std::vector<uint8_t> Save() const;
+  std::vector<uint8_t> Save() const;  // refuses while rows are pending
   void Load(std::span<const uint8_t> data);
 
  private:
+  void Append(const uint8_t* obs, const Action& action, float reward, float true_reward,
+              const uint8_t* next_obs, bool terminated);
+
   StepLayout layout_;
   int64_t capacity_;
   int64_t size_ = 0, next_ = 0;
+  int64_t pending_ = 0;  // the newest rows whose reward is not written yet
   torch::Tensor obs_, next_obs_;  // [cap, obs_bytes] uint8
   torch::Tensor act_;             // [cap, act_size] float
   torch::Tensor reward_, true_reward_, not_done_;  // [cap] float

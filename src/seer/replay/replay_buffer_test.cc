@@ -36,12 +36,49 @@ TEST(ReplayBuffer, SamplingIsSeededAndRelabelReplacesRewards) {
   Rng r1(4), r2(4);
   EXPECT_TRUE(torch::equal(b.Sample(16, r1).index, b.Sample(16, r2).index));
   // Relabel: r̂ = first observation byte.
-  b.Relabel([](const uint8_t* obs, const float*, int64_t n, float* out) {
+  b.Relabel([](int64_t, const uint8_t* obs, const float*, int64_t n, float* out) {
     for (int64_t i = 0; i < n; ++i) out[i] = obs[i * 4];
   }, 7);
   const auto batch = b.Gather(torch::tensor({10, 49}, torch::kLong));
   EXPECT_EQ(batch.reward[0].item<float>(), 10.0f);
   EXPECT_EQ(batch.reward[1].item<float>(), 49.0f);
+}
+
+// Late rewards: pending rows are the newest, sampling sees whether a batch reaches one, and
+// resolving writes them (in two runs when they wrap around the ring) in the order they came.
+TEST(ReplayBuffer, PendingRewardsAreResolvedInOrder) {
+  ReplayBuffer b(kImage, 8);
+  auto add = [&](int i, bool pending) {
+    const uint8_t o[4] = {uint8_t(i), 1, 2, 3};
+    if (pending) {
+      b.AddPending(o, Action::Discrete(0), 0.0f, o, false);
+    } else {
+      b.Add(o, Action::Discrete(0), 100.0f + i, 0.0f, o, false);
+    }
+  };
+  for (int i = 0; i < 6; ++i) add(i, false);
+  for (int i = 6; i < 10; ++i) add(i, true);  // rows 6, 7, 0, 1
+  EXPECT_EQ(b.pending(), 4);
+  EXPECT_TRUE(b.AnyPending(torch::tensor({3, 0}, torch::kLong)));
+  EXPECT_FALSE(b.AnyPending(torch::tensor({2, 3, 4, 5}, torch::kLong)));
+  std::vector<std::pair<int64_t, int64_t>> runs;
+  const auto rows = b.ResolvePending([&](int64_t first, const uint8_t* obs, const float*,
+                                         int64_t n, float* out) {
+    runs.emplace_back(first, n);
+    for (int64_t i = 0; i < n; ++i) out[i] = 100.0f + obs[i * 4];
+  });
+  EXPECT_EQ(rows, (std::vector<int64_t>{6, 7, 0, 1}));
+  EXPECT_EQ(runs, (std::vector<std::pair<int64_t, int64_t>>{{6, 2}, {0, 2}}));
+  EXPECT_EQ(b.pending(), 0);
+  EXPECT_FALSE(b.AnyPending(torch::tensor({0, 1, 6, 7}, torch::kLong)));
+  const auto batch = b.Gather(torch::arange(8));
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(batch.reward[i].item<float>(), 100.0f + (i < 2 ? i + 8 : i));
+  // A checkpoint never holds pending rows, nor may a plain row or a relabel come after them.
+  add(10, true);
+  EXPECT_THROW(b.Save(), std::exception);
+  EXPECT_THROW(add(11, false), std::exception);
+  EXPECT_THROW(b.Relabel([](int64_t, const uint8_t*, const float*, int64_t, float*) {}),
+               std::exception);
 }
 
 TEST(ReplayBuffer, SaveLoadRoundTrip) {

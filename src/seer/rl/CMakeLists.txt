@@ -27,3 +27,13 @@ seer_test(rl_offline_test SOURCES iql_test.cc td3bc_test.cc LIBS seer_rl)
 if(TARGET rl_offline_test)
   target_precompile_headers(rl_offline_test REUSE_FROM seer_torch_pch)
 endif()
+
+# Offline SEER (Algorithm 2): the IQL backbone with Q_ξ, V_ξ and the η-weighted regularizer.
+add_library(seer_offline_seer offline_seer.cc)
+target_link_libraries(seer_offline_seer PUBLIC seer_rl seer_qhat_continuous)
+target_precompile_headers(seer_offline_seer REUSE_FROM seer_torch_pch)
+
+seer_test(rl_offline_seer_test SOURCES offline_seer_test.cc LIBS seer_offline_seer)
+if(TARGET rl_offline_seer_test)
+  target_precompile_headers(rl_offline_seer_test REUSE_FROM seer_torch_pch)
+endif()

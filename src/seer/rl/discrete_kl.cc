@@ -64,6 +64,11 @@ class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> 
         zr[a] = xr[a] * inv_t - mz + kOff[mr[a]];
         hr[a] = yr[a] * inv_t - mh + kOff[mr[a]];
       }
+      if (mz == kNegInf) {  // ∂A(s) empty: KL 0, no gradient (below)
+        std::fill(zr, zr + A, kNegInf);
+        std::fill(hr, hr + A, kNegInf);
+        continue;
+      }
       row_shift[b] = mz - mh;
     }
     auto grad = torch::empty({B, A});
@@ -127,6 +132,8 @@ class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> 
     return torch::full({}, static_cast<float>(kl_sum / static_cast<double>(n_valid)));
   }
 
+  // First-order only: the saved gradient is a constant, so a double backward through the KL
+  // would be zero (nothing takes one: MRN's virtual step differentiates the critic's TD loss).
   static tensor_list backward(AutogradContext* ctx, tensor_list grad_out) {
     const auto grad = ctx->get_saved_variables()[0];
     return {grad * grad_out[0], torch::Tensor(), torch::Tensor(), torch::Tensor(),

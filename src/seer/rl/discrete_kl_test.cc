@@ -62,10 +62,12 @@ TEST(DiscreteKl, FusedMatchesReference) {
       const auto x_ref = x.detach().clone().requires_grad_(true);
       const auto q_hat = torch::randn({B, A}) * 2;
       auto mask = torch::rand({B, A}) < 0.6;
-      mask.index_put_({torch::indexing::Slice(), 0}, true);  // ∂A(s) never empty here
+      mask.index_put_({torch::indexing::Slice(), 0}, true);  // ∂A(s) non-empty, but row 4's
       mask[3].fill_(false);
       mask[3][5] = true;                              // one recorded action: KL 0
-      const auto valid = torch::rand({B}) < 0.8;
+      mask[4].fill_(false);                           // none recorded: KL 0, no gradient
+      auto valid = torch::rand({B}) < 0.8;
+      valid[4] = true;
       const auto kl = DiscreteKl(x, q_hat, mask, valid, reverse, temperature);
       const auto kl_ref = DiscreteKlReference(x_ref, q_hat, mask, valid, reverse, temperature);
       EXPECT_NEAR(kl.item<double>(), kl_ref.item<double>(), 1e-5 * (1 + kl_ref.item<double>()));

@@ -80,7 +80,7 @@ Action IqlAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
   return Action::Continuous(act_buf_);
 }
 
-UpdateStats IqlAgent::Update(const ReplayBatch& b) {
+UpdateStats IqlAgent::Update(const ReplayBatch& b, const IqlActorTerm& extra) {
   UpdateStats s;
   // min_j Q̄_j(s, a) at the dataset action: the target of V and the advantage's first term.
   torch::Tensor q_bar;
@@ -110,10 +110,15 @@ UpdateStats IqlAgent::Update(const ReplayBatch& b) {
                               : config_.actor_lr;
   SetLearningRate(*actor_opt_, actor_lr, OptimizerKind::kAdam);
   const auto log_std = actor_->LogStd(config_.log_std_min, config_.log_std_max);
-  const auto log_prob = DiagonalGaussianLogProb(b.action, actor_->Mean(b.obs), log_std);
+  const auto mean = actor_->Mean(b.obs);
+  const auto log_prob = DiagonalGaussianLogProb(b.action, mean, log_std);
   const auto actor_loss = AwrActorLoss(log_prob, weights);
   actor_opt_->zero_grad();
-  actor_loss.backward();
+  if (extra) {
+    (actor_loss + extra(b, mean, log_std, log_prob, s)).backward();
+  } else {
+    actor_loss.backward();
+  }
   actor_opt_->step();
 
   // Q_1, Q_2: one-step TD toward r + γ V(s′) with the new V (eq. 6); then Q̄.
@@ -140,6 +145,11 @@ UpdateStats IqlAgent::Update(const ReplayBatch& b) {
   s["log_std"] = log_std.mean().item<double>();
   s["actor_lr"] = actor_lr;
   return s;
+}
+
+torch::Tensor IqlAgent::log_std() const {
+  torch::NoGradGuard ng;
+  return actor_->LogStd(config_.log_std_min, config_.log_std_max).clone();
 }
 
 void IqlAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {

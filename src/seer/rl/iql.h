@@ -14,6 +14,7 @@
 
 #include <torch/torch.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,6 +55,15 @@ class IqlActorImpl : public torch::nn::Module {
 };
 TORCH_MODULE(IqlActor);
 
+// An extra term of IQL's actor loss (offline SEER's regularizer, rl/offline_seer.h). Given the
+// batch, π's mean tanh(μ(s)) [B, A], its clipped log σ [A] and log π(a|s) of the batch's actions
+// [B] (all three differentiable in π's parameters), it returns a scalar that is added to L_π
+// before the actor's step, and may add its own statistics to `stats`.
+using IqlActorTerm =
+    std::function<torch::Tensor(const ReplayBatch& batch, const torch::Tensor& mean,
+                                const torch::Tensor& log_std, const torch::Tensor& log_prob,
+                                UpdateStats& stats)>;
+
 class IqlAgent : public Agent {
  public:
   // A continuous task's layout; networks drawn from `rng`.
@@ -64,11 +74,14 @@ class IqlAgent : public Agent {
   Action Act(const ObsView& obs, ActMode mode, Rng& rng) override;
   // One IQL update on a batch of dataset transitions (actions already clipped to ±(1 − 1e-5)).
   // Stats: value_loss, critic_loss, actor_loss, q (mean min Q̄), v, adv (mean Q̄ − V),
-  // weight (mean AWR weight), log_std (mean), actor_lr.
-  UpdateStats Update(const ReplayBatch& batch);
+  // weight (mean AWR weight), log_std (mean), actor_lr. `extra`, when given, is added to the
+  // actor's loss (actor_loss stays the AWR term alone); without it the update is plain IQL.
+  UpdateStats Update(const ReplayBatch& batch, const IqlActorTerm& extra = {});
   void Save(ArchiveWriter& archive, const std::string& prefix) const override;
   void Load(const ArchiveReader& archive, const std::string& prefix) override;
   int64_t updates() const { return updates_; }
+  // π's log σ clipped as the update uses it: [A], without gradient.
+  torch::Tensor log_std() const;
 
  private:
   StepLayout layout_;

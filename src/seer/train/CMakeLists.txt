@@ -1,10 +1,21 @@
 add_library(seer_train run_config.cc trainer.cc offline_data.cc offline_reward.cc offline_trainer.cc)
-target_link_libraries(seer_train PUBLIC seer_data seer_data_labels seer_rl seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_envs seer_core)
+target_link_libraries(seer_train PUBLIC seer_data seer_data_labels seer_rl seer_offline_seer seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_human_teacher seer_envs seer_core)
 target_precompile_headers(seer_train REUSE_FROM seer_torch_pch)
 
 seer_test(train_test SOURCES trainer_test.cc run_config_test.cc LIBS seer_train)
 if(TARGET train_test)
   target_precompile_headers(train_test REUSE_FROM seer_torch_pch)
+endif()
+# The trainer with a person as its teacher: a labeller thread answers through the label store.
+# Its sessions wait on wall-clock timeouts, so it runs alone (RUN_SERIAL), as the browser test.
+if(SEER_BUILD_TESTS)
+  add_executable(human_trainer_test human_trainer_test.cc)
+  target_link_libraries(human_trainer_test PRIVATE seer_train seer_human seer_test_main
+                        GTest::gtest)
+  target_precompile_headers(human_trainer_test REUSE_FROM seer_torch_pch)
+  gtest_discover_tests(human_trainer_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                  RUN_SERIAL TRUE)
 endif()
 include(entropy.cmake)
 

@@ -20,6 +20,7 @@
 #include "seer/envs/registry.h"
 #include "seer/report/report.h"
 #include "seer/rl/iql.h"
+#include "seer/rl/offline_seer.h"
 #include "seer/rl/td3bc.h"
 #include "seer/train/offline_data.h"
 #include "seer/train/trainer.h"
@@ -67,7 +68,7 @@ void CheckLabelsKey(const OfflineConfig& c) {
   if (!OfflineMethodUsesLabels(c.method) && !c.labels.empty()) {
     throw Error("config key 'labels': method '" + c.method +
                 "' trains on the dataset's true reward and takes no labels (labels=" + c.labels +
-                "); method=mr learns a reward from them");
+                "); methods mr and seer learn a reward from them");
   }
   // Only TD3+BC's actor normalises the states it acts on; any other learner would train on
   // normalised states and act on raw ones.
@@ -79,15 +80,17 @@ void CheckLabelsKey(const OfflineConfig& c) {
 
 }  // namespace
 
-bool OfflineMethodUsesLabels(const std::string& method) { return method == "mr"; }
+bool OfflineMethodUsesLabels(const std::string& method) {
+  return method == "mr" || method == "seer";
+}
 
 void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("task", &c.task, "registered continuous task whose env evaluates (seer env list)")
       .Choices(TaskNames());
   b.Add("dataset", &c.dataset, "D4RL-layout HDF5 file");
   b.Add("method", &c.method, "offline method (configs/offline/<method>.yaml)")
-      .Choices({"iql", "td3bc", "mr"});
-  b.Add("labels", &c.labels, "offline label file (method mr; seer dataset labels)");
+      .Choices({"iql", "td3bc", "mr", "seer"});
+  b.Add("labels", &c.labels, "offline label file (methods mr, seer; seer dataset labels)");
   b.Add("seed", &c.seed, "seed of every RNG of the run").Range(0, 9.0e15);
   b.Add("threads", &c.threads, "torch and OpenBLAS threads").Range(1, 256);
   b.Add("name", &c.name, "run name (empty: <date>-<time>_seed<seed>)");
@@ -161,6 +164,34 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("reward.queries", &c.reward.queries,
         "reward model: labels used, the file's last N (PT's rule); 0: all")
       .Range(0, 1e9);
+  b.Add("offline_seer.eta", &c.offline_seer.eta,
+        "offline SEER: weight eta of the regularizer toward exp(Q_xi / tau_reg) (0: off)")
+      .Range(0, 1e6);
+  b.Add("offline_seer.tau_reg", &c.offline_seer.tau_reg,
+        "offline SEER: temperature tau_reg of pi_hat ~ exp(Q_xi / tau_reg)")
+      .Range(1e-6, 1e6);
+  b.Add("offline_seer.reg", &c.offline_seer.reg,
+        "offline SEER: awr (forward KL on dataset actions) or reverse_kl (KL(pi || pi_hat) on "
+        "sampled actions)")
+      .Choices({"awr", "reverse_kl"});
+  b.Add("offline_seer.reg_max_weight", &c.offline_seer.reg_max_weight,
+        "offline SEER, awr: clip of exp((Q_xi - V_xi) / tau_reg)")
+      .Range(1e-6, 1e12);
+  b.Add("offline_seer.beta", &c.offline_seer.beta, "offline SEER: beta of T^beta (V_xi)")
+      .Range(1e-6, 1e6);
+  b.Add("offline_seer.max_z", &c.offline_seer.max_z,
+        "offline SEER: clip of z = (Q_xi - V_xi) / beta in the Gumbel loss")
+      .Range(1e-3, 100);
+  b.Add("offline_seer.hidden", &c.offline_seer.hidden, "offline SEER: Q_xi, V_xi hidden width")
+      .Range(1, 1e6);
+  b.Add("offline_seer.depth", &c.offline_seer.depth, "offline SEER: Q_xi, V_xi hidden layers")
+      .Range(1, 100);
+  b.Add("offline_seer.q_lr", &c.offline_seer.q_lr, "offline SEER: Q_xi Adam learning rate")
+      .Range(0, 1);
+  b.Add("offline_seer.v_lr", &c.offline_seer.v_lr, "offline SEER: V_xi Adam learning rate")
+      .Range(0, 1);
+  b.Add("offline_seer.tau", &c.offline_seer.tau, "offline SEER: Polyak rate of the V_xi target")
+      .Range(0, 1);
 }
 
 std::vector<std::string> OfflinePresets(const std::string& config_dir) {
@@ -217,6 +248,26 @@ OfflineConfig LoadOfflineConfig(const std::string& path) {
   return c;
 }
 
+std::string WithTrainSteps(const std::string& config_yaml, int64_t steps) {
+  // The resolved config again with train.steps replaced; the file's leading comment lines (the
+  // version and source it was written by) are kept above it.
+  OfflineConfig c;
+  ConfigBinder b;
+  Bind(b, c);
+  b.ApplyYamlText(config_yaml, "config.yaml");
+  b.Set("train.steps", std::to_string(steps), "--resume");
+  std::string header;
+  size_t at = 0;
+  while (at < config_yaml.size() && config_yaml[at] == '#') {
+    const size_t end = config_yaml.find('\n', at);
+    const size_t next = end == std::string::npos ? config_yaml.size() : end + 1;
+    header += config_yaml.substr(at, next - at);
+    at = next;
+  }
+  if (!header.empty() && header.back() != '\n') header += '\n';
+  return header + b.ToYaml();
+}
+
 // ---- The learning parts ---------------------------------------------------------------------
 
 struct OfflineTrainer::Parts {
@@ -251,11 +302,18 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
   }
   *layout = StepLayout::FromSpec(spec);
   Rng init = Rng(static_cast<uint64_t>(config.seed)).Derive("init");
+  IqlConfig iql = config.iql;
+  if (iql.schedule_steps == 0) iql.schedule_steps = config.train.steps;
   if (config.method == "iql" || config.method == "mr") {
-    IqlConfig c = config.iql;
-    if (c.schedule_steps == 0) c.schedule_steps = config.train.steps;
-    auto a = std::make_unique<IqlAgent>(*layout, c, init);
+    auto a = std::make_unique<IqlAgent>(*layout, iql, init);
     IqlAgent* p = a.get();
+    *update = [p](const ReplayBatch& b) { return p->Update(b); };
+    *agent = std::move(a);
+  } else if (config.method == "seer") {
+    // The backbone from "init" as IQL's (η = 0 is mr's run bit for bit), Q_ξ from its own stream.
+    Rng q_xi = Rng(static_cast<uint64_t>(config.seed)).Derive("q-xi-init");
+    auto a = std::make_unique<OfflineSeerAgent>(*layout, iql, config.offline_seer, init, q_xi);
+    OfflineSeerAgent* p = a.get();
     *update = [p](const ReplayBatch& b) { return p->Update(b); };
     *agent = std::move(a);
   } else if (config.method == "td3bc") {
@@ -265,7 +323,7 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
     *agent = std::move(a);
   } else {
     throw Error("config key 'method': unknown offline method '" + config.method +
-                "' (iql, td3bc, mr)");
+                "' (iql, td3bc, mr, seer)");
   }
 }
 
@@ -510,6 +568,7 @@ void OfflineTrainer::LoadCheckpoint(const ArchiveReader& a) {
 std::unique_ptr<OfflineTrainer> OfflineTrainer::Resume(RunDir run_dir,
                                                        std::optional<int64_t> new_steps) {
   OfflineConfig config = LoadOfflineConfig(run_dir.File("config.yaml"));
+  const int64_t saved_steps = config.train.steps;
   if (new_steps) config.train.steps = *new_steps;
   // The newest intact checkpoint (the damaged ones before it are named and set aside), then
   // the trainer (it reads the dataset), then the checkpoint into it.
@@ -520,6 +579,19 @@ std::unique_ptr<OfflineTrainer> OfflineTrainer::Resume(RunDir run_dir,
   t->run_dir_.emplace(std::move(run_dir));
   for (const auto& line : tried) t->Say("skipped checkpoint " + line);
   t->LoadCheckpoint(*archive);
+  if (config.train.steps < t->step_) {
+    throw Error("config key 'train.steps': " + std::to_string(config.train.steps) +
+                " is below the checkpoint's step " + std::to_string(t->step_));
+  }
+  if (config.train.steps != saved_steps) {
+    // Everything loaded: config.yaml now records the extended budget (the next checkpoint
+    // carries it too).
+    WriteFileAtomic(t->run_dir_->File("config.yaml"),
+                    WithTrainSteps(ReadTextFile(t->run_dir_->File("config.yaml")),
+                                   config.train.steps));
+    t->Say("train.steps " + std::to_string(saved_steps) + " -> " +
+           std::to_string(config.train.steps) + " (config.yaml updated)");
+  }
   t->OpenMetrics(t->step_);
   t->resumed_at_ = t->step_;
   t->Say("resumed from " + archive->path() + " at step " + std::to_string(t->step_));

@@ -14,7 +14,9 @@
 // task; for mr, a label file that is missing, of another dataset or malformed (data/labels.h),
 // and labels= given to a method that trains on the true reward. Methods: iql (rl/iql.h), td3bc
 // (rl/td3bc.h), mr (train/offline_reward.h, then IQL on the relabelled dataset: the reward model
-// is trained once in Start, before the first update, and saved in every checkpoint).
+// is trained once in Start, before the first update, and saved in every checkpoint), seer
+// (paper Algorithm 2: mr's reward model with label smoothing, then rl/offline_seer.h — Q_ξ, V_ξ
+// and the IQL backbone with η·L_reg in its actor loss — on the relabelled dataset).
 // docs/algorithms/offline.md has the details.
 #pragma once
 
@@ -27,6 +29,7 @@
 #include "seer/core/config.h"
 #include "seer/core/run_dir.h"
 #include "seer/rl/iql_config.h"
+#include "seer/rl/offline_seer_config.h"
 #include "seer/rl/td3bc_config.h"
 #include "seer/train/offline_reward.h"
 
@@ -53,8 +56,8 @@ struct OfflineDataConfig {
 struct OfflineConfig {
   std::string task = "gym-hopper";  // registered continuous task whose env evaluates the policy
   std::string dataset;              // D4RL-layout HDF5 file (required)
-  std::string method = "iql";       // iql | td3bc | mr (preset configs/offline/<method>.yaml)
-  std::string labels;               // offline label file (docs/formats.md; mr only, required)
+  std::string method = "iql";       // iql | td3bc | mr | seer (configs/offline/<method>.yaml)
+  std::string labels;               // offline label file (docs/formats.md; mr and seer, required)
   int64_t seed = 1;                 // seed of every RNG of the run
   int threads = 1;                  // torch + OpenBLAS threads
   std::string name;                 // run name; empty: <date>-<time>_seed<seed>
@@ -63,7 +66,8 @@ struct OfflineConfig {
   OfflineDataConfig data;
   IqlConfig iql;
   Td3BcConfig td3bc;
-  OfflineRewardConfig reward;       // mr's reward model
+  OfflineRewardConfig reward;       // mr's and seer's reward model
+  OfflineSeerConfig offline_seer;   // seer: Q_ξ, V_ξ and the regularizer (the backbone is iql.*)
 };
 
 // Methods that learn a reward from labels= (the others train on the dataset's true reward).
@@ -82,6 +86,9 @@ OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
                                    std::string* resolved_yaml = nullptr,
                                    std::string* described = nullptr);
 OfflineConfig LoadOfflineConfig(const std::string& path);
+// A resolved config.yaml's text with train.steps set to `steps` (its leading comment lines kept):
+// what a resume that extends the run writes back.
+std::string WithTrainSteps(const std::string& config_yaml, int64_t steps);
 
 // One evaluation of a policy.
 struct OfflineEval {
@@ -101,7 +108,9 @@ class OfflineTrainer {
   ~OfflineTrainer();
   void Start(RunDir run_dir, const std::string& resolved_yaml);
   // Resumes the run in `run_dir` from its newest intact checkpoint (damaged ones are renamed
-  // <name>.damaged and the next older is tried); the CSVs roll back to its step.
+  // <name>.damaged and the next older is tried); the CSVs roll back to its step. `new_steps`
+  // (a train.steps override) extends the run: config.yaml is rewritten with it (atomically,
+  // once the checkpoint has loaded), so the run directory records what the run trains to.
   static std::unique_ptr<OfflineTrainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps);
 
   Outcome Run();

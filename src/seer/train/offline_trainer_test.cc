@@ -263,6 +263,33 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_DOUBLE_EQ(mr.reward.heldout, 0.1);
   EXPECT_DOUBLE_EQ(mr.reward.label_smoothing, 0.0);
   EXPECT_TRUE(fs::path(mr.labels).is_absolute());
+  // seer: mr's model with SEER's λ = 0.05, the IQL backbone, Q_ξ with β = 6, η = 0.1, τ_reg = 1,
+  // the in-sample regularizer.
+  const auto seer =
+      ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=seer", "labels=l"});
+  EXPECT_DOUBLE_EQ(seer.reward.label_smoothing, 0.05);
+  EXPECT_DOUBLE_EQ(seer.data.reward_shift, 0.5);
+  EXPECT_DOUBLE_EQ(seer.iql.expectile, 0.7);
+  EXPECT_DOUBLE_EQ(seer.iql.temperature, 3.0);
+  EXPECT_DOUBLE_EQ(seer.offline_seer.eta, 0.1);
+  EXPECT_DOUBLE_EQ(seer.offline_seer.beta, 6.0);
+  EXPECT_DOUBLE_EQ(seer.offline_seer.tau_reg, 1.0);
+  EXPECT_EQ(seer.offline_seer.reg, "awr");
+  EXPECT_TRUE(fs::path(seer.labels).is_absolute());
+  try {
+    ComposeOfflineConfig(ConfigDir(), {"dataset=x", "method=seer", "labels=l",
+                                       "offline_seer.reg=forward"});
+    ADD_FAILURE() << "offline_seer.reg=forward accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("offline_seer.reg"), std::string::npos) << e.what();
+  }
+  try {
+    ComposeOfflineConfig(ConfigDir(), {"dataset=x", "method=seer"});
+    ADD_FAILURE() << "seer without labels accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("config key 'labels': required"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(OfflineReward, PearsonCorrelationOnHandComputedNumbers) {
@@ -319,6 +346,10 @@ TEST(OfflineTrainer, MrBadInputNamesTheKeyAndWritesNothing) {
   EXPECT_NE(e.find("'labels'"), std::string::npos) << e;
   EXPECT_NE(e.find(labels_a), std::string::npos) << e;
   EXPECT_NE(e.find("dataset_xxh64"), std::string::npos) << e;
+  // seer reads its labels the same way.
+  e = ErrorOf(With(base, {"method=seer", "dataset=" + b, "labels=" + labels_a}));
+  EXPECT_NE(e.find("'labels'"), std::string::npos) << e;
+  EXPECT_NE(e.find("dataset_xxh64"), std::string::npos) << e;
   // mr without labels=, and a missing label file.
   e = ErrorOf(With(base, {"method=mr", "dataset=" + a}));
   EXPECT_NE(e.find("config key 'labels': required"), std::string::npos) << e;
@@ -349,6 +380,12 @@ const std::vector<std::string> kSmallMr = {"method=mr",           "train.steps=4
                                            "data.reward_scale=20", "reward.members=2",
                                            "reward.hidden=16",     "reward.epochs=10",
                                            "reward.batch=16"};
+const std::vector<std::string> kSmallSeer = {"method=seer",          "train.steps=40",
+                                             "train.eval_every=10",  "train.eval_episodes=2",
+                                             "train.batch=32",       "iql.hidden=16",
+                                             "data.reward_scale=20", "reward.members=2",
+                                             "reward.hidden=16",     "reward.epochs=10",
+                                             "reward.batch=16",      "offline_seer.hidden=16"};
 const std::vector<std::string> kSmallTd3bc = {"method=td3bc", "train.steps=40",
                                               "train.eval_every=10", "train.eval_episodes=2",
                                               "train.batch=32", "td3bc.hidden=16"};
@@ -384,7 +421,7 @@ void ExpectResumeEqualsUninterrupted(const std::string& name, std::vector<std::s
   const auto root = Root("resume_" + name);
   const std::string data = WritePointMassDataset(root, 20, 0.5, 2);
   const std::string method = settings[0].substr(7);
-  if (method == "mr") {
+  if (OfflineMethodUsesLabels(method)) {
     settings.push_back("labels=" + WritePointMassLabels(root, data, 40, 2, false));
   }
   NewRun(root, data, "full", settings)->Run();
@@ -400,7 +437,7 @@ void ExpectResumeEqualsUninterrupted(const std::string& name, std::vector<std::s
   for (const char* f : {"eval.csv", "train.csv", "updates.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
   }
-  if (method == "mr") {
+  if (OfflineMethodUsesLabels(method)) {
     EXPECT_EQ(Read(base / "full/reward_model.csv"), Read(base / "cut/reward_model.csv"));
     EXPECT_NE(Read(base / "cut/log.txt").find("the run's reward model"), std::string::npos);
   }
@@ -416,6 +453,111 @@ TEST(OfflineTrainer, Td3BcResumeEqualsUninterrupted) {
 // dataset with the saved one: it never trains again.
 TEST(OfflineTrainer, MrResumeEqualsUninterrupted) {
   ExpectResumeEqualsUninterrupted("mr", kSmallMr);
+}
+
+// Offline SEER's checkpoints add Q_ξ, V_ξ, V̄_ξ, their optimizers and (reverse_kl) the noise
+// stream to mr's.
+TEST(OfflineTrainer, SeerResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("seer", kSmallSeer);
+}
+TEST(OfflineTrainer, SeerReverseKlResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("seer_reverse_kl",
+                                  With(kSmallSeer, {"offline_seer.reg=reverse_kl"}));
+}
+
+TEST(OfflineTrainer, SeerWritesCompleteRunDirectory) {
+  const auto root = Root("seer_complete");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 1);
+  const std::string labels = WritePointMassLabels(root, data, 50, 1, false);
+  for (const std::string reg : {"awr", "reverse_kl"}) {
+    auto t = NewRun(root, data, reg, With(kSmallSeer, {"labels=" + labels,
+                                                       "offline_seer.reg=" + reg}));
+    ASSERT_EQ(t->Run(), OfflineTrainer::Outcome::kFinished);
+    const fs::path dir = root / "runs/debug-pointmass/seer" / reg;
+    for (const char* f : {"config.yaml", "eval.csv", "train.csv", "updates.csv", "log.txt",
+                          "reward_model.csv", "random_baseline.csv", "checkpoints/LATEST"}) {
+      EXPECT_TRUE(fs::exists(dir / f)) << reg << " " << f;
+    }
+    EXPECT_NE(Read(dir / "config.yaml").find("label_smoothing: 0.05"), std::string::npos);
+    // IQL's statistics, Q_ξ's, the regularizer's and the policy's entropy.
+    const CsvTable updates = ReadCsv((dir / "updates.csv").string());
+    for (const char* k : {"value_loss", "critic_loss", "actor_loss", "weight", "xi_q_loss",
+                          "xi_v_loss", "xi_q_mean", "xi_v_mean", "reg_loss", "entropy"}) {
+      EXPECT_GE(updates.Column(k), 0) << reg << " " << k;
+    }
+    EXPECT_GE(updates.Column(reg == "awr" ? "reg_weight" : "kl"), 0) << reg;
+    const CsvTable eval = ReadCsv((dir / "eval.csv").string());
+    ASSERT_EQ(eval.rows.size(), 4u);
+    const auto report = EvaluateOfflineRun(dir.string(), 0);
+    EXPECT_EQ(report.step, 40);
+    EXPECT_EQ(report.eval.mean_return, eval.rows.back()[eval.Column("true_episode_reward")]);
+  }
+}
+
+// Without label smoothing and with η = 0, offline SEER is mr: the same reward model, the same
+// relabelled dataset, the same IQL updates (Q_ξ learns beside them and is never read).
+TEST(OfflineTrainer, SeerWithoutSmoothingAndRegularizerIsMrBitForBit) {
+  const auto root = Root("seer_is_mr");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 5);
+  const std::string labels = WritePointMassLabels(root, data, 50, 5, false);
+  NewRun(root, data, "r", With(kSmallMr, {"labels=" + labels}))->Run();
+  NewRun(root, data, "r", With(kSmallSeer, {"labels=" + labels, "reward.label_smoothing=0",
+                                            "offline_seer.eta=0"}))->Run();
+  const fs::path mr = root / "runs/debug-pointmass/mr/r";
+  const fs::path seer = root / "runs/debug-pointmass/seer/r";
+  for (const char* f : {"eval.csv", "train.csv", "reward_model.csv", "random_baseline.csv"}) {
+    EXPECT_EQ(Read(mr / f), Read(seer / f)) << f;
+  }
+  const CsvTable a = ReadCsv((mr / "updates.csv").string());
+  const CsvTable b = ReadCsv((seer / "updates.csv").string());
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (size_t c = 0; c < a.columns.size(); ++c) {
+    const int cb = b.Column(a.columns[c]);
+    ASSERT_GE(cb, 0) << a.columns[c];
+    for (size_t r = 0; r < a.rows.size(); ++r) {
+      EXPECT_EQ(a.rows[r][c], b.rows[r][cb]) << a.columns[c] << " row " << r;
+    }
+  }
+  // With λ = 0.05 the reward model differs, so the check above is not vacuous.
+  NewRun(root, data, "smoothed", With(kSmallSeer, {"labels=" + labels, "offline_seer.eta=0"}))
+      ->Run();
+  EXPECT_NE(Read(mr / "reward_model.csv"),
+            Read(root / "runs/debug-pointmass/seer/smoothed/reward_model.csv"));
+}
+
+// `--resume RUN train.steps=N` extends the run, and config.yaml says so: rewritten atomically
+// after the checkpoint has loaded, its header kept; a budget below the checkpoint's step is
+// refused and changes nothing.
+TEST(OfflineTrainer, ResumeWithMoreStepsRecordsThemInConfig) {
+  const auto root = Root("more_steps");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 6);
+  const fs::path dir = root / "runs/debug-pointmass/iql/r";
+  {
+    std::vector<std::string> o = {"task=debug-pointmass", "dataset=" + data,
+                                  "runs_dir=" + (root / "runs").string(), "name=r"};
+    o.insert(o.end(), kSmallIql.begin(), kSmallIql.end());
+    std::string yaml;
+    OfflineConfig c = ComposeOfflineConfig(ConfigDir(), o, &yaml);
+    OfflineTrainer t(c);
+    t.Start(RunDir::Create(c.runs_dir, c.task, c.method, c.name), "# written by a test\n" + yaml);
+    ASSERT_EQ(t.Run(), OfflineTrainer::Outcome::kFinished);
+  }
+  const std::string before = Read(dir / "config.yaml");
+  EXPECT_THROW(OfflineTrainer::Resume(RunDir::Open(dir.string()), 30), Error);
+  EXPECT_EQ(Read(dir / "config.yaml"), before);
+  auto r = OfflineTrainer::Resume(RunDir::Open(dir.string()), 60);
+  const std::string after = Read(dir / "config.yaml");
+  EXPECT_EQ(after.rfind("# written by a test\n", 0), 0u) << after;
+  EXPECT_EQ(LoadOfflineConfig((dir / "config.yaml").string()).train.steps, 60);
+  // Only train.steps changed; IQL's cosine length stays the run's first budget.
+  EXPECT_EQ(LoadOfflineConfig((dir / "config.yaml").string()).iql.schedule_steps, 40);
+  EXPECT_EQ(WithTrainSteps(before, 60), after);
+  ASSERT_EQ(r->Run(), OfflineTrainer::Outcome::kFinished);
+  EXPECT_EQ(r->step(), 60);
+  // A later resume without an override keeps the extended budget.
+  auto again = OfflineTrainer::Resume(RunDir::Open(dir.string()), std::nullopt);
+  EXPECT_EQ(again->config().train.steps, 60);
+  EXPECT_EQ(Read(dir / "config.yaml"), after);
 }
 
 TEST(OfflineTrainer, MrWritesCompleteRunDirectory) {
@@ -567,6 +709,46 @@ TEST(OfflineLearning, IqlBeatsCloningOnMixedQualityData) {
 }
 TEST(OfflineLearning, Td3BcBeatsCloningOnMixedQualityData) {
   ExpectBeatsCloning("td3bc", {"td3bc.hidden=64"});
+}
+
+// Offline SEER learns its reward from the labels: with oracle labels it must pick out the
+// expert's actions, with the same pairs' labels shuffled (a reward that knows nothing, r̂ nearly
+// constant) it cannot. Same dataset, scores and cloning baseline as above; 1000 pairs of
+// 10-transition segments as the reward model's accuracy test. The criterion, fixed before any
+// run: in 3 of 3 seeds oracle labels close ≥ 0.5 of the gap from cloning to the expert and at
+// least 0.25 more of it than shuffled labels.
+TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
+  int passed = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const auto root = Root("learn_seer" + std::to_string(seed));
+    const std::string data = WritePointMassDataset(root, 300, 0.3, 100 + seed);
+    const std::string s = "seed=" + std::to_string(seed);
+    const auto settings = With({"method=seer", s, "iql.hidden=64", "offline_seer.hidden=64",
+                                "data.reward_scale=20", "reward.hidden=32", "reward.epochs=50"},
+                               kLearn);
+    double g[2];
+    for (int shuffled = 0; shuffled < 2; ++shuffled) {
+      const std::string name = shuffled ? "shuffled" : "oracle";
+      const std::string labels =
+          WritePointMassLabels(root, data, 1000, 100 + seed, shuffled, name + ".labels");
+      g[shuffled] = FinalReturn(root, data, name, With(settings, {"labels=" + labels}));
+    }
+    const double clone = FinalReturn(root, data, "clone",
+                                     With({"method=iql", s, "iql.temperature=0", "iql.hidden=64",
+                                           "data.reward_scale=20"},
+                                          kLearn));
+    auto env = MakeEnv("debug-pointmass");
+    ExpertAgent expert;
+    Rng rng(0);
+    const double g_expert = Evaluate(*env, expert, 50, rng).mean_return;
+    const double oracle = (g[0] - clone) / (g_expert - clone);
+    const double shuffled = (g[1] - clone) / (g_expert - clone);
+    std::printf("seer seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
+                "cloning %.3f, expert %.3f\n",
+                seed, g[0], oracle, g[1], shuffled, clone, g_expert);
+    passed += oracle >= 0.5 && oracle - shuffled >= 0.25;
+  }
+  EXPECT_EQ(passed, 3) << "oracle labels beat shuffled ones in " << passed << " of 3 seeds";
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("train.progress_seconds", &c.train.progress_seconds,
         "seconds between progress lines when not on a terminal")
       .Range(0.1, 86400);
+  b.Add("train.late_rewards", &c.train.late_rewards,
+        "r-hat of new transitions in blocks when first needed (false: every step; same values)");
   b.Add("train.replay_capacity", &c.train.replay_capacity, "replay (and graph) capacity")
       .Range(1, 1.0e9);
   b.Add("train.value_states", &c.train.value_states,
@@ -76,7 +78,21 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("pref.reward_epochs", &c.pref.reward_epochs, "reward epochs per session").Range(1, 1e6);
   b.Add("pref.members", &c.pref.members, "reward ensemble size").Range(1, 100);
   b.Add("pref.reward_lr", &c.pref.reward_lr, "reward model learning rate").Range(1e-8, 1);
-  b.Add("pref.teacher", &c.pref.teacher, "scripted teacher").Choices(TeacherPresetNames());
+  std::vector<std::string> teachers = TeacherPresetNames();
+  teachers.push_back("human");
+  b.Add("pref.teacher", &c.pref.teacher, "scripted teacher, or human (seer label serve RUN_DIR)")
+      .Choices(teachers);
+  b.Add("pref.human_timeout", &c.pref.human_timeout,
+        "human: seconds a session stays open (0: no limit)")
+      .Range(0, 1e9);
+  b.Add("pref.human_gold_rate", &c.pref.human_gold_rate,
+        "human: share of a session's pairs repeating an earlier answered pair")
+      .Range(0, 0.5);
+  b.Add("pref.human_keep_stepping", &c.pref.human_keep_stepping,
+        "human: keep acting and updating while a session is open");
+  b.Add("pref.human_frame_size", &c.pref.human_frame_size,
+        "human: clip frame size (0: image tasks as they are, else 128)")
+      .Range(0, 4096);
   b.Add("pref.ties", &c.pref.ties, "label of exactly tied returns (B-Pref: first)")
       .Choices({"equal", "first"});
   b.Add("pref.reset_critic", &c.pref.reset_critic, "reset the critic after the first session");

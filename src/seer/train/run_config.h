@@ -22,6 +22,8 @@ struct TrainSchedule {
   int eval_episodes = 10;         // held-out episodes per evaluation (paper: 10)
   int checkpoint_keep = 2;        // newest checkpoints kept in checkpoints/
   double progress_seconds = 30;   // seconds between plain progress lines when not on a terminal
+  bool late_rewards = true;       // r̂ of new transitions computed in blocks when first needed
+                                  // (false: at every step; the same values, issue 17)
   int64_t replay_capacity = 1000000;  // transitions kept (paper: 1e6); the graph holds the same
   int64_t value_states = 10000;   // continuous SAC: visited states per value-accuracy check at
                                   // each evaluation (paper's value figure: 10,000); 0 = none
@@ -62,7 +64,15 @@ struct PrefConfig {
   int reward_epochs = 200;        // reward_update: epochs per session (paper: 200)
   int members = 3;                // reward ensemble size
   double reward_lr = 3e-4;        // reward model Adam learning rate
-  std::string teacher = "oracle"; // scripted teacher preset
+  std::string teacher = "oracle"; // scripted teacher preset, or human (the label store)
+  // pref.teacher=human (docs/human.md): a person answers at `seer label serve RUN_DIR`.
+  double human_timeout = 900;     // seconds a session stays open; its unanswered pairs are then
+                                  // withdrawn (not counted); 0: no limit
+  double human_gold_rate = 0.1;   // share of a session's pairs that repeat an earlier answered
+                                  // pair (consistency only, never trained on)
+  bool human_keep_stepping = false;  // act and update on the current reward while a session is
+                                     // open (false: the agent waits, as with a script)
+  int human_frame_size = 0;       // clip frame width = height (0: image tasks as they are, else 128)
   std::string ties = "equal";     // label of exactly equal returns: equal | first (B-Pref)
   bool reset_critic = true;       // PEBBLE's critic reset after the first session
   int reset_updates = 100;        // updates right after the reset (PEBBLE: 100)

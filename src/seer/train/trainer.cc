@@ -14,6 +14,7 @@
 #include "seer/core/fs.h"
 #include "seer/core/progress.h"
 #include "seer/envs/registry.h"
+#include "seer/human/human_teacher.h"
 #include "seer/pref/preference_loss.h"
 #include "seer/pref/reward_model.h"
 #include "seer/pref/surf.h"
@@ -37,6 +38,9 @@ std::atomic<int>& StopSignal() {
 
 namespace {
 
+// New transitions' r̂ wait in the replay at most this many steps (EnvStep).
+constexpr int64_t kMaxPendingRewards = 1024;
+
 // The agent at `step` as actors/step_<step>.ckpt with the run's config (train.actor_every;
 // seer dataset make builds its datasets from these).
 void SaveActor(const Agent& agent, const RunDir& dir, int64_t step) {
@@ -46,6 +50,9 @@ void SaveActor(const Agent& agent, const RunDir& dir, int64_t step) {
   agent.Save(a, "agent/");
   a.Save(dir.File("actors/step_" + std::to_string(step) + ".ckpt"));
 }
+
+// Keeping on stepping while a person answers, the store is looked at every this many steps.
+constexpr int64_t kPollEvery = 100;
 
 const std::vector<std::string> kTrainColumns = {
     "step",   "episode",        "episode_reward", "true_episode_reward", "episode_length",
@@ -89,8 +96,10 @@ struct Trainer::Parts {
   std::unique_ptr<EpisodeStore> episodes;
   std::unique_ptr<PreferenceDataset> dataset;
   std::unique_ptr<RewardEnsemble> reward_model;
-  std::unique_ptr<ScriptedTeacher> teacher;
+  std::unique_ptr<Teacher> teacher;  // a script, or a person through the label store
   std::unique_ptr<GraphMemory> graph;
+  // The graph's (s, a) of the replay's pending rows, in order (ResolvePendingRewards).
+  std::vector<uint32_t> pending_state_actions;
   std::unique_ptr<StateEntropyReward> entropy;  // unsupervised pre-training reward
   Rng rng[kNumStreams];
   std::vector<uint8_t> prev_obs;  // bytes of s_t while stepping to s_{t+1}
@@ -255,9 +264,26 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
     rc.label_smoothing = config_.pref.label_smoothing;
     rc.surf = config_.surf;
     p.reward_model = std::make_unique<RewardEnsemble>(p.layout, shape, rc, init);
-    TeacherConfig tc = TeacherPreset(config_.pref.teacher);
-    tc.ties_equal = config_.pref.ties == "equal";
-    p.teacher = std::make_unique<ScriptedTeacher>(tc);
+    if (config_.pref.teacher == "human") {
+      if (config_.surf.enabled) {
+        throw Error("config key 'pref.teacher': human feedback with SURF (surf.enabled) is not "
+                    "supported: SURF's windows around a segment need its episode, which may have "
+                    "left the episode store by the time a person answers");
+      }
+      HumanTeacherConfig h;
+      h.store_path = run_dir_.File("labels.sqlite");
+      h.task = config_.task;
+      h.seed = static_cast<uint64_t>(config_.seed);
+      h.timeout_s = config_.pref.human_timeout;
+      h.gold_rate = config_.pref.human_gold_rate;
+      h.frame_size = config_.pref.human_frame_size;
+      p.teacher = std::make_unique<HumanTeacher>(h, p.episodes.get(),
+                                                 [this](const std::string& l) { Say(l); });
+    } else {
+      TeacherConfig tc = TeacherPreset(config_.pref.teacher);
+      tc.ties_equal = config_.pref.ties == "equal";
+      p.teacher = std::make_unique<ScriptedSessions>(tc, &p.rng[kTeacher]);
+    }
     p.next_session_step = config_.train.seed_steps + config_.train.unsup_steps;
   }
   if (config_.surf.enabled && !config_.pref.enabled) {
@@ -316,6 +342,10 @@ void Trainer::RandomBaseline() {
 }
 
 Trainer::~Trainer() = default;
+
+const PreferenceDataset* Trainer::preference_dataset() const { return parts_->dataset.get(); }
+int64_t Trainer::total_feedback() const { return parts_->total_feedback; }
+int64_t Trainer::labeled_feedback() const { return parts_->labeled_feedback; }
 
 std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> new_steps) {
   RunConfig config = LoadResolvedConfig(run_dir.File("config.yaml"));
@@ -394,29 +424,40 @@ void Trainer::EnvStep() {
   ++episode_length_;
 
   // The reward the agent learns from: r̂(s, a) once a reward model is trained, else 0 until the
-  // first session relabels everything; the true reward for the true-reward methods.
+  // first session relabels everything; the true reward for the true-reward methods. r̂ of a new
+  // transition is computed late, in blocks (ResolvePendingRewards): the row is stored pending
+  // and gets its r̂ before anything reads it, the same bits as at once (RewardEnsemble::Predict
+  // evaluates every step at its replay row's place in fixed blocks).
   float r_learn = static_cast<float>(ts_.reward);
+  const bool pending = p.reward_model && p.reward_trained;
   if (p.reward_model) {
     r_learn = 0.0f;
-    if (p.reward_trained) {
-      const float act = static_cast<float>(action.index);
-      p.reward_model->Predict(p.prev_obs.data(),
-                              p.layout.num_actions > 0 ? &act : action.values.data(), 1, &r_learn);
-    }
     const ObsView prev{p.layout.obs_dtype, reinterpret_cast<const float*>(p.prev_obs.data()),
                        p.prev_obs.data(), p.layout.obs_size};
     p.episodes->AddStep(prev, action, ts_.reward);
   }
-  episode_reward_ += r_learn;
+  if (!pending) episode_reward_ += r_learn;  // a pending r̂ is added when it is computed
   true_episode_reward_ += ts_.reward;
   if (p.replay) {
-    p.replay->Add(p.prev_obs.data(), action, r_learn, static_cast<float>(ts_.reward),
-                  ts_.observation.bytes().data(), ts_.terminated);
+    if (pending) {
+      p.replay->AddPending(p.prev_obs.data(), action, static_cast<float>(ts_.reward),
+                           ts_.observation.bytes().data(), ts_.terminated);
+    } else {
+      p.replay->Add(p.prev_obs.data(), action, r_learn, static_cast<float>(ts_.reward),
+                    ts_.observation.bytes().data(), ts_.terminated);
+    }
   }
   if (p.graph) {
-    p.graph->Insert(p.prev_obs, action.index, r_learn, ts_.observation.bytes(), ts_.terminated);
+    const uint32_t sa =
+        p.graph->Insert(p.prev_obs, action.index, r_learn, ts_.observation.bytes(), ts_.terminated);
+    if (pending) p.pending_state_actions.push_back(sa);
+  }
+  if (pending && (!config_.train.late_rewards ||
+                  p.replay->pending() >= std::min(kMaxPendingRewards, p.replay->capacity()))) {
+    ResolvePendingRewards();
   }
   if (ts_.done()) {
+    ResolvePendingRewards();  // the episode's r̂ sum, and the graph's sweep, need them all
     ++episode_;
     train_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_), episode_reward_,
                       true_episode_reward_, static_cast<double>(episode_length_),
@@ -432,6 +473,25 @@ void Trainer::EnvStep() {
   }
 }
 
+void Trainer::ResolvePendingRewards() {
+  Parts& p = *parts_;
+  if (!p.replay || p.replay->pending() == 0) return;
+  const auto rows = p.replay->ResolvePending(
+      [&](int64_t first_row, const uint8_t* obs, const float* act, int64_t n, float* out) {
+        p.reward_model->Predict(obs, act, n, out, first_row);
+      });
+  // In the order the steps came, as the per-step sum and the graph's r̂(s, a) = latest had them.
+  const float* r = p.replay->rewards().data_ptr<float>();
+  SEER_CHECK(!p.graph || p.pending_state_actions.size() == rows.size())
+      << "pending rewards: " << rows.size() << " replay rows but "
+      << p.pending_state_actions.size() << " graph state-actions";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    episode_reward_ += r[rows[i]];
+    if (p.graph) p.graph->SetReward(p.pending_state_actions[i], r[rows[i]]);
+  }
+  p.pending_state_actions.clear();
+}
+
 void Trainer::AddUpdateStat(const std::string& key, double value) {
   update_sums_[key] += value;
   ++update_stat_counts_[key];
@@ -439,7 +499,9 @@ void Trainer::AddUpdateStat(const std::string& key, double value) {
 
 void Trainer::UpdateAgent() {
   Parts& p = *parts_;
-  ReplayBatch batch = p.replay->Sample(config_.agent.batch, p.rng[kUpdate]);
+  const auto rows = p.replay->SampleRows(config_.agent.batch, p.rng[kUpdate]);
+  if (p.replay->AnyPending(rows)) ResolvePendingRewards();
+  ReplayBatch batch = p.replay->Gather(rows);
   const bool unsup = p.entropy && step_ < config_.train.seed_steps + config_.train.unsup_steps;
   if (unsup) {
     // PEBBLE's unsupervised phase: r_int(s) = distance to the k-th nearest stored state,
@@ -502,6 +564,7 @@ void Trainer::MetaStep(ReplayBatch& batch) {
   // The ordinary critic, actor and α steps follow on the same batch with the new r̂.
   Parts& p = *parts_;
   p.last_meta_step = step_;
+  ResolvePendingRewards();  // with the r̂ they were stored under, before ψ changes
   auto* critic = dynamic_cast<MetaCritic*>(p.agent.get());
   const auto& pc = config_.pref;
   const int64_t per_session = std::max<int64_t>(1, pc.budget / pc.sessions);
@@ -531,9 +594,10 @@ void Trainer::MetaStep(ReplayBatch& batch) {
   if (config_.mrn.outer_weight > 0) {
     p.reward_model->StepOnLoss(config_.mrn.outer_weight * outer);
     // The new r̂ everywhere it is held: the replay (this batch's rows included), the store.
-    p.replay->Relabel([&](const uint8_t* obs, const float* act, int64_t n, float* out) {
-      p.reward_model->Predict(obs, act, n, out);
-    });
+    p.replay->Relabel(
+        [&](int64_t first_row, const uint8_t* obs, const float* act, int64_t n, float* out) {
+          p.reward_model->Predict(obs, act, n, out, first_row);
+        });
     p.reward_model->Relabel(*p.episodes);
     batch.reward = p.replay->rewards().index_select(0, batch.index);
   }
@@ -589,12 +653,12 @@ bool Trainer::FeedbackDue() const {
 
 void Trainer::FeedbackSession() {
   Parts& p = *parts_;
-  const auto t0 = std::chrono::steady_clock::now();
+  session_start_ = std::chrono::steady_clock::now();
   const auto& pc = config_.pref;
   const bool first = sessions_done_ == 0;
   const int64_t H = pc.segment;
   // Thresholds from the last 10 episodes, then the queries.
-  p.teacher->SetThresholds(p.episodes->MeanRecentReturn(10), H, env_->spec().max_episode_steps);
+  p.teacher->BeginSession(p.episodes->MeanRecentReturn(10), H, env_->spec().max_episode_steps);
   const int64_t per_session = std::max<int64_t>(1, pc.budget / pc.sessions);
   QueryConfig q;
   q.sampling = first && pc.first_uniform ? QuerySampling::kUniform : ParseQuerySampling(pc.sampling);
@@ -608,9 +672,51 @@ void Trainer::FeedbackSession() {
       p.reward_model->PredictMembers(e.obs.data(), e.act.data(), e.length, e.r_hat.data());
     }
   }
-  const auto queries =
-      SelectQueries(*p.episodes, q, p.rng[kQuery], CachedScorer(*p.episodes, p.reward_model->members()));
-  auto labels = p.teacher->LabelPairs(queries, p.rng[kTeacher]);
+  const PairScorer scorer = CachedScorer(*p.episodes, p.reward_model->members());
+  FeedbackQueries asked;
+  asked.step = step_;
+  asked.pairs = SelectQueries(*p.episodes, q, p.rng[kQuery], scorer);
+  if (p.reward_trained) {  // the model's P(σ1 ≻ σ2): the ensemble mean (the page's agreement)
+    const PairProbabilities probs = scorer(asked.pairs);
+    for (int64_t i = 0; i < probs.pairs; ++i) {
+      double sum = 0;
+      for (int m = 0; m < probs.members; ++m) sum += probs.at(m, i);
+      asked.model_p.push_back(sum / probs.members);
+    }
+  }
+  session_sampling_ = QuerySamplingName(q.sampling);
+  p.next_session_step = step_ + pc.feedback_every;
+  // A script answers at once; a person's session is waited for here (blocking) or collected by
+  // Run when it has closed (human_keep_stepping).
+  p.teacher->Ask(asked);
+  const auto answers = p.teacher->Answers(!pc.human_keep_stepping,
+                                          [] { return StopSignal().load() == 0; });
+  if (answers) ApplyFeedback(*answers);
+}
+
+bool Trainer::CollectFeedback(bool wait) {
+  const auto answers =
+      parts_->teacher->Answers(wait, [] { return StopSignal().load() == 0; });
+  if (answers) ApplyFeedback(*answers);
+  return answers.has_value();
+}
+
+void Trainer::ApplyFeedback(const FeedbackAnswers& answers) {
+  // The answers become preference pairs exactly as a script's labels do; skips count toward
+  // total feedback, not labelled feedback; withdrawn pairs count for nothing.
+  Parts& p = *parts_;
+  ResolvePendingRewards();  // with the r̂ they were stored under, before the model is retrained
+  const auto& pc = config_.pref;
+  const bool first = sessions_done_ == 0;
+  const int64_t H = pc.segment;
+  const auto& queries = answers.pairs;
+  if (queries.empty()) {
+    Say("feedback session asked at step " + std::to_string(p.next_session_step - pc.feedback_every) +
+        ": no answers (" + std::to_string(answers.withdrawn) +
+        " pairs withdrawn); the budget is kept for later sessions");
+    return;
+  }
+  auto labels = answers.labels;
   if (pc.shuffle_labels) {  // negative control: the labels no longer belong to their pairs
     for (size_t i = labels.size(); i > 1; --i) {
       std::swap(labels[i - 1], labels[p.rng[kTeacher].Below(i)]);
@@ -654,9 +760,8 @@ void Trainer::FeedbackSession() {
     AddUpdateStat("surf_unlabeled_pairs", static_cast<double>(p.unlabeled->size()));
   }
   p.reward_trained = true;
-  const auto predict = [&](const uint8_t* obs, const float* act, int64_t n, float* out) {
-    p.reward_model->Predict(obs, act, n, out);
-  };
+  const auto predict = [&](int64_t first_row, const uint8_t* obs, const float* act, int64_t n,
+                           float* out) { p.reward_model->Predict(obs, act, n, out, first_row); };
   p.replay->Relabel(predict);
   p.reward_model->Relabel(*p.episodes);
   SweepResult sweep;
@@ -678,7 +783,6 @@ void Trainer::FeedbackSession() {
     heldout = p.reward_model->Accuracy(pairs, ScriptedTeacher(oracle).LabelPairs(pairs, p.rng[kHeldout]));
   }
   ++sessions_done_;
-  p.next_session_step = step_ + pc.feedback_every;
   const auto counts = p.dataset->LabelCounts();
   feedback_csv_.Write({static_cast<double>(step_), static_cast<double>(sessions_done_),
                        static_cast<double>(queries.size()), static_cast<double>(answered),
@@ -692,14 +796,20 @@ void Trainer::FeedbackSession() {
     p.learner->ResetCritic(p.rng[kReset]);
     for (int i = 0; i < pc.reset_updates && p.replay->size() > 0; ++i) UpdateAgent();
   }
-  char buf[256];
+  char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "feedback session %ld at step %ld: %zu queries (%s), %ld labels, %d epochs, "
                 "train accuracy %.3f, held-out %.3f, %.2f s",
-                sessions_done_, step_, queries.size(), QuerySamplingName(q.sampling), answered,
+                sessions_done_, step_, queries.size(), session_sampling_.c_str(), answered,
                 stats.epochs, stats.train_accuracy, heldout,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  Say(buf);
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_)
+                    .count());
+  std::string line = buf;
+  if (answers.withdrawn > 0 || answers.gold > 0) {
+    line += "; " + std::to_string(answers.withdrawn) + " withdrawn, " +
+            std::to_string(answers.gold) + " repeat answers (consistency only)";
+  }
+  Say(line);
 }
 
 void Trainer::ValueAccuracy(const EvalTrace& trace) {
@@ -840,6 +950,7 @@ void Trainer::ContinuousValueAccuracy() {
 }
 
 void Trainer::EvaluateNow() {
+  ResolvePendingRewards();  // the value accuracies read the graph and the replay
   Rng rng = EvalRng(config_.seed, step_);
   const EvalResult r = Evaluate(*eval_env_, *parts_->agent, config_.train.eval_episodes, rng);
   if (parts_->learner && parts_->layout.num_actions > 0) {
@@ -862,6 +973,7 @@ void Trainer::EvaluateNow() {
 }
 
 void Trainer::SaveCheckpoint() {
+  ResolvePendingRewards();  // a checkpoint holds every r̂ (the rows hold the same bits either way)
   const Parts& p = *parts_;
   ArchiveWriter a;
   a.PutText("config.yaml", ReadTextFile(run_dir_.File("config.yaml")));
@@ -889,6 +1001,11 @@ void Trainer::SaveCheckpoint() {
   if (p.reward_model) a.Put("reward_model", p.reward_model->Save());
   if (p.graph) a.Put("graph", p.graph->Save());
   if (p.q_xi) p.q_xi->Save(a, "q_xi/");
+  // A session still open with a person (absent for scripts: they answer at once).
+  if (p.teacher) {
+    auto t = p.teacher->SaveState();
+    if (!t.empty()) a.Put("teacher", std::move(t));
+  }
   if (config_.surf.enabled || config_.mrn.enabled) {
     ByteWriter m;
     m.Put(p.surf_rng.state());
@@ -957,6 +1074,11 @@ void Trainer::LoadCheckpoint(const ArchiveReader& a) {
   if (p.reward_model) p.reward_model->Load(a.Get("reward_model"));
   if (p.graph) p.graph->Load(a.Get("graph"));
   if (p.q_xi) p.q_xi->Load(a, "q_xi/");
+  if (p.teacher && a.Has("teacher")) {
+    p.teacher->LoadState(a.Get("teacher"), "checkpoint '" + path + "' entry 'teacher'");
+    session_sampling_ = "asked before the restart";
+    session_start_ = std::chrono::steady_clock::now();
+  }
   if (config_.surf.enabled || config_.mrn.enabled) {
     ByteReader m(a.Get("method_state"), "checkpoint '" + path + "' entry 'method_state'");
     p.surf_rng.set_state(m.Get<Rng::State>());
@@ -1031,8 +1153,24 @@ Trainer::Outcome Trainer::Run() {
           "; checkpoint written; continue with: seer train --resume " + run_dir_.path());
       return Outcome::kInterrupted;
     }
+    // A session still open with a person: blocking, the agent waits for it (a wait cut short by
+    // a stop goes back to the stop check); keeping on stepping, a cheap look every
+    // kPollEvery steps.
+    if (p.teacher && p.teacher->pending()) {
+      if (!config_.pref.human_keep_stepping) {
+        if (!CollectFeedback(true)) continue;
+      } else if (step_ % kPollEvery == 0) {
+        CollectFeedback(false);
+      }
+    }
     EnvStep();
-    if (FeedbackDue()) FeedbackSession();
+    if (FeedbackDue()) {
+      // The next session waits for the open one: the schedule stays at fixed steps.
+      if (p.teacher->pending()) CollectFeedback(true);
+      if (!p.teacher->pending() && FeedbackDue()) FeedbackSession();
+    }
+    // The last labels go into the last checkpoint.
+    if (step_ == total && p.teacher && p.teacher->pending()) CollectFeedback(true);
     if (p.learner && step_ >= config_.train.seed_steps &&
         step_ % config_.agent.update_every == 0 && p.replay->size() >= 1) {
       UpdateAgent();

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -29,6 +30,8 @@
 namespace seer {
 
 class ArchiveReader;
+class PreferenceDataset;
+struct FeedbackAnswers;
 struct ReplayBatch;
 
 // Set by SIGINT/SIGTERM handlers; the trainer checkpoints and stops at the next step.
@@ -76,6 +79,11 @@ class Trainer {
   std::optional<double> last_eval_return() const { return last_eval_return_; }
   // Testing seam: stop (checkpoint and return kInterrupted) as a signal would, at this step.
   void set_stop_at_step(int64_t step) { stop_at_step_ = step; }
+  // The labelled pairs learnt from (null without preference learning); for tests.
+  const PreferenceDataset* preference_dataset() const;
+  // Queries answered (labels and skips) and labels, as counted toward the budget.
+  int64_t total_feedback() const;
+  int64_t labeled_feedback() const;
 
  private:
   struct Parts;  // learning parts (torch), see trainer.cc
@@ -87,7 +95,16 @@ class Trainer {
   // MRN's bi-level reward step before the ordinary update of `batch` (its rewards renewed).
   void MetaStep(ReplayBatch& batch);
   void AddUpdateStat(const std::string& key, double value);
+  // Asks a session's queries (and applies the answers when they come at once or blocking).
   void FeedbackSession();
+  // Computes r̂ of the replay's pending rows (new transitions), in blocks; adds them to the
+  // episode's r̂ sum and gives them to the graph.
+  void ResolvePendingRewards();
+  // Takes the answers of the pending session (`wait`: blocks until it closes or a stop);
+  // true when they were applied.
+  bool CollectFeedback(bool wait);
+  // A session's answers into the preference dataset, then reward learning and relabeling.
+  void ApplyFeedback(const FeedbackAnswers& answers);
   void EvaluateNow();
   void ValueAccuracy(const EvalTrace& trace);
   // SAC's critic against the soft Monte-Carlo return its target estimates (continuous tasks).
@@ -125,6 +142,9 @@ class Trainer {
   TimeStep ts_;
   std::optional<double> last_eval_return_;
   int64_t sessions_done_ = 0;
+  // The session asked last, for its log line.
+  std::string session_sampling_;
+  std::chrono::steady_clock::time_point session_start_;
   std::optional<int64_t> stop_at_step_;
   std::vector<uint64_t> recent_seeds_;  // episode seeds of the last 10 training episodes
 };

@@ -334,6 +334,38 @@ TEST(Trainer, ContinuousSeerRegularizesOnlyAfterTheUnsupervisedPhase) {
   EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("entropy")]));
 }
 
+// r̂ of new transitions computed late, in blocks (the default), gives the same run, bit for bit,
+// as computing it at every step: discrete SEER (graph, DQN, Sokoban) and continuous SEER (SAC,
+// Q_ξ, point mass), each with reward learning in the middle of episodes.
+TEST(Trainer, LateRewardsEqualEveryStepRewards) {
+  const auto root = Root("late_rewards");
+  struct Case {
+    std::vector<std::string> config;
+    std::string task, method;
+  };
+  // The third: MRN (its relabels after meta steps) with a replay of 300 rows, so that pending
+  // rows wrap around the ring.
+  auto mrn = PointMassSeer("train.steps=1500");
+  for (auto& o : mrn) {
+    if (o == "method=seer") o = "method=mrn";
+    if (o == "train.replay_capacity=10000") o = "train.replay_capacity=300";
+  }
+  mrn.push_back("mrn.meta_steps=100");
+  const Case cases[] = {{kSmallSeer, "sokoban-push-5x5-1", "seer"},
+                        {PointMassSeer("train.steps=1500"), "debug-pointmass", "seer"},
+                        {mrn, "debug-pointmass", "mrn"}};
+  for (const Case& c : cases) {
+    auto every_step = c.config;
+    every_step.push_back("train.late_rewards=false");
+    NewRun(root, "late", c.config)->Run();
+    NewRun(root, "every", every_step)->Run();
+    const fs::path base = root / c.task / c.method;
+    for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "updates.csv"}) {
+      EXPECT_EQ(Read(base / "late" / f), Read(base / "every" / f)) << c.task << " " << f;
+    }
+  }
+}
+
 TEST(Trainer, AlphaTemperatureRegularizerNeedsSac) {
   const auto root = Root("tau_reg_alpha");
   auto cfg = PointMassSeer("method=seer-td3");
