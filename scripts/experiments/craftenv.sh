@@ -6,7 +6,7 @@
 # (see lib_runs.sh). Restart it at the start of every session. Only one driver runs at a time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-export PIN_COMMIT=217b12bdd60ea4d9f703c06aa8d3963f5606587d
+export PIN_COMMIT=ba6da47322632a078472251bdad9423c96272e20
 export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"
 exec 9> results/craftenv/.driver.lock
