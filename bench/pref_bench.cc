@@ -4,7 +4,8 @@
 //     the members' predictions cached by relabeling (what the trainer does) and recomputed;
 //   - relabeling 1M transitions with the 3-member ensemble (per member, and the mean through
 //     Predict's fixed blocks of 64 rows);
-//   - r̂ of new transitions: one step at a time and late, k steps per call (µs per step).
+//   - r̂ of new transitions: one step per call (k = 1, every step) and late, k steps per call
+//     (µs per step).
 // Each figure is printed with its achieved GFLOP/s and the ratio to a same-run matrix product of
 // the network's shapes (the arithmetic floor). Peer figures: shared/reference/performance.md.
 #include <benchmark/benchmark.h>
@@ -129,20 +130,6 @@ void BM_Relabel1M(benchmark::State& state) {
   Report(state, ForwardFlopsPerRow() * n * 3, 16384);
 }
 BENCHMARK(BM_Relabel1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
-
-void BM_RewardOneStep(benchmark::State& state) {
-  // r̂ of one new transition with the 3-member ensemble (every env step of a preference method).
-  SetThreads(bench::Threads());
-  Rng init(9);
-  RewardEnsemble model(kLayout, {kObs}, RewardModelConfig{}, init);
-  std::vector<float> obs(kObs, 0.5f), act(kAct, 0.1f);
-  float out = 0;
-  for (auto _ : state) {
-    model.Predict(reinterpret_cast<const uint8_t*>(obs.data()), act.data(), 1, &out);
-    benchmark::DoNotOptimize(out);
-  }
-}
-BENCHMARK(BM_RewardOneStep)->Unit(benchmark::kMicrosecond);
 
 // r̂ of new transitions computed late (the trainer's default, train.late_rewards): k steps at a
 // time, each at its own replay row's place (Predict's fixed blocks of 64 rows). range(0) = k:
