@@ -14,6 +14,24 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 option(SEER_BUILD_TESTS "Build the test suite" ON)
 option(SEER_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+# Reliability builds (docs/reliability.md). SEER_SANITIZE: everything with AddressSanitizer and
+# UndefinedBehaviorSanitizer (scripts/test.sh --sanitize). SEER_FUZZ: the fuzz targets with
+# libFuzzer, ASan and UBSan (clang; scripts/fuzz.sh).
+option(SEER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SEER_FUZZ "Build the fuzz targets with libFuzzer (needs clang)" OFF)
+if(SEER_SANITIZE OR SEER_FUZZ)
+  # Any finding stops the process (a test fails) instead of being printed and passed over.
+  set(SEER_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  add_compile_options(${SEER_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SEER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEER_FUZZ needs clang (scripts/fuzz.sh sets clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Torch REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -42,7 +60,10 @@ set(SEER_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/configs")
 configure_file(src/seer/version.h.in ${PROJECT_BINARY_DIR}/generated/seer/version.h @ONLY)
 
 # -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 
 # seer_test(NAME SOURCES... LIBS ...): a gtest binary registered with ctest.
 function(seer_test name)
@@ -76,6 +97,7 @@ add_subdirectory(src/seer/cli)
 if(SEER_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
 if(SEER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

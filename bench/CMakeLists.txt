@@ -35,3 +35,7 @@ target_precompile_headers(offline_bench REUSE_FROM seer_torch_pch)
 add_executable(discrete_bench discrete_bench.cc)
 target_link_libraries(discrete_bench PRIVATE seer_rl seer_envs benchmark::benchmark)
 target_precompile_headers(discrete_bench REUSE_FROM seer_torch_pch)
+
+# Reading a 1M-row D4RL-layout dataset: libhdf5 in a child process against in process.
+add_executable(data_bench data_bench.cc)
+target_link_libraries(data_bench PRIVATE seer_data benchmark::benchmark)

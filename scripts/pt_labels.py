@@ -94,8 +94,15 @@ def read_seer_labels(path):
     """The pairs of a seer label file: lists of start_1, start_2, label."""
     s1, s2, labels = [], [], []
     in_pairs = False
-    with open(path) as f:
-        for n, line in enumerate(f, 1):
+    try:
+        with open(path, "rb") as f:
+            text = f.read().decode("utf-8")
+    except OSError as e:
+        sys.exit(f"{path}: cannot read ({e.strerror})")
+    except UnicodeDecodeError as e:
+        sys.exit(f"{path}: not a seer label file (not UTF-8 text: {e.reason} at byte {e.start})")
+    if True:
+        for n, line in enumerate(text.splitlines(), 1):
             line = line.strip()
             if not line or line.startswith("#"):
                 continue
@@ -107,7 +114,14 @@ def read_seer_labels(path):
             parts = line.split()
             if len(parts) != 3:
                 sys.exit(f"{path} line {n}: expected 'start_1 start_2 label', got '{line}'")
-            a, b, c = (int(x) for x in parts)
+            try:
+                a, b, c = (int(x) for x in parts)
+            except ValueError:
+                sys.exit(f"{path} line {n}: expected three integers, got '{line}'")
+            if not (0 <= a < 2**31 and 0 <= b < 2**31):
+                sys.exit(f"{path} line {n}: segment starts must be in [0, 2^31), got '{line}'")
+            if c not in (0, 1, -1):
+                sys.exit(f"{path} line {n}: label {c} is not PT's 0, 1 or -1")
             s1.append(a)
             s2.append(b)
             labels.append(c)

@@ -37,10 +37,11 @@ void ArchiveWriter::Save(const std::string& path) const {
   WriteFileAtomic(path, w.bytes());
 }
 
-ArchiveReader ArchiveReader::Load(const std::string& path) {
+ArchiveReader ArchiveReader::Load(const std::string& path) { return Parse(ReadFile(path), path); }
+
+ArchiveReader ArchiveReader::Parse(std::span<const uint8_t> data, const std::string& path) {
   ArchiveReader a;
   a.path_ = path;
-  const std::vector<uint8_t> data = ReadFile(path);
   ByteReader r(data, "checkpoint '" + path + "'");
   char magic[8];
   for (char& c : magic) c = r.Get<char>();

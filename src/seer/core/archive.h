@@ -29,6 +29,8 @@ class ArchiveWriter {
 class ArchiveReader {
  public:
   static ArchiveReader Load(const std::string& path);
+  // The same checks on bytes already in memory; `path` names them in errors.
+  static ArchiveReader Parse(std::span<const uint8_t> data, const std::string& path);
   bool Has(const std::string& name) const { return entries_.count(name) > 0; }
   // The data of entry `name`; throws seer::Error naming the file when it is missing.
   const std::vector<uint8_t>& Get(const std::string& name) const;

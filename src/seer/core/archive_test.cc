@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "seer/core/bytes.h"
 #include "seer/core/error.h"
 #include "seer/core/fs.h"
 
@@ -57,6 +58,41 @@ TEST(Archive, DetectsCorruptionAndTruncation) {
   WriteFileAtomic(path, std::string("hello world, not a checkpoint"));
   EXPECT_THROW(ArchiveReader::Load(path), Error);
   EXPECT_THROW(ArchiveReader::Load(TempPath("missing.ckpt")), Error);
+}
+
+}  // namespace
+}  // namespace seer
+
+namespace seer {
+namespace {
+
+// Parse reads bytes in memory with Load's checks (the checkpoint fuzz target's entry).
+TEST(Archive, ParseFromMemory) {
+  ArchiveWriter w;
+  w.PutText("format", "test 1");
+  const std::string path = TempPath("parse.ckpt");
+  w.Save(path);
+  const std::vector<uint8_t> bytes = ReadFile(path);
+  EXPECT_EQ(ArchiveReader::Parse(bytes, "mem").GetText("format"), "test 1");
+  std::vector<uint8_t> cut(bytes.begin(), bytes.end() - 1);
+  EXPECT_THROW(ArchiveReader::Parse(cut, "mem"), Error);
+  EXPECT_THROW(ArchiveReader::Parse({}, "mem"), Error);
+}
+
+// Found by fuzzing: a byte other than 0 or 1 read as a bool, and an empty vector (memcpy from
+// a null pointer), are clean errors or values, not undefined behaviour.
+TEST(ByteReader, BoolsAndEmptyVectors) {
+  ByteWriter w;
+  w.Put<uint8_t>(1);
+  w.Put<uint8_t>(2);
+  w.PutVector(std::vector<double>{});
+  const std::vector<uint8_t> data = w.Take();
+  ByteReader r(data, "test");
+  EXPECT_TRUE(r.Get<bool>());
+  EXPECT_THROW(r.Get<bool>(), Error);
+  ByteReader e(std::span<const uint8_t>(data).subspan(2), "test");
+  EXPECT_TRUE(e.GetVector<double>().empty());
+  EXPECT_TRUE(e.AtEnd());
 }
 
 }  // namespace

@@ -50,6 +50,12 @@ class ByteReader {
   template <typename T>
   T Get() {
     static_assert(std::is_trivially_copyable_v<T>);
+    if constexpr (std::is_same_v<T, bool>) {
+      // A byte other than 0 or 1 is no bool: copying it into one would be undefined.
+      const auto b = Get<uint8_t>();
+      if (b > 1) Fail();
+      return b == 1;
+    }
     Need(sizeof(T));
     T v;
     std::memcpy(&v, data_.data() + pos_, sizeof(T));
@@ -61,7 +67,7 @@ class ByteReader {
     const uint64_t n = Get<uint64_t>();
     if (n > (data_.size() - pos_) / sizeof(T)) Fail();
     std::vector<T> v(n);
-    std::memcpy(v.data(), data_.data() + pos_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), data_.data() + pos_, n * sizeof(T));  // not with nullptr
     pos_ += n * sizeof(T);
     return v;
   }

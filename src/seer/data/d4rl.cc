@@ -1,8 +1,13 @@
 #include "seer/data/d4rl.h"
 
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -10,6 +15,7 @@
 #include <sstream>
 #include <utility>
 
+#include "seer/core/bytes.h"
 #include "seer/core/error.h"
 #include "seer/core/fs.h"
 
@@ -159,8 +165,7 @@ class Reader {
     const size_t size = H5Tget_size(ftype.get());
     if (size != 4 && size != 8) Fail(spec.key, "dtype " + TypeText(ftype.get()) + " unsupported");
     if (type != nullptr) *type = size == 8 ? FloatType::kFloat64 : FloatType::kFloat32;
-    int64_t count = 1;
-    for (int64_t d : dims) count *= d;
+    const int64_t count = CheckedCount(ds.get(), spec.key, dims, size);
     const int64_t cols = spec.rank == 2 ? dims[1] : 1;
     auto non_finite = [&](int64_t i, double value) {
       std::ostringstream what;
@@ -198,7 +203,8 @@ class Reader {
   // Reads a bool column: numpy bool (HDF5 enum of int8) or a one-byte integer, values 0 or 1.
   void ReadBools(const ColumnSpec& spec, int64_t rows, std::vector<uint8_t>& out) const {
     Hid ds = Open(spec.key);
-    CheckShape(ds.get(), spec, rows);
+    const std::vector<int64_t> dims = CheckShape(ds.get(), spec, rows);
+    CheckedCount(ds.get(), spec.key, dims, 1);
     Hid ftype(H5Dget_type(ds.get()), H5Tclose);
     const H5T_class_t cls = H5Tget_class(ftype.get());
     if (!((cls == H5T_ENUM || cls == H5T_INTEGER) && H5Tget_size(ftype.get()) == 1)) {
@@ -237,8 +243,7 @@ class Reader {
     MetadataEntry e;
     e.name = name;
     e.shape = Dims(ds.get());
-    int64_t count = 1;
-    for (int64_t d : e.shape) count *= d;
+    const int64_t count = CheckedCount(ds.get(), key, e.shape, 8);
     Hid ftype(H5Dget_type(ds.get()), H5Tclose);
     switch (H5Tget_class(ftype.get())) {
       case H5T_STRING: {
@@ -301,6 +306,33 @@ class Reader {
     return dims;
   }
 
+  // The number of values of dataset `ds` of shape `dims`, checked before anything is allocated:
+  // the product must not overflow, and past 16 MB the file must store at least one byte per
+  // 2000 bytes of values (gzip compresses at most about 1000:1). A corrupt or hostile header
+  // that declares terabytes gets a clear error, not an allocation failure.
+  int64_t CheckedCount(hid_t ds, const std::string& key, const std::vector<int64_t>& dims,
+                       size_t value_bytes) const {
+    constexpr int64_t kMaxValues = int64_t{1} << 40;
+    int64_t count = 1;
+    for (int64_t d : dims) {
+      if (d < 0 || (d > 0 && count > kMaxValues / d)) {
+        Fail(key, "shape " + ShapeText(dims) + " is too large");
+      }
+      count *= d;
+    }
+    const double logical = static_cast<double>(count) * static_cast<double>(value_bytes);
+    if (logical > 16.0 * (1 << 20)) {
+      const double stored = static_cast<double>(H5Dget_storage_size(ds));
+      if (stored * 2000.0 < logical) {
+        std::ostringstream what;
+        what << "shape " << ShapeText(dims) << " needs " << logical << " bytes of values but the "
+             << "file stores only " << stored << " bytes of them (corrupt file?)";
+        Fail(key, what.str());
+      }
+    }
+    return count;
+  }
+
   std::string path_;
   Hid file_;
 };
@@ -316,7 +348,7 @@ const MetadataEntry* D4rlDataset::FindMetadata(const std::string& name) const {
 
 // ---- Reading -----------------------------------------------------------------------------------
 
-D4rlDataset ReadD4rl(const std::string& path) {
+D4rlDataset ReadD4rlHere(const std::string& path) {
   Reader r(path);
   // A file without D4RL's required keys is not a dataset of this layout at all.
   std::string missing;
@@ -375,6 +407,12 @@ void Validate(const D4rlDataset& d, const std::string& where) {
   if (d.rows < 0 || d.obs_dim < 1 || d.act_dim < 1) {
     throw Error(where + ": needs rows >= 0 and positive observation and action sizes");
   }
+  // Bounds that keep every product below int64's range (D4RL: 2M rows, sizes below 400).
+  constexpr int64_t kMaxRows = int64_t{1} << 36, kMaxSize = int64_t{1} << 20;
+  if (d.rows > kMaxRows || d.obs_dim > kMaxSize || d.act_dim > kMaxSize || d.nq < 0 ||
+      d.nq > kMaxSize || d.nv < 0 || d.nv > kMaxSize) {
+    throw Error(where + ": rows or column sizes out of range");
+  }
   auto floats = [&](const char* key, const std::vector<float>& v, int64_t cols, bool optional) {
     if (optional && v.empty()) return;
     if (static_cast<int64_t>(v.size()) != d.rows * cols) {
@@ -405,7 +443,12 @@ void Validate(const D4rlDataset& d, const std::string& where) {
   floats(kLogProbs.key, d.action_log_probs, 1, true);
   for (const MetadataEntry& e : d.metadata) {
     int64_t count = 1;
-    for (int64_t s : e.shape) count *= s;
+    for (int64_t s : e.shape) {
+      if (s < 0 || (s > 0 && count > (int64_t{1} << 40) / s)) {
+        fail("metadata/" + e.name, "shape out of range");
+      }
+      count *= s;
+    }
     const std::string key = "metadata/" + e.name;
     if (e.name.empty() || e.name.front() == '/' || e.name.back() == '/') fail(key, "bad name");
     if (e.kind == MetadataEntry::Kind::kString && !e.shape.empty()) fail(key, "strings are scalar");
@@ -578,7 +621,7 @@ std::vector<Trajectory> SplitTrajectories(const D4rlDataset& d) {
 
 // ---- Info --------------------------------------------------------------------------------------
 
-std::string DatasetInfo(const std::string& path) {
+std::string DatasetInfoHere(const std::string& path) {
   std::ostringstream out;
   out << "file: " << path << "\n";
   {
@@ -593,7 +636,7 @@ std::string DatasetInfo(const std::string& path) {
     }
   }
   // Then the dataset as seer reads it.
-  const D4rlDataset d = ReadD4rl(path);
+  const D4rlDataset d = ReadD4rlHere(path);
   const TransitionStore q = QLearningView(d);
   const std::vector<Trajectory> trajectories = SplitTrajectories(d);
   int64_t terminals = 0, timeouts = 0;
@@ -618,6 +661,173 @@ std::string DatasetInfo(const std::string& path) {
         << returns.back() << "\n";
   }
   return out.str();
+}
+
+// ---- Reading in a child process ------------------------------------------------------------
+//
+// libhdf5 1.10.8 (Debian's) has memory-safety bugs on corrupt files: fuzz_hdf5 found a heap
+// overflow in H5T_copy while H5Oopen decodes a damaged datatype message (docs/reliability.md).
+// seer cannot fix the library, so a file is decoded in a forked child, which reads it with
+// libhdf5, checks it as above, and sends the result back through a pipe. A crash there is a
+// seer::Error naming the file; libhdf5 never decodes a file in the caller's own memory. Costs a
+// fork and one copy of the data (about 0.1 s per 100 MB).
+
+namespace {
+
+void WriteAll(int fd, const uint8_t* p, size_t n) {
+  while (n > 0) {
+    const ssize_t k = ::write(fd, p, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) _exit(3);  // the parent is gone: nothing left to tell
+    p += k;
+    n -= static_cast<size_t>(k);
+  }
+}
+
+void PutDataset(ByteWriter& w, const D4rlDataset& d) {
+  w.Put<int64_t>(d.rows);
+  w.Put<int32_t>(d.obs_dim);
+  w.Put<int32_t>(d.act_dim);
+  w.Put<uint8_t>(d.float_type == FloatType::kFloat64);
+  w.PutVector(d.observations);
+  w.PutVector(d.actions);
+  w.PutVector(d.rewards);
+  w.PutVector(d.terminals);
+  w.PutVector(d.timeouts);
+  w.PutVector(d.next_observations);
+  w.Put<int32_t>(d.nq);
+  w.Put<int32_t>(d.nv);
+  w.PutVector(d.qpos);
+  w.PutVector(d.qvel);
+  w.PutVector(d.action_log_probs);
+  w.Put<uint64_t>(d.metadata.size());
+  for (const MetadataEntry& e : d.metadata) {
+    w.PutString(e.name);
+    w.Put<uint8_t>(static_cast<uint8_t>(e.kind));
+    w.PutVector(e.shape);
+    w.PutString(e.text);
+    w.PutVector(e.ints);
+    w.PutVector(e.floats);
+    w.Put<uint8_t>(e.float_type == FloatType::kFloat64);
+  }
+}
+
+D4rlDataset GetDataset(ByteReader& r) {
+  D4rlDataset d;
+  d.rows = r.Get<int64_t>();
+  d.obs_dim = r.Get<int32_t>();
+  d.act_dim = r.Get<int32_t>();
+  d.float_type = r.Get<bool>() ? FloatType::kFloat64 : FloatType::kFloat32;
+  d.observations = r.GetVector<float>();
+  d.actions = r.GetVector<float>();
+  d.rewards = r.GetVector<float>();
+  d.terminals = r.GetVector<uint8_t>();
+  d.timeouts = r.GetVector<uint8_t>();
+  d.next_observations = r.GetVector<float>();
+  d.nq = r.Get<int32_t>();
+  d.nv = r.Get<int32_t>();
+  d.qpos = r.GetVector<float>();
+  d.qvel = r.GetVector<float>();
+  d.action_log_probs = r.GetVector<float>();
+  const auto n = r.Get<uint64_t>();
+  for (uint64_t i = 0; i < n; ++i) {
+    MetadataEntry e;
+    e.name = r.GetString();
+    const auto kind = r.Get<uint8_t>();
+    if (kind > static_cast<uint8_t>(MetadataEntry::Kind::kFloat)) r.GetSpan(uint64_t(-1));
+    e.kind = static_cast<MetadataEntry::Kind>(kind);
+    e.shape = r.GetVector<int64_t>();
+    e.text = r.GetString();
+    e.ints = r.GetVector<int64_t>();
+    e.floats = r.GetVector<double>();
+    e.float_type = r.Get<bool>() ? FloatType::kFloat64 : FloatType::kFloat32;
+    d.metadata.push_back(std::move(e));
+  }
+  r.ExpectEnd();
+  return d;
+}
+
+// Runs `work` (which fills a ByteWriter, or throws seer::Error) in a forked child and returns
+// what it wrote. Message: one status byte (0 result, 1 error text), then the payload.
+std::vector<uint8_t> InChild(const std::string& path, const std::function<void(ByteWriter&)>& work) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw Error(path + ": cannot create a pipe to read the file");
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw Error(path + ": cannot fork to read the file");
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    ByteWriter w;
+    try {
+      w.Put<uint8_t>(0);
+      work(w);
+    } catch (const std::exception& e) {
+      w = ByteWriter();
+      w.Put<uint8_t>(1);
+      w.PutString(dynamic_cast<const Error*>(&e) ? e.what()
+                                                  : path + ": " + e.what() + " (reading the file)");
+    }
+    WriteAll(fds[1], w.bytes().data(), w.bytes().size());
+    ::close(fds[1]);
+    _exit(0);  // no atexit handlers, no destructors of the parent's objects
+  }
+  ::close(fds[1]);
+  std::vector<uint8_t> bytes;
+  std::vector<uint8_t> chunk(1 << 20);
+  while (true) {
+    const ssize_t k = ::read(fds[0], chunk.data(), chunk.size());
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) break;
+    bytes.insert(bytes.end(), chunk.begin(), chunk.begin() + k);
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status)) {
+    throw Error(path + ": the HDF5 library crashed reading this file (signal " +
+                std::to_string(WTERMSIG(status)) + "): it is corrupt or not a D4RL file");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.empty()) {
+    throw Error(path + ": reading the file failed (the reader exited with status " +
+                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  }
+  if (bytes[0] == 1) {
+    ByteReader r(std::span<const uint8_t>(bytes).subspan(1), path);
+    throw Error(r.GetString());
+  }
+  bytes.erase(bytes.begin());
+  return bytes;
+}
+
+}  // namespace
+
+D4rlDataset ReadD4rlInProcess(const std::string& path) { return ReadD4rlHere(path); }
+
+D4rlDataset ReadD4rl(const std::string& path) {
+  // Quick refusals need no child.
+  if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+  const std::vector<uint8_t> bytes =
+      InChild(path, [&](ByteWriter& w) { PutDataset(w, ReadD4rlHere(path)); });
+  ByteReader r(bytes, path + " (from its reader)");
+  D4rlDataset d = GetDataset(r);
+  // The child checked it; checked again here, so that nothing it sent is taken on trust.
+  Validate(d, path);
+  return d;
+}
+
+std::string DatasetInfo(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+  const std::vector<uint8_t> bytes =
+      InChild(path, [&](ByteWriter& w) { w.PutString(DatasetInfoHere(path)); });
+  ByteReader r(bytes, path + " (from its reader)");
+  std::string text = r.GetString();
+  r.ExpectEnd();
+  return text;
 }
 
 }  // namespace seer::data

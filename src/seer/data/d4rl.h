@@ -61,7 +61,12 @@ struct D4rlDataset {
 };
 
 // Reads a D4RL-layout file; throws seer::Error naming the file and the key on bad input.
+// libhdf5 decodes the file in a child process (docs/data.md, "Bad input"): a crash of the
+// library on a corrupt file is an error here, not a crash.
 D4rlDataset ReadD4rl(const std::string& path);
+// The same read, decoded in this process: for the benchmark of the child's cost only, never
+// for a file from elsewhere.
+D4rlDataset ReadD4rlInProcess(const std::string& path);
 
 struct WriteOptions {
   int gzip_level = 4;          // 0 writes contiguous, uncompressed datasets

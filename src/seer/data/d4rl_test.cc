@@ -279,3 +279,28 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace seer::data
+
+namespace seer::data {
+namespace {
+
+// A file that makes libhdf5 1.10.8 overflow a heap buffer (found by fuzz_hdf5; kept in
+// fuzz/regressions/hdf5/). It is decoded in a child process, so the caller gets a seer::Error
+// naming the file, whatever the library does in the child (crash, abort, garbage).
+TEST(D4rl, LibraryCrashOnACorruptFileIsAnError) {
+  const char* root = std::getenv("SEER_SOURCE_DIR");
+  const std::string path =
+      std::string(root != nullptr ? root : ".") + "/fuzz/regressions/hdf5/h5t_copy_heap_overflow";
+  try {
+    (void)ReadD4rl(path);
+    FAIL() << "read a corrupt file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)DatasetInfo(path), Error);
+  // The fixture still reads (the child's result arrives whole).
+  const D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
+  EXPECT_GT(d.rows, 0);
+}
+
+}  // namespace
+}  // namespace seer::data

@@ -142,7 +142,9 @@ HumanTeacher::~HumanTeacher() = default;
 std::vector<PairSpec> HumanTeacher::Publishable(const FeedbackQueries& queries) {
   // Swaps and gold draws from a stream of this session's step: nothing to checkpoint.
   Rng rng = Rng(config_.seed).Derive("human@" + std::to_string(queries.step));
-  const auto [w, h] = FrameSize(render_env_->spec(), config_.frame_size);
+  // Plain ints, not a structured binding: the lambda below captures them (clang 14 cannot).
+  const std::pair<int, int> size = FrameSize(render_env_->spec(), config_.frame_size);
+  const int w = size.first, h = size.second;
   const uint64_t first_id = episodes_->size() > 0 ? episodes_->episode(0).id : 0;
   const auto clip = [&](const Segment& s) {
     const uint64_t i = s.episode_id - first_id;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -205,9 +206,56 @@ bool IsLoopbackHost(const std::string& host) {
   return h == "localhost" || h == "::1" || h == "[::1]" || h.rfind("127.", 0) == 0;
 }
 
+namespace {
+
+// httplib's server with its one-request entry made reachable, for HandleRaw.
+class HttpServer : public httplib::Server {
+ public:
+  bool ProcessOne(httplib::Stream& stream) {
+    bool closed = false;
+    return process_request(stream, /*close_connection=*/true, closed, {});
+  }
+};
+
+// A connection in memory: reads the request bytes, collects the response bytes.
+class MemoryStream : public httplib::Stream {
+ public:
+  MemoryStream(const std::string& in, int local_port) : in_(in), local_port_(local_port) {}
+  bool is_readable() const override { return true; }
+  bool is_writable() const override { return true; }
+  ssize_t read(char* ptr, size_t size) override {
+    const size_t n = std::min(size, in_.size() - pos_);
+    std::memcpy(ptr, in_.data() + pos_, n);
+    pos_ += n;
+    return static_cast<ssize_t>(n);
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    out_.append(ptr, size);
+    return static_cast<ssize_t>(size);
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = "127.0.0.1";
+    port = 40000;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = "127.0.0.1";
+    port = local_port_;
+  }
+  socket_t socket() const override { return INVALID_SOCKET; }
+  const std::string& out() const { return out_; }
+
+ private:
+  const std::string& in_;
+  size_t pos_ = 0;
+  int local_port_;
+  std::string out_;
+};
+
+}  // namespace
+
 struct LabelServer::Impl {
   LabelServerOptions opt;
-  httplib::Server http;
+  HttpServer http;
   std::unique_ptr<LabelStore> store;
   int port = 0;
 
@@ -744,6 +792,12 @@ int LabelServer::Bind() {
 void LabelServer::Serve() { impl_->http.listen_after_bind(); }
 void LabelServer::Stop() { impl_->http.stop(); }
 int LabelServer::port() const { return impl_->port; }
+
+std::string LabelServer::HandleRaw(const std::string& request) {
+  MemoryStream stream(request, impl_->port);
+  impl_->http.ProcessOne(stream);
+  return stream.out();
+}
 
 std::string LabelServer::LoginUrl() const {
   const std::string host = impl_->opt.host.find(':') != std::string::npos &&

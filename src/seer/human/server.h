@@ -47,6 +47,10 @@ class LabelServer {
   void Stop();
   // The URL with the token, to be printed once: http://HOST:PORT/login?token=…
   std::string LoginUrl() const;
+  // Serves one request given as raw bytes, as if from 127.0.0.1 on a connection of its own, and
+  // returns the raw response (status line, headers, body). Every check a socket's request
+  // passes applies (Host, cookie, Origin, limits, rate). For the fuzz target (fuzz/) and tests.
+  std::string HandleRaw(const std::string& request);
   int port() const;
 
  private:

@@ -206,6 +206,35 @@ class ServerTest : public testing::Test {
   int port_ = 0;
 };
 
+// HandleRaw (the fuzz target's entry) answers as a socket does: the same checks, the same store.
+TEST_F(ServerTest, HandleRawAnswersAsASocket) {
+  Publish(2, /*clips=*/true);
+  StartServer();
+  const std::string host = "Host: " + Host() + "\r\n";
+  const std::string login = server_->HandleRaw(std::string("GET /login?token=") + kToken +
+                                               " HTTP/1.1\r\n" + host + "\r\n");
+  ASSERT_EQ(StatusOf(login), 303) << login;
+  const std::string set = HeaderOf(login, "Set-Cookie");
+  const std::string cookie = set.substr(set.find('=') + 1, 32);
+  // Without the cookie: refused; with it: the open session's first pair.
+  EXPECT_EQ(StatusOf(server_->HandleRaw("GET /api/next HTTP/1.1\r\n" + host + "\r\n")), 401);
+  const std::string next = server_->HandleRaw("GET /api/next HTTP/1.1\r\n" + host +
+                                              "Cookie: seer_session=" + cookie + "\r\n\r\n");
+  ASSERT_EQ(StatusOf(next), 200) << next;
+  EXPECT_NE(next.find("\"pair_id\":1"), std::string::npos) << next;
+  // A label through HandleRaw is in the store, and a socket's repeat of it is refused (409).
+  const std::string body = R"({"pair_id":1,"choice":"left"})";
+  const std::string post = "POST /api/label HTTP/1.1\r\n" + host + "Cookie: seer_session=" +
+                           cookie + "\r\nOrigin: " + Origin() +
+                           "\r\nContent-Type: application/json\r\nContent-Length: " +
+                           std::to_string(body.size()) + "\r\n\r\n" + body;
+  EXPECT_EQ(StatusOf(server_->HandleRaw(post)), 200);
+  EXPECT_EQ(StatusOf(Post("/api/label", body, cookie)), 409);
+  // A wrong Host is refused as on a socket; garbage gets a 400, not a crash.
+  EXPECT_EQ(StatusOf(server_->HandleRaw("GET / HTTP/1.1\r\nHost: evil.example\r\n\r\n")), 403);
+  EXPECT_EQ(StatusOf(server_->HandleRaw("\x01\x02 nonsense\r\n\r\n")), 400);
+}
+
 TEST_F(ServerTest, TokenAndComparison) {
   const std::string a = RandomToken(), b = RandomToken();
   EXPECT_EQ(a.size(), 32u);

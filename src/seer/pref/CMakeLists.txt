@@ -2,8 +2,13 @@
 add_library(seer_teacher teacher.cc)
 target_link_libraries(seer_teacher PUBLIC seer_replay)
 
-add_library(seer_pref dataset.cc query.cc preference_loss.cc reward_model.cc surf.cc surf_loss.cc)
-target_link_libraries(seer_pref PUBLIC seer_teacher seer_replay seer_replay_buffer seer_nn)
+# The labelled pairs and their file (torch-free: the checkpoint fuzz target reads it).
+add_library(seer_pref_dataset dataset.cc)
+target_link_libraries(seer_pref_dataset PUBLIC seer_replay)
+
+add_library(seer_pref query.cc preference_loss.cc reward_model.cc surf.cc surf_loss.cc)
+target_link_libraries(seer_pref PUBLIC seer_pref_dataset seer_teacher seer_replay seer_replay_buffer
+                      seer_nn)
 target_precompile_headers(seer_pref REUSE_FROM seer_torch_pch)
 
 seer_test(pref_test

@@ -165,9 +165,11 @@ void EpisodeStore::Load(std::span<const uint8_t> data) {
     e.act = r.GetVector<float>();
     e.reward = r.GetVector<float>();
     e.r_hat = r.GetVector<float>();
-    if (static_cast<int64_t>(e.obs.size()) != e.length * layout_.obs_bytes() ||
+    // The length first, against a size already read (so the products below cannot overflow).
+    if (e.length < 0 || static_cast<int64_t>(e.reward.size()) != e.length ||
+        static_cast<int64_t>(e.obs.size()) != e.length * layout_.obs_bytes() ||
         static_cast<int64_t>(e.act.size()) != e.length * layout_.act_size ||
-        static_cast<int64_t>(e.reward.size()) != e.length) {
+        (e.length == 0 ? !e.r_hat.empty() : e.r_hat.size() % e.length != 0)) {
       throw Error("episode store: episode " + std::to_string(i) + " is inconsistent");
     }
     eps.push_back(std::move(e));

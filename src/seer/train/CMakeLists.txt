@@ -1,5 +1,10 @@
-add_library(seer_train run_config.cc trainer.cc offline_data.cc offline_reward.cc offline_trainer.cc)
-target_link_libraries(seer_train PUBLIC seer_data seer_data_labels seer_rl seer_offline_seer seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_human_teacher seer_envs seer_core)
+# The run's configuration (presets, overrides, the resolved config.yaml): torch-free, so the
+# config fuzz target (fuzz/) builds without torch.
+add_library(seer_run_config run_config.cc)
+target_link_libraries(seer_run_config PUBLIC seer_envs seer_teacher seer_core)
+
+add_library(seer_train trainer.cc offline_data.cc offline_reward.cc offline_trainer.cc)
+target_link_libraries(seer_train PUBLIC seer_run_config seer_data seer_data_labels seer_rl seer_offline_seer seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_human_teacher seer_envs seer_core)
 target_precompile_headers(seer_train REUSE_FROM seer_torch_pch)
 
 seer_test(train_test SOURCES trainer_test.cc run_config_test.cc LIBS seer_train)
