@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The kill -9 campaign of docs/reliability.md (issue 24): SIGKILL at random moments of
-#   train   `seer train` (SEER on Sokoban Push-5x5-1; an evaluation and a checkpoint every 200
-#           steps, so that some kills land inside checkpoint writes), resumed each time with
+#   train   `seer train` (SEER on Sokoban Push-5x5-1; an evaluation and a checkpoint every 250
+#           steps; every other kill waits until a checkpoint is being written), resumed with
 #           `seer train --resume`; at the end its eval.csv, feedback.csv and values.csv must
 #           equal, byte for byte, those of the same run never killed;
 #   make    `seer dataset make --kind medium-replay` on a short SAC run (its resumable rerun to
@@ -33,12 +33,21 @@ fail=0
 failure() { echo "FAIL: $*" >&2; fail=1; }
 # A delay drawn uniformly in [lo, hi) seconds.
 delay() { awk -v s="$RANDOM$RANDOM" -v lo="$1" -v hi="$2" 'BEGIN { srand(s); printf "%.2f", lo + (hi - lo) * rand() }'; }
-# The step a run's checkpoints have reached (0 when none).
+# Files a write left half-done (the atomic writes' temp files) under a folder.
 tmp_left() { find "$1" -name '*.tmp' 2>/dev/null | wc -l; }
+# Waits (busy, at most `3` seconds) until a temp file of an atomic write exists under folder `2`
+# and then kills process `1`: a kill inside a write. Falls back to killing at the deadline.
+kill_in_write() {
+  local pid=$1 dir=$2 end=$((SECONDS + ${3:-20}))
+  while ((SECONDS < end)) && kill -0 "$pid" 2>/dev/null; do
+    if [[ -n $(find "$dir" -name '*.tmp' -print -quit 2>/dev/null) ]]; then break; fi
+  done
+  kill -9 "$pid" 2>/dev/null || true
+}
 
 # ---- train ---------------------------------------------------------------------------------
-train_args=(task=sokoban-push-5x5-1 method=seer seed=3 threads=1 train.steps=6000
-            train.seed_steps=500 train.eval_every=200 train.eval_episodes=2
+train_args=(task=sokoban-push-5x5-1 method=seer seed=3 threads=1 train.steps=15000
+            train.seed_steps=500 train.eval_every=250 train.eval_episodes=2
             train.checkpoint_keep=2 pref.feedback_every=1000 pref.budget=100
             train.progress_seconds=3600)
 "$seer" train "${train_args[@]}" runs_dir="$work/train" name=reference > "$work/train.ref.log" 2>&1
@@ -59,13 +68,19 @@ for ((k = 0; k <= train_kills; ++k)); do
     wait $pid || failure "train: the last run (no kill) exited with an error"
     break
   fi
-  sleep "$(delay 0.3 4)"
-  kill -9 $pid 2>/dev/null || true
+  # Every other kill waits for a checkpoint being written; the others come at random times.
+  if ((k % 2 == 1)); then
+    sleep "$(delay 0.2 1)"
+    kill_in_write $pid "$victim/checkpoints"
+  else
+    sleep "$(delay 0.3 4)"
+    kill -9 $pid 2>/dev/null || true
+  fi
   wait $pid 2>/dev/null || true
   n=$(tmp_left "$victim")
   ((n > 0)) && in_write=$((in_write + 1))
   # Ended before the kill: start the next one earlier, but keep the count of kills honest.
-  if [[ -f $victim/eval.csv ]] && tail -n 1 "$victim/eval.csv" | grep -q '^6000,'; then
+  if [[ -f $victim/eval.csv ]] && tail -n 1 "$victim/eval.csv" | grep -q "^15000,"; then
     failure "train: the run finished before kill $k (choose shorter delays)"
     break
   fi
@@ -98,8 +113,14 @@ for ((k = 0; k <= make_kills; ++k)); do
     wait $pid || failure "make: the last make (no kill) exited with an error"
     break
   fi
-  sleep "$(delay 0.2 3)"
-  kill -9 $pid 2>/dev/null && landed=$((landed + 1)) || true
+  # Every other kill waits for a write (the rerun's checkpoints, the returns cache, the HDF5).
+  if ((k % 2 == 1)); then
+    kill_in_write $pid "$work/make" 60
+    landed=$((landed + 1))
+  else
+    sleep "$(delay 0.2 3)"
+    kill -9 $pid 2>/dev/null && landed=$((landed + 1)) || true
+  fi
   wait $pid 2>/dev/null || true
   n=$(tmp_left "$work/make")
   ((n > 0)) && in_write=$((in_write + 1))
@@ -117,14 +138,14 @@ make_fail=$fail
 fail=0
 run=$work/serve/run
 mkdir -p "$run"
-"$fixture" publish "$run/labels.sqlite" --pairs 3000 --frames 2 --size 8 > /dev/null
+"$fixture" publish "$run/labels.sqlite" --pairs 10000 --frames 2 --size 8 > /dev/null
 acked=$work/serve/acked.txt
 : > "$acked"
 for ((k = 1; k <= serve_kills; ++k)); do
   log=$work/serve/serve.$k.log
   "$seer" label serve "$run" --port 0 --rate 100000 > "$log" 2>&1 &
   pid=$!
-  for ((i = 0; i < 200; ++i)); do grep -q 'login?token=' "$log" && break; sleep 0.05; done
+  for ((i = 0; i < 200; ++i)); do grep -qs "login?token=" "$log" && break; sleep 0.05; done
   url=$(grep -o 'http://[^ ]*login?token=[0-9a-f]*' "$log" | head -1)
   [[ -n $url ]] || { failure "serve: no login URL in $log"; kill -9 $pid; break; }
   /usr/bin/python3 "$here/kill_labeller.py" "$url" "$acked" --seconds 60 &

@@ -1,5 +1,9 @@
 #include "seer/core/run_dir.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
@@ -11,6 +15,25 @@
 namespace fs = std::filesystem;
 
 namespace seer {
+
+namespace {
+
+// Takes RUN/lock (flock, held until the process ends, released by the kernel even after
+// kill -9): one process at a time writes a run directory. Returns the descriptor.
+int LockRun(const std::string& path) {
+  const std::string lock = path + "/lock";
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot open '" + lock + "'");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw Error("run directory '" + path +
+                "' is in use by another seer process (it holds " + lock + "); wait for it to "
+                "stop, or stop it (Ctrl-C checkpoints), then resume");
+  }
+  return fd;
+}
+
+}  // namespace
 
 RunDir RunDir::Create(const std::string& root, const std::string& task, const std::string& method,
                       const std::string& name) {
@@ -29,12 +52,26 @@ RunDir RunDir::Create(const std::string& root, const std::string& task, const st
   if (ec) throw Error("cannot create run directory '" + p.string() + "': " + ec.message());
   RunDir r;
   r.path_ = p.string();
+  r.lock_fd_ = LockRun(r.path_);
   r.log_ = std::fopen(r.File("log.txt").c_str(), "w");
   if (!r.log_) throw Error("cannot create '" + r.File("log.txt") + "'");
   return r;
 }
 
 RunDir RunDir::Open(const std::string& path) {
+  RunDir r = Inspect(path);
+  r.lock_fd_ = LockRun(r.path_);
+  // A write killed half-way leaves its temp file; none is ever a checkpoint.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(r.checkpoint_dir(), ec)) {
+    if (e.path().extension() == ".tmp") fs::remove(e.path(), ec);
+  }
+  r.log_ = std::fopen(r.File("log.txt").c_str(), "a");
+  if (!r.log_) throw Error("cannot open '" + r.File("log.txt") + "'");
+  return r;
+}
+
+RunDir RunDir::Inspect(const std::string& path) {
   const fs::path p(path);
   if (!fs::is_directory(p)) throw Error("--resume: '" + path + "' is not a directory");
   for (const char* f : {"config.yaml", "train.csv", "eval.csv", "checkpoints"}) {
@@ -45,19 +82,23 @@ RunDir RunDir::Open(const std::string& path) {
   RunDir r;
   r.path_ = p.string();
   while (r.path_.size() > 1 && r.path_.back() == '/') r.path_.pop_back();
-  r.log_ = std::fopen(r.File("log.txt").c_str(), "a");
-  if (!r.log_) throw Error("cannot open '" + r.File("log.txt") + "'");
   return r;
 }
 
-RunDir::RunDir(RunDir&& o) noexcept : path_(std::move(o.path_)), log_(o.log_) { o.log_ = nullptr; }
+RunDir::RunDir(RunDir&& o) noexcept
+    : path_(std::move(o.path_)), log_(o.log_), lock_fd_(o.lock_fd_) {
+  o.log_ = nullptr;
+  o.lock_fd_ = -1;
+}
 RunDir& RunDir::operator=(RunDir&& o) noexcept {
   std::swap(path_, o.path_);
   std::swap(log_, o.log_);
+  std::swap(lock_fd_, o.lock_fd_);
   return *this;
 }
 RunDir::~RunDir() {
   if (log_) std::fclose(log_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 
 std::optional<std::string> RunDir::LatestCheckpoint() const {

@@ -22,7 +22,12 @@ class RunDir {
   static RunDir Create(const std::string& root, const std::string& task, const std::string& method,
                        const std::string& name);
   // Opens an existing run directory for resuming; throws seer::Error naming what is missing.
+  // Removes the temp files of writes that a kill cut short (checkpoints/*.tmp).
+  // Both take RUN/lock: a second process on the same run gets a seer::Error saying so.
   static RunDir Open(const std::string& path);
+  // The same checks, for reading only (its checkpoints, while another process may be writing
+  // it): no lock, no clean-up, no log.
+  static RunDir Inspect(const std::string& path);
 
   RunDir(RunDir&&) noexcept;
   RunDir& operator=(RunDir&&) noexcept;
@@ -61,6 +66,7 @@ class RunDir {
   RunDir() = default;
   std::string path_;
   std::FILE* log_ = nullptr;
+  int lock_fd_ = -1;  // RUN/lock, flock'ed while this object lives
 };
 
 // A default run name: <YYYYmmdd-HHMMSS>_seed<seed>.

@@ -491,7 +491,17 @@ class MemoryWriter {
     Hid space(dims.empty() ? H5Screate(H5S_SCALAR)
                            : H5Screate_simple(static_cast<int>(hdims.size()), hdims.data(), nullptr),
               H5Sclose);
+    // No creation times in object headers, so that the same data gives the same bytes.
     Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(dcpl.get(), 0);
+    for (size_t slash = key.find('/'); slash != std::string::npos; slash = key.find('/', slash + 1)) {
+      const std::string group = key.substr(0, slash);
+      if (H5Lexists(file_.get(), group.c_str(), H5P_DEFAULT) > 0) continue;
+      Hid gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+      H5Pset_obj_track_times(gcpl.get(), 0);
+      Hid g(H5Gcreate2(file_.get(), group.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+      if (!g.ok()) Fail(key, "cannot create the group '" + group + "'");
+    }
     if (chunked && options_.gzip_level > 0 && !dims.empty() && dims[0] > 0) {
       std::vector<hsize_t> chunk = hdims;
       chunk[0] = std::min<hsize_t>(hdims[0], std::max<int64_t>(1, options_.chunk_rows));

@@ -8,15 +8,18 @@
 
 #include <array>
 #include <cstdio>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <ostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "seer/core/error.h"
+#include "seer/core/fs.h"
 
 namespace seer::data {
 namespace {
@@ -189,6 +192,19 @@ TEST(D4rlTest, WrittenFileHasTheFixtureStructure) {
     }
     std::filesystem::remove(out);
   }
+}
+
+// Writing is reproducible: no creation times in object headers (HDF5's seconds clock would
+// otherwise make two writes a second apart differ), so equal data gives equal files.
+TEST(D4rlTest, SameDataGivesTheSameBytes) {
+  const D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
+  const std::string a = TempPath("same_a.hdf5"), b = TempPath("same_b.hdf5");
+  WriteD4rl(a, d);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  WriteD4rl(b, d);
+  EXPECT_EQ(ReadFile(a), ReadFile(b));
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
 }
 
 TEST(D4rlTest, WriteRejectsBadDataAndLeavesNoFile) {

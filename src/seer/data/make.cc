@@ -269,7 +269,7 @@ D4rlDataset MediumReplay(const std::string& run, const RunConfig& cfg, int64_t s
     }
   }
   // The rerun's last checkpoint holds every transition in its replay buffer, in order.
-  const auto latest = RunDir::Open(path).LatestCheckpoint();
+  const auto latest = RunDir::Inspect(path).LatestCheckpoint();
   if (!latest) throw Error(path + ": no checkpoint after the rerun");
   const ArchiveReader ckpt = ArchiveReader::Load(*latest);
   auto env = MakeGymEnv(cfg.task);

@@ -676,7 +676,7 @@ OfflineEvalReport EvaluateOfflineRun(const std::string& run_path, int episodes,
   if (!checkpoint.empty()) {
     report.checkpoint = checkpoint;
   } else {
-    const auto latest = RunDir::Open(run_path).LatestCheckpoint();
+    const auto latest = RunDir::Inspect(run_path).LatestCheckpoint();
     if (!latest) throw Error("'" + run_path + "': the run has no checkpoint yet");
     report.checkpoint = *latest;
   }

@@ -554,6 +554,7 @@ TEST(OfflineTrainer, ResumeWithMoreStepsRecordsThemInConfig) {
   EXPECT_EQ(WithTrainSteps(before, 60), after);
   ASSERT_EQ(r->Run(), OfflineTrainer::Outcome::kFinished);
   EXPECT_EQ(r->step(), 60);
+  r.reset();  // its run directory's lock goes with it (one writer per run)
   // A later resume without an override keeps the extended budget.
   auto again = OfflineTrainer::Resume(RunDir::Open(dir.string()), std::nullopt);
   EXPECT_EQ(again->config().train.steps, 60);
