@@ -1,5 +1,6 @@
 #include "seer/data/d4rl.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,11 +12,11 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <utility>
 
-#include "seer/core/bytes.h"
 #include "seer/core/error.h"
 #include "seer/core/fs.h"
 
@@ -680,88 +681,165 @@ std::string DatasetInfoHere(const std::string& path) {
 // seer cannot fix the library, so a file is decoded in a forked child, which reads it with
 // libhdf5, checks it as above, and sends the result back through a pipe. A crash there is a
 // seer::Error naming the file; libhdf5 never decodes a file in the caller's own memory. Costs a
-// fork and one copy of the data (about 0.1 s per 100 MB).
+// fork and one pass of the data through a pipe (bench/data_bench.cc: +0.5 s per 1M rows).
 
 namespace {
 
-void WriteAll(int fd, const uint8_t* p, size_t n) {
-  while (n > 0) {
-    const ssize_t k = ::write(fd, p, n);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) _exit(3);  // the parent is gone: nothing left to tell
-    p += k;
-    n -= static_cast<size_t>(k);
+// The child's side of the pipe: every value and vector written straight from memory.
+class PipeWriter {
+ public:
+  explicit PipeWriter(int fd) : fd_(fd) {}
+  void Bytes(const void* data, size_t n) {
+    const auto* p = static_cast<const uint8_t*>(data);
+    while (n > 0) {
+      const ssize_t k = ::write(fd_, p, n);
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) _exit(3);  // the parent is gone: nothing left to tell
+      p += k;
+      n -= static_cast<size_t>(k);
+    }
   }
-}
+  template <typename T>
+  void Put(const T& v) {
+    Bytes(&v, sizeof(T));
+  }
+  template <typename T>
+  void Vector(const std::vector<T>& v) {
+    Put<uint64_t>(v.size());
+    if (!v.empty()) Bytes(v.data(), v.size() * sizeof(T));
+  }
+  void String(const std::string& s) {
+    Put<uint64_t>(s.size());
+    Bytes(s.data(), s.size());
+  }
 
-void PutDataset(ByteWriter& w, const D4rlDataset& d) {
+ private:
+  int fd_;
+};
+
+// The parent's side: reads straight into the vectors; anything short or out of range is the
+// child's failure (it crashed mid-way, or sent garbage), reported by InChild.
+class PipeReader {
+ public:
+  explicit PipeReader(int fd) : fd_(fd) {}
+  struct Short {};  // thrown when the pipe ends early
+  void Bytes(void* data, size_t n) {
+    auto* p = static_cast<uint8_t*>(data);
+    while (n > 0) {
+      const ssize_t k = ::read(fd_, p, n);
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) throw Short{};
+      p += k;
+      n -= static_cast<size_t>(k);
+    }
+  }
+  template <typename T>
+  T Get() {
+    T v;
+    Bytes(&v, sizeof(T));
+    return v;
+  }
+  template <typename T>
+  std::vector<T> Vector() {
+    const auto n = Get<uint64_t>();
+    if (n > (uint64_t{1} << 36)) throw Short{};
+    std::vector<T> v(n);
+    if (n > 0) Bytes(v.data(), n * sizeof(T));
+    return v;
+  }
+  std::string String() {
+    const auto n = Get<uint64_t>();
+    if (n > (uint64_t{1} << 30)) throw Short{};
+    std::string s(n, '\0');
+    if (n > 0) Bytes(s.data(), n);
+    return s;
+  }
+  bool AtEnd() {
+    uint8_t b;
+    while (true) {
+      const ssize_t k = ::read(fd_, &b, 1);
+      if (k < 0 && errno == EINTR) continue;
+      return k == 0;
+    }
+  }
+
+ private:
+  int fd_;
+};
+
+void PutDataset(PipeWriter& w, const D4rlDataset& d) {
   w.Put<int64_t>(d.rows);
   w.Put<int32_t>(d.obs_dim);
   w.Put<int32_t>(d.act_dim);
   w.Put<uint8_t>(d.float_type == FloatType::kFloat64);
-  w.PutVector(d.observations);
-  w.PutVector(d.actions);
-  w.PutVector(d.rewards);
-  w.PutVector(d.terminals);
-  w.PutVector(d.timeouts);
-  w.PutVector(d.next_observations);
+  w.Vector(d.observations);
+  w.Vector(d.actions);
+  w.Vector(d.rewards);
+  w.Vector(d.terminals);
+  w.Vector(d.timeouts);
+  w.Vector(d.next_observations);
   w.Put<int32_t>(d.nq);
   w.Put<int32_t>(d.nv);
-  w.PutVector(d.qpos);
-  w.PutVector(d.qvel);
-  w.PutVector(d.action_log_probs);
+  w.Vector(d.qpos);
+  w.Vector(d.qvel);
+  w.Vector(d.action_log_probs);
   w.Put<uint64_t>(d.metadata.size());
   for (const MetadataEntry& e : d.metadata) {
-    w.PutString(e.name);
+    w.String(e.name);
     w.Put<uint8_t>(static_cast<uint8_t>(e.kind));
-    w.PutVector(e.shape);
-    w.PutString(e.text);
-    w.PutVector(e.ints);
-    w.PutVector(e.floats);
+    w.Vector(e.shape);
+    w.String(e.text);
+    w.Vector(e.ints);
+    w.Vector(e.floats);
     w.Put<uint8_t>(e.float_type == FloatType::kFloat64);
   }
 }
 
-D4rlDataset GetDataset(ByteReader& r) {
+D4rlDataset GetDataset(PipeReader& r) {
   D4rlDataset d;
   d.rows = r.Get<int64_t>();
   d.obs_dim = r.Get<int32_t>();
   d.act_dim = r.Get<int32_t>();
-  d.float_type = r.Get<bool>() ? FloatType::kFloat64 : FloatType::kFloat32;
-  d.observations = r.GetVector<float>();
-  d.actions = r.GetVector<float>();
-  d.rewards = r.GetVector<float>();
-  d.terminals = r.GetVector<uint8_t>();
-  d.timeouts = r.GetVector<uint8_t>();
-  d.next_observations = r.GetVector<float>();
+  d.float_type = r.Get<uint8_t>() == 1 ? FloatType::kFloat64 : FloatType::kFloat32;
+  d.observations = r.Vector<float>();
+  d.actions = r.Vector<float>();
+  d.rewards = r.Vector<float>();
+  d.terminals = r.Vector<uint8_t>();
+  d.timeouts = r.Vector<uint8_t>();
+  d.next_observations = r.Vector<float>();
   d.nq = r.Get<int32_t>();
   d.nv = r.Get<int32_t>();
-  d.qpos = r.GetVector<float>();
-  d.qvel = r.GetVector<float>();
-  d.action_log_probs = r.GetVector<float>();
+  d.qpos = r.Vector<float>();
+  d.qvel = r.Vector<float>();
+  d.action_log_probs = r.Vector<float>();
   const auto n = r.Get<uint64_t>();
+  if (n > 100000) throw PipeReader::Short{};
   for (uint64_t i = 0; i < n; ++i) {
     MetadataEntry e;
-    e.name = r.GetString();
+    e.name = r.String();
     const auto kind = r.Get<uint8_t>();
-    if (kind > static_cast<uint8_t>(MetadataEntry::Kind::kFloat)) r.GetSpan(uint64_t(-1));
+    if (kind > static_cast<uint8_t>(MetadataEntry::Kind::kFloat)) throw PipeReader::Short{};
     e.kind = static_cast<MetadataEntry::Kind>(kind);
-    e.shape = r.GetVector<int64_t>();
-    e.text = r.GetString();
-    e.ints = r.GetVector<int64_t>();
-    e.floats = r.GetVector<double>();
-    e.float_type = r.Get<bool>() ? FloatType::kFloat64 : FloatType::kFloat32;
+    e.shape = r.Vector<int64_t>();
+    e.text = r.String();
+    e.ints = r.Vector<int64_t>();
+    e.floats = r.Vector<double>();
+    e.float_type = r.Get<uint8_t>() == 1 ? FloatType::kFloat64 : FloatType::kFloat32;
     d.metadata.push_back(std::move(e));
   }
-  r.ExpectEnd();
   return d;
 }
 
-// Runs `work` (which fills a ByteWriter, or throws seer::Error) in a forked child and returns
-// what it wrote. Message: one status byte (0 result, 1 error text), then the payload.
-std::vector<uint8_t> InChild(const std::string& path, const std::function<void(ByteWriter&)>& work) {
+// Runs `work` in a forked child, which streams its result (`send`) through a pipe, and returns
+// what `receive` makes of it in the parent. Message: one status byte (0 result, 1 error text),
+// then the payload. A seer::Error of the child is rethrown here; its crash, an early end of the
+// pipe or trailing bytes are errors naming `path`.
+template <typename Result>
+Result InChild(const std::string& path, const std::function<void(PipeWriter&)>& send,
+               const std::function<Result(PipeReader&)>& receive) {
   int fds[2];
-  if (::pipe(fds) != 0) throw Error(path + ": cannot create a pipe to read the file");
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot create a pipe to read the file");
+  ::fcntl(fds[0], F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups for large datasets
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -771,47 +849,53 @@ std::vector<uint8_t> InChild(const std::string& path, const std::function<void(B
   }
   if (pid == 0) {
     ::close(fds[0]);
-    ByteWriter w;
+    PipeWriter w(fds[1]);
+    // The result is computed whole before anything is sent, so an error replaces it cleanly.
     try {
-      w.Put<uint8_t>(0);
-      work(w);
-    } catch (const std::exception& e) {
-      w = ByteWriter();
+      send(w);
+    } catch (const Error& e) {
       w.Put<uint8_t>(1);
-      w.PutString(dynamic_cast<const Error*>(&e) ? e.what()
-                                                  : path + ": " + e.what() + " (reading the file)");
+      w.String(e.what());
+    } catch (const std::exception& e) {
+      w.Put<uint8_t>(1);
+      w.String(path + ": " + e.what() + " (reading the file)");
     }
-    WriteAll(fds[1], w.bytes().data(), w.bytes().size());
     ::close(fds[1]);
     _exit(0);  // no atexit handlers, no destructors of the parent's objects
   }
   ::close(fds[1]);
-  std::vector<uint8_t> bytes;
-  std::vector<uint8_t> chunk(1 << 20);
-  while (true) {
-    const ssize_t k = ::read(fds[0], chunk.data(), chunk.size());
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) break;
-    bytes.insert(bytes.end(), chunk.begin(), chunk.begin() + k);
+  std::optional<Result> result;
+  std::string child_error;
+  bool short_read = false;
+  try {
+    PipeReader r(fds[0]);
+    const auto status = r.Get<uint8_t>();
+    if (status == 0) {
+      result = receive(r);
+      short_read = !r.AtEnd();
+    } else if (status == 1) {
+      child_error = r.String();
+    } else {
+      short_read = true;
+    }
+  } catch (const PipeReader::Short&) {
+    short_read = true;
   }
   ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  int wstatus = 0;
+  while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
   }
-  if (WIFSIGNALED(status)) {
+  if (WIFSIGNALED(wstatus)) {
     throw Error(path + ": the HDF5 library crashed reading this file (signal " +
-                std::to_string(WTERMSIG(status)) + "): it is corrupt or not a D4RL file");
+                std::to_string(WTERMSIG(wstatus)) + "): it is corrupt or not a D4RL file");
   }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.empty()) {
-    throw Error(path + ": reading the file failed (the reader exited with status " +
-                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0 || short_read) {
+    throw Error(path + ": reading the file failed (its reader exited with status " +
+                std::to_string(WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1) +
+                (short_read ? ", its result incomplete)" : ")"));
   }
-  if (bytes[0] == 1) {
-    ByteReader r(std::span<const uint8_t>(bytes).subspan(1), path);
-    throw Error(r.GetString());
-  }
-  bytes.erase(bytes.begin());
-  return bytes;
+  if (!child_error.empty()) throw Error(child_error);
+  return std::move(*result);
 }
 
 }  // namespace
@@ -821,10 +905,14 @@ D4rlDataset ReadD4rlInProcess(const std::string& path) { return ReadD4rlHere(pat
 D4rlDataset ReadD4rl(const std::string& path) {
   // Quick refusals need no child.
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
-  const std::vector<uint8_t> bytes =
-      InChild(path, [&](ByteWriter& w) { PutDataset(w, ReadD4rlHere(path)); });
-  ByteReader r(bytes, path + " (from its reader)");
-  D4rlDataset d = GetDataset(r);
+  D4rlDataset d = InChild<D4rlDataset>(
+      path,
+      [&](PipeWriter& w) {
+        const D4rlDataset read = ReadD4rlHere(path);
+        w.Put<uint8_t>(0);
+        PutDataset(w, read);
+      },
+      [](PipeReader& r) { return GetDataset(r); });
   // The child checked it; checked again here, so that nothing it sent is taken on trust.
   Validate(d, path);
   return d;
@@ -832,12 +920,14 @@ D4rlDataset ReadD4rl(const std::string& path) {
 
 std::string DatasetInfo(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
-  const std::vector<uint8_t> bytes =
-      InChild(path, [&](ByteWriter& w) { w.PutString(DatasetInfoHere(path)); });
-  ByteReader r(bytes, path + " (from its reader)");
-  std::string text = r.GetString();
-  r.ExpectEnd();
-  return text;
+  return InChild<std::string>(
+      path,
+      [&](PipeWriter& w) {
+        const std::string text = DatasetInfoHere(path);
+        w.Put<uint8_t>(0);
+        w.String(text);
+      },
+      [](PipeReader& r) { return r.String(); });
 }
 
 }  // namespace seer::data

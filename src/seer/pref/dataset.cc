@@ -95,8 +95,12 @@ void PreferenceDataset::Deserialize(std::span<const uint8_t> data, const std::st
   d.reward_ = r.GetVector<float>();
   d.label_ = r.GetVector<uint8_t>();
   r.ExpectEnd();
+  // The count first, against a size already read (so that the products below cannot overflow).
+  if (d.size_ < 0 || static_cast<int64_t>(d.label_.size()) != d.size_) {
+    throw Error(what + ": sizes are inconsistent");
+  }
   const int64_t rows = d.size_ * 2;
-  if (d.size_ < 0 || d.size_ > d.capacity_ || d.next_ < 0 || d.next_ >= d.capacity_ ||
+  if (d.size_ > d.capacity_ || d.next_ < 0 || d.next_ >= d.capacity_ ||
       static_cast<int64_t>(d.obs_.size()) != rows * H_ * layout_.obs_bytes() ||
       static_cast<int64_t>(d.act_.size()) != rows * H_ * layout_.act_size ||
       static_cast<int64_t>(d.mask_.size()) != rows * H_ ||
