@@ -64,9 +64,13 @@ def load(path):
 
 def to_text(args):
     f1, f2, fl = find_pt_files(args.pt_dir)
-    s1 = np.asarray(load(f1)).reshape(-1)
-    s2 = np.asarray(load(f2)).reshape(-1)
-    labels = np.asarray(load(fl)).reshape(-1)
+    arrays = []
+    for path in (f1, f2, fl):
+        try:
+            arrays.append(np.asarray(load(path)).reshape(-1))
+        except (ValueError, TypeError) as e:  # nested or ragged values: not PT's flat arrays
+            sys.exit(f"{path}: not a flat array of integers ({e})")
+    s1, s2, labels = arrays
     for path, a in ((f1, s1), (f2, s2), (fl, labels)):
         if not np.issubdtype(a.dtype, np.integer):
             sys.exit(f"{path}: dtype {a.dtype}, expected integers")
