@@ -42,4 +42,15 @@ inline data::D4rlDataset SmallDataset() {
   return d;
 }
 
+// The dataset above and its qlearning view, made once per process.
+struct DatasetFixture {
+  data::D4rlDataset dataset = SmallDataset();
+  data::TransitionStore view = data::QLearningView(dataset);
+};
+
+inline const DatasetFixture& GetDatasetFixture() {
+  static const DatasetFixture f;
+  return f;
+}
+
 }  // namespace seer::fuzz

@@ -10,19 +10,9 @@
 
 namespace {
 
-struct Fixture {
-  seer::data::D4rlDataset dataset = seer::fuzz::SmallDataset();
-  seer::data::TransitionStore view = seer::data::QLearningView(dataset);
-};
-
-const Fixture& Get() {
-  static const Fixture f;
-  return f;
-}
-
 void WriteSeeds(const std::string& dir) {
   using namespace seer::data;
-  const Fixture& f = Get();
+  const auto& f = seer::fuzz::GetDatasetFixture();
   int n = 0;
   for (const char* teacher : {"oracle", "mistake", "equal"}) {
     ScriptedLabelOptions o;
@@ -47,7 +37,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace seer;
-  const Fixture& f = Get();
+  const auto& f = seer::fuzz::GetDatasetFixture();
   fuzz::TempFile file({data, size}, ".labels");
   fuzz::Clean([&] {
     const data::OfflineLabels l = data::ParseLabels(file.path());

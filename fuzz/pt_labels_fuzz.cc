@@ -10,23 +10,9 @@
 #include "fuzz/fuzz_util.h"
 #include "seer/data/labels.h"
 
-namespace {
-
-struct Fixture {
-  seer::data::D4rlDataset dataset = seer::fuzz::SmallDataset();
-  seer::data::TransitionStore view = seer::data::QLearningView(dataset);
-};
-
-const Fixture& Get() {
-  static const Fixture f;
-  return f;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   if (const char* dir = std::getenv("SEER_FUZZ_WRITE_SEEDS")) {
-    const auto starts = seer::data::ValidSegmentStarts(Get().view, 10);
+    const auto starts = seer::data::ValidSegmentStarts(seer::fuzz::GetDatasetFixture().view, 10);
     {
       std::ofstream out(std::string(dir) + "/pt_0");
       out << "# source: fuzz seed\n";
@@ -43,7 +29,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace seer;
-  const Fixture& f = Get();
+  const auto& f = seer::fuzz::GetDatasetFixture();
   fuzz::TempFile file({data, size}, ".txt");
   for (const char* ties : {"equal", "first"}) {
     fuzz::Clean([&] {

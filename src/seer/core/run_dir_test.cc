@@ -20,17 +20,21 @@ fs::path Root(const std::string& name) {
   return p;
 }
 
+// A new run with the files Open looks for.
+RunDir MakeRun(const fs::path& root) {
+  RunDir a = RunDir::Create(root.string(), "task", "method", "run");
+  for (const char* f : {"config.yaml", "train.csv", "eval.csv"}) std::ofstream(a.File(f)) << "x\n";
+  return a;
+}
+
 // A second process (or object) on a run being written gets an error naming the run; the lock
 // goes with the first object. Inspect reads while the run is locked.
 TEST(RunDir, OneWriterAtATime) {
   const fs::path root = Root("lock");
   std::string path;
   {
-    RunDir a = RunDir::Create(root.string(), "task", "method", "run");
+    RunDir a = MakeRun(root);
     path = a.path();
-    std::ofstream(a.File("config.yaml")) << "x: 1\n";
-    std::ofstream(a.File("train.csv")) << "step\n";
-    std::ofstream(a.File("eval.csv")) << "step\n";
     try {
       RunDir b = RunDir::Open(path);
       FAIL() << "opened a run that another RunDir writes";
@@ -50,11 +54,8 @@ TEST(RunDir, OpenRemovesTempFilesOfKilledWrites) {
   const fs::path root = Root("tmp");
   std::string path;
   {
-    RunDir a = RunDir::Create(root.string(), "task", "method", "run");
+    RunDir a = MakeRun(root);
     path = a.path();
-    std::ofstream(a.File("config.yaml")) << "x: 1\n";
-    std::ofstream(a.File("train.csv")) << "step\n";
-    std::ofstream(a.File("eval.csv")) << "step\n";
     std::ofstream(a.checkpoint_dir() + "/step_100.ckpt") << "c";
     std::ofstream(a.checkpoint_dir() + "/step_200.ckpt.tmp") << "half";
   }
