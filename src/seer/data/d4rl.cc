@@ -2,12 +2,15 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -116,6 +119,7 @@ class Reader {
     if (H5Fis_hdf5(path_.c_str()) <= 0) throw Error(path_ + ": not an HDF5 file");
     file_ = Hid(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     if (!file_.ok()) throw Error(path_ + ": cannot open the HDF5 file");
+    file_bytes_ = static_cast<double>(std::filesystem::file_size(path_));
   }
 
   const std::string& path() const { return path_; }
@@ -309,8 +313,11 @@ class Reader {
 
   // The number of values of dataset `ds` of shape `dims`, checked before anything is allocated:
   // the product must not overflow, and past 16 MB the file must store at least one byte per
-  // 2000 bytes of values (gzip compresses at most about 1000:1). A corrupt or hostile header
-  // that declares terabytes gets a clear error, not an allocation failure.
+  // 2000 bytes of values (gzip compresses at most about 1000:1). The stored size is the
+  // dataset's own claim, so it counts only up to the file's size on disk: a corrupt layout
+  // message can claim gigabytes of storage in a 35 KB file (fuzz_hdf5 found one, which made
+  // the reader allocate and fill 3 GB of fill values). A corrupt or hostile header that
+  // declares terabytes gets a clear error, not an allocation failure.
   int64_t CheckedCount(hid_t ds, const std::string& key, const std::vector<int64_t>& dims,
                        size_t value_bytes) const {
     constexpr int64_t kMaxValues = int64_t{1} << 40;
@@ -323,7 +330,7 @@ class Reader {
     }
     const double logical = static_cast<double>(count) * static_cast<double>(value_bytes);
     if (logical > 16.0 * (1 << 20)) {
-      const double stored = static_cast<double>(H5Dget_storage_size(ds));
+      const double stored = std::min(static_cast<double>(H5Dget_storage_size(ds)), file_bytes_);
       if (stored * 2000.0 < logical) {
         std::ostringstream what;
         what << "shape " << ShapeText(dims) << " needs " << logical << " bytes of values but the "
@@ -336,6 +343,7 @@ class Reader {
 
   std::string path_;
   Hid file_;
+  double file_bytes_ = 0;  // the file's size on disk: no dataset stores more than this
 };
 
 }  // namespace
@@ -682,8 +690,28 @@ std::string DatasetInfoHere(const std::string& path) {
 // libhdf5, checks it as above, and sends the result back through a pipe. A crash there is a
 // seer::Error naming the file; libhdf5 never decodes a file in the caller's own memory. Costs a
 // fork and one pass of the data through a pipe (bench/data_bench.cc: +0.5 s per 1M rows).
+//
+// The child also runs under a deadline and a memory limit (ReaderLimits): fuzz_hdf5 found a
+// 35 KB file on which libhdf5 allocates and fills 3 GB while it reads one variable-length
+// string (a corrupt global heap), which takes 3 to 7 s, and longer under the sanitizers. No
+// check of seer's can see that before the library reads it; the limit makes the allocation
+// fail at once, and the deadline covers a library that loops (or a path that never answers,
+// such as a FIFO).
 
 namespace {
+
+// Waits until `fd` is readable or the deadline passes; false on the deadline.
+bool WaitReadable(int fd, std::chrono::steady_clock::time_point deadline) {
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{.fd = fd, .events = POLLIN, .revents = 0};
+    const int k = ::poll(&p, 1, static_cast<int>(std::min<int64_t>(left.count(), 1 << 30)));
+    if (k > 0) return true;
+    if (k < 0 && errno != EINTR) return true;  // let the read report it
+  }
+}
 
 // The child's side of the pipe: every value and vector written straight from memory.
 class PipeWriter {
@@ -721,11 +749,14 @@ class PipeWriter {
 // child's failure (it crashed mid-way, or sent garbage), reported by InChild.
 class PipeReader {
  public:
-  explicit PipeReader(int fd) : fd_(fd) {}
+  PipeReader(int fd, std::chrono::steady_clock::time_point deadline)
+      : fd_(fd), deadline_(deadline) {}
   struct Short {};  // thrown when the pipe ends early
+  struct Late {};   // thrown when the deadline passes first
   void Bytes(void* data, size_t n) {
     auto* p = static_cast<uint8_t*>(data);
     while (n > 0) {
+      if (!WaitReadable(fd_, deadline_)) throw Late{};
       const ssize_t k = ::read(fd_, p, n);
       if (k < 0 && errno == EINTR) continue;
       if (k <= 0) throw Short{};
@@ -757,6 +788,7 @@ class PipeReader {
   bool AtEnd() {
     uint8_t b;
     while (true) {
+      if (!WaitReadable(fd_, deadline_)) throw Late{};
       const ssize_t k = ::read(fd_, &b, 1);
       if (k < 0 && errno == EINTR) continue;
       return k == 0;
@@ -765,6 +797,7 @@ class PipeReader {
 
  private:
   int fd_;
+  std::chrono::steady_clock::time_point deadline_;
 };
 
 void PutDataset(PipeWriter& w, const D4rlDataset& d) {
@@ -834,9 +867,29 @@ D4rlDataset GetDataset(PipeReader& r) {
 // what `receive` makes of it in the parent. Message: one status byte (0 result, 1 error text),
 // then the payload. A seer::Error of the child is rethrown here; its crash, an early end of the
 // pipe or trailing bytes are errors naming `path`.
+// The data memory this process maps now (VmData of /proc/self/status), in bytes; 0 when unknown.
+int64_t DataMemoryNow() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return 0;
+  char line[256];
+  long long kb = 0;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    if (std::sscanf(line, "VmData: %lld kB", &kb) == 1) break;
+  }
+  std::fclose(f);
+  return static_cast<int64_t>(kb) * 1024;
+}
+
 template <typename Result>
-Result InChild(const std::string& path, const std::function<void(PipeWriter&)>& send,
+Result InChild(const std::string& path, const ReaderLimits& limits,
+               const std::function<void(PipeWriter&)>& send,
                const std::function<Result(PipeReader&)>& receive) {
+  // Measured before the fork, so that the child's limit counts only what it allocates itself.
+  const int64_t data_now = DataMemoryNow();
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(limits.seconds));
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot create a pipe to read the file");
   ::fcntl(fds[0], F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups for large datasets
@@ -849,10 +902,23 @@ Result InChild(const std::string& path, const std::function<void(PipeWriter&)>& 
   }
   if (pid == 0) {
     ::close(fds[0]);
+    if (data_now > 0 && limits.memory_bytes > 0) {
+      const rlim_t cap = static_cast<rlim_t>(data_now + limits.memory_bytes);
+      rlimit r{};
+      if (::getrlimit(RLIMIT_DATA, &r) == 0 && (r.rlim_max == RLIM_INFINITY || cap < r.rlim_max)) {
+        r.rlim_cur = cap;
+        ::setrlimit(RLIMIT_DATA, &r);
+      }
+    }
     PipeWriter w(fds[1]);
     // The result is computed whole before anything is sent, so an error replaces it cleanly.
     try {
       send(w);
+    } catch (const std::bad_alloc&) {
+      w.Put<uint8_t>(1);
+      w.String(path + ": reading the file needed more than " +
+               std::to_string(limits.memory_bytes >> 20) +
+               " MiB of memory, the reader's limit for a file of this size (corrupt file?)");
     } catch (const Error& e) {
       w.Put<uint8_t>(1);
       w.String(e.what());
@@ -867,8 +933,9 @@ Result InChild(const std::string& path, const std::function<void(PipeWriter&)>& 
   std::optional<Result> result;
   std::string child_error;
   bool short_read = false;
+  bool too_late = false;
   try {
-    PipeReader r(fds[0]);
+    PipeReader r(fds[0], deadline);
     const auto status = r.Get<uint8_t>();
     if (status == 0) {
       result = receive(r);
@@ -880,10 +947,19 @@ Result InChild(const std::string& path, const std::function<void(PipeWriter&)>& 
     }
   } catch (const PipeReader::Short&) {
     short_read = true;
+  } catch (const PipeReader::Late&) {
+    too_late = true;
+    ::kill(pid, SIGKILL);
   }
   ::close(fds[0]);
   int wstatus = 0;
   while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+  }
+  if (too_late) {
+    std::ostringstream what;
+    what << path << ": reading the file did not finish within " << limits.seconds
+         << " s (corrupt file, or not a regular file?); stopped";
+    throw Error(what.str());
   }
   if (WIFSIGNALED(wstatus)) {
     throw Error(path + ": the HDF5 library crashed reading this file (signal " +
@@ -902,11 +978,28 @@ Result InChild(const std::string& path, const std::function<void(PipeWriter&)>& 
 
 D4rlDataset ReadD4rlInProcess(const std::string& path) { return ReadD4rlHere(path); }
 
-D4rlDataset ReadD4rl(const std::string& path) {
+ReaderLimits DefaultReaderLimits(const std::string& path) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  const double size = ec ? 0.0 : static_cast<double>(bytes);
+  return {.seconds = 60.0 + size / (4 << 20),
+          .memory_bytes = (int64_t{512} << 20) + 64 * static_cast<int64_t>(size)};
+}
+
+namespace {
+ReaderLimits Complete(const std::string& path, ReaderLimits limits) {
+  const ReaderLimits d = DefaultReaderLimits(path);
+  if (limits.seconds <= 0) limits.seconds = d.seconds;
+  if (limits.memory_bytes <= 0) limits.memory_bytes = d.memory_bytes;
+  return limits;
+}
+}  // namespace
+
+D4rlDataset ReadD4rl(const std::string& path, ReaderLimits limits) {
   // Quick refusals need no child.
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
   D4rlDataset d = InChild<D4rlDataset>(
-      path,
+      path, Complete(path, limits),
       [&](PipeWriter& w) {
         const D4rlDataset read = ReadD4rlHere(path);
         w.Put<uint8_t>(0);
@@ -918,10 +1011,10 @@ D4rlDataset ReadD4rl(const std::string& path) {
   return d;
 }
 
-std::string DatasetInfo(const std::string& path) {
+std::string DatasetInfo(const std::string& path, ReaderLimits limits) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
   return InChild<std::string>(
-      path,
+      path, Complete(path, limits),
       [&](PipeWriter& w) {
         const std::string text = DatasetInfoHere(path);
         w.Put<uint8_t>(0);

@@ -60,10 +60,20 @@ struct D4rlDataset {
   const MetadataEntry* FindMetadata(const std::string& name) const;
 };
 
+// Bounds on the child process that decodes a file (below). Zero fields take the defaults
+// computed from the file's size: 60 s plus 1 s per 4 MB, and 512 MiB plus 64 bytes per byte of
+// the file above what the process uses already. A corrupt file that makes libhdf5 loop or
+// allocate gigabytes is then an error, not a hang.
+struct ReaderLimits {
+  double seconds = 0;        // wall-clock deadline of the child
+  int64_t memory_bytes = 0;  // more data memory than the caller has (RLIMIT_DATA)
+};
+ReaderLimits DefaultReaderLimits(const std::string& path);
+
 // Reads a D4RL-layout file; throws seer::Error naming the file and the key on bad input.
 // libhdf5 decodes the file in a child process (docs/data.md, "Bad input"): a crash of the
-// library on a corrupt file is an error here, not a crash.
-D4rlDataset ReadD4rl(const std::string& path);
+// library on a corrupt file, or a child past `limits`, is an error here, not a crash or hang.
+D4rlDataset ReadD4rl(const std::string& path, ReaderLimits limits = {});
 // The same read, decoded in this process: for the benchmark of the child's cost only, never
 // for a file from elsewhere.
 D4rlDataset ReadD4rlInProcess(const std::string& path);
@@ -135,6 +145,6 @@ std::vector<Trajectory> SplitTrajectories(const D4rlDataset& dataset);
 //
 // Every key of the file with its shape and dtype, then rows, transitions of the qlearning view,
 // trajectories, terminals, timeouts and the min / median / max trajectory return.
-std::string DatasetInfo(const std::string& path);
+std::string DatasetInfo(const std::string& path, ReaderLimits limits = {});
 
 }  // namespace seer::data

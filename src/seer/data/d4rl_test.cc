@@ -5,6 +5,9 @@
 #include "seer/data/d4rl.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -316,6 +319,93 @@ TEST(D4rl, LibraryCrashOnACorruptFileIsAnError) {
   // The fixture still reads (the child's result arrives whole).
   const D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
   EXPECT_GT(d.rows, 0);
+}
+
+}  // namespace
+}  // namespace seer::data
+
+namespace seer::data {
+namespace {
+
+std::string Regression(const std::string& name) {
+  const char* root = std::getenv("SEER_SOURCE_DIR");
+  return std::string(root != nullptr ? root : ".") + "/fuzz/regressions/hdf5/" + name;
+}
+
+// A 35 KB file on which libhdf5 allocates and fills 1.6 GB twice while it reads one string
+// (found by fuzz_hdf5 as a 10 s timeout; fuzz/regressions/hdf5/). Without a memory limit the
+// read succeeds after seconds; the child's limit (512 MiB for a file this small) makes the
+// library's allocation fail, and the caller gets an error naming the file.
+TEST(D4rl, FileThatMakesTheLibraryAllocateGigabytesIsAnError) {
+  const std::string path = Regression("global_heap_allocates_gigabytes");
+  const ReaderLimits limits = DefaultReaderLimits(path);
+  EXPECT_EQ(limits.memory_bytes, (int64_t{512} << 20) + 64 * 35520);
+  try {
+    (void)ReadD4rl(path);
+    FAIL() << "read a corrupt file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)DatasetInfo(path), Error);
+}
+
+// A path that never answers (a FIFO without a writer: the child blocks opening it) is stopped
+// at the deadline: the child is killed and the caller gets an error, not a hang.
+TEST(D4rl, ReaderPastItsDeadlineIsStoppedWithAnError) {
+  const std::string fifo = TempPath("never_written.hdf5");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    (void)ReadD4rl(fifo, {.seconds = 0.3});
+    FAIL() << "read a FIFO";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did not finish within 0.3 s"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)DatasetInfo(fifo, {.seconds = 0.3}), Error);
+  std::filesystem::remove(fifo);
+}
+
+// A valid file whose values need more memory than the limit: the child's allocation fails and
+// the error says so, naming the file.
+TEST(D4rl, ReaderPastItsMemoryLimitIsAnError) {
+  const int64_t rows = 200000;  // 200k x 11 floats: 8.8 MB of observations
+  const std::string path = TempPath("memory_limit.hdf5");
+  // Written by a child process, so that this process's heap never held (and freed) the data:
+  // the reader's child could otherwise reuse that free memory without mapping any.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
+    d.rows = rows;
+    d.observations.assign(rows * d.obs_dim, 0.5f);
+    d.next_observations.clear();
+    d.actions.assign(rows * d.act_dim, 0.1f);
+    d.rewards.assign(rows, 1.0f);
+    d.terminals.assign(rows, 0);
+    d.timeouts.assign(rows, 0);
+    d.qpos.clear();
+    d.qvel.clear();
+    d.nq = d.nv = 0;
+    d.action_log_probs.clear();
+    d.float_type = FloatType::kFloat32;
+    WriteD4rl(path, d, {.gzip_level = 0});
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  // Limited first: the child's allocations then cannot reuse memory that this process freed.
+  try {
+    (void)ReadD4rl(path, {.memory_bytes = 2 << 20});
+    FAIL() << "read past a 2 MiB limit";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("memory"), std::string::npos) << what;
+  }
+  EXPECT_EQ(ReadD4rl(path).rows, rows);  // the default limit leaves room
+  std::filesystem::remove(path);
 }
 
 }  // namespace
