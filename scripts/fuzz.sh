@@ -8,7 +8,8 @@
 # Installs clang-14 and libfuzzer-14-dev when missing, builds build-fuzz/ (clang, SEER_FUZZ=ON,
 # torch-free targets only), and fuzzes each target from its seed corpus (fuzz/corpus/NAME; the
 # inputs it grows go to build-fuzz/corpus/NAME, kept between runs). A crash, hang (> 10 s),
-# leak, sanitizer report or escaped exception leaves its input in build-fuzz/artifacts/NAME/;
+# leak, sanitizer report or escaped exception leaves its input in build-fuzz/artifacts/NAME/
+# (counted as this run's findings when written during it);
 # copy it to fuzz/regressions/NAME/ once fixed, and the test suite replays it from then on.
 # Prints one line per target (runs, corpus size, coverage, findings) and a summary table row
 # for docs/reliability.md; exits 1 when any target found anything.
@@ -45,12 +46,14 @@ for t in "${targets[@]}"; do
   extra=()
   [ -f "fuzz/dict/$t.dict" ] && extra+=("-dict=fuzz/dict/$t.dict")
   rc=0
+  marker=$(mktemp)  # findings are the artifacts this run writes, not those of earlier runs
   "build-fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t/" "${extra[@]}" \
     "build-fuzz/corpus/$t" "fuzz/corpus/$t" > "$log" 2>&1 || rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo 0)
-  found=$(find "build-fuzz/artifacts/$t" -type f | wc -l)
+  found=$(find "build-fuzz/artifacts/$t" -type f -newer "$marker" | wc -l)
+  rm -f "$marker"
   corpus=$(find "build-fuzz/corpus/$t" -type f | wc -l)
   echo "fuzz $t: ${seconds}s, $runs inputs, corpus $corpus, coverage $cov edges, findings $found (exit $rc; log $log)"
   if [ "$found" -gt 0 ] || [ "$rc" -ne 0 ]; then status=1; fi

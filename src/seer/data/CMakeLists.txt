@@ -2,7 +2,7 @@
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(seer_data d4rl.cc)
-target_link_libraries(seer_data PUBLIC seer_core PRIVATE HDF5::HDF5)
+target_link_libraries(seer_data PUBLIC seer_core PRIVATE HDF5::HDF5 ${XXHASH_LIBRARY})
 
 seer_test(data_test
   SOURCES d4rl_test.cc

@@ -1,5 +1,7 @@
 #include "seer/data/d4rl.h"
 
+#include <xxhash.h>
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <poll.h>
@@ -10,8 +12,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cinttypes>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -25,6 +29,9 @@
 
 namespace seer::data {
 namespace {
+
+// The root attribute that holds ContentChecksum in files seer writes.
+constexpr const char* kChecksumAttribute = "seer_content_xxh64";
 
 // ---- HDF5 handles ------------------------------------------------------------------------------
 
@@ -141,6 +148,25 @@ class Reader {
     }
     Hid obj(H5Oopen(file(), key.c_str(), H5P_DEFAULT), H5Oclose);
     return obj.ok() && H5Iget_type(obj.get()) == H5I_DATASET;
+  }
+
+  // The root group's string attribute `name` ("" when there is none); a damaged one is an error.
+  std::string RootStringAttribute(const char* name) const {
+    if (H5Aexists(file(), name) <= 0) return "";
+    Hid attr(H5Aopen(file(), name, H5P_DEFAULT), H5Aclose);
+    if (!attr.ok()) Fail(name, "cannot open the attribute");
+    Hid type(H5Aget_type(attr.get()), H5Tclose);
+    Hid space(H5Aget_space(attr.get()), H5Sclose);
+    if (!type.ok() || H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0 ||
+        !space.ok() || H5Sget_simple_extent_type(space.get()) != H5S_SCALAR) {
+      Fail(name, "the attribute is not a fixed-length string");
+    }
+    const size_t size = H5Tget_size(type.get());
+    if (size == 0 || size > 64) Fail(name, "the attribute has " + std::to_string(size) + " bytes");
+    std::string text(size, '\0');
+    if (H5Aread(attr.get(), type.get(), text.data()) < 0) Fail(name, "cannot read the attribute");
+    text.resize(std::strlen(text.c_str()));
+    return text;
   }
 
   Hid Open(const std::string& key) const {
@@ -355,6 +381,70 @@ const MetadataEntry* D4rlDataset::FindMetadata(const std::string& name) const {
   return nullptr;
 }
 
+// ---- The content checksum --------------------------------------------------------------------
+
+std::string ContentChecksum(const D4rlDataset& d) {
+  XXH64_state_t* state = XXH64_createState();
+  if (state == nullptr) throw Error("XXH64_createState failed");
+  XXH64_reset(state, 0);
+  const auto bytes = [&](const void* p, size_t n) { XXH64_update(state, p, n); };
+  const auto value = [&](const auto& v) { bytes(&v, sizeof(v)); };
+  const auto vec = [&](const auto& v) {
+    value(static_cast<uint64_t>(v.size()));
+    if (!v.empty()) bytes(v.data(), v.size() * sizeof(v[0]));
+  };
+  value(d.rows);
+  value(d.obs_dim);
+  value(d.act_dim);
+  value(d.nq);
+  value(d.nv);
+  value(static_cast<uint8_t>(d.float_type));
+  for (const auto* v : {&d.observations, &d.actions, &d.rewards, &d.next_observations, &d.qpos,
+                        &d.qvel, &d.action_log_probs}) {
+    vec(*v);
+  }
+  vec(d.terminals);
+  vec(d.timeouts);
+  // Metadata as a read returns it: sorted by name, floats rounded to their file type.
+  std::vector<const MetadataEntry*> entries;
+  for (const MetadataEntry& e : d.metadata) entries.push_back(&e);
+  std::sort(entries.begin(), entries.end(),
+            [](const MetadataEntry* a, const MetadataEntry* b) { return a->name < b->name; });
+  for (const MetadataEntry* e : entries) {
+    vec(e->name);
+    value(static_cast<uint8_t>(e->kind));
+    vec(e->shape);
+    vec(e->text);
+    vec(e->ints);
+    value(static_cast<uint8_t>(e->float_type));
+    std::vector<double> floats = e->floats;
+    if (e->float_type == FloatType::kFloat32) {
+      for (double& f : floats) f = static_cast<float>(f);
+    }
+    vec(floats);
+  }
+  const uint64_t h = XXH64_digest(state);
+  XXH64_freeState(state);
+  char buf[20];
+  std::snprintf(buf, sizeof(buf), "%016" PRIx64, h);
+  return buf;
+}
+
+namespace {
+
+// A file seer wrote must read back to the values it wrote: HDF5 checks no column's bytes.
+void VerifyChecksum(const D4rlDataset& d, const std::string& path) {
+  if (d.stored_checksum.empty()) return;
+  const std::string actual = ContentChecksum(d);
+  if (actual != d.stored_checksum) {
+    throw Error(path + ": its values do not match the checksum seer wrote with them (" +
+                std::string(kChecksumAttribute) + " " + d.stored_checksum + ", read " + actual +
+                "): the file is damaged");
+  }
+}
+
+}  // namespace
+
 // ---- Reading -----------------------------------------------------------------------------------
 
 D4rlDataset ReadD4rlHere(const std::string& path) {
@@ -391,9 +481,11 @@ D4rlDataset ReadD4rlHere(const std::string& path) {
   if (r.HasDataset(kQpos.key)) d.nq = static_cast<int>(r.ReadFloats(kQpos, d.rows, d.qpos, nullptr)[1]);
   if (r.HasDataset(kQvel.key)) d.nv = static_cast<int>(r.ReadFloats(kQvel, d.rows, d.qvel, nullptr)[1]);
   if (r.HasDataset(kLogProbs.key)) r.ReadFloats(kLogProbs, d.rows, d.action_log_probs, nullptr);
+  d.stored_checksum = r.RootStringAttribute(kChecksumAttribute);
   for (const std::string& name : r.DatasetsUnder("metadata")) {
     d.metadata.push_back(r.ReadMetadata(name));
   }
+  VerifyChecksum(d, path);
   return d;
 }
 
@@ -528,6 +620,18 @@ class MemoryWriter {
     }
   }
 
+  // A fixed-length string attribute of the root group (h5py reads it as bytes).
+  void PutRootAttribute(const char* name, const std::string& text) {
+    Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), text.size());
+    Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+    Hid attr(H5Acreate2(file_.get(), name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
+    if (!attr.ok() || H5Awrite(attr.get(), type.get(), text.data()) < 0) {
+      Fail(name, "cannot write the attribute");
+    }
+  }
+
   void Finish() {
     if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) Fail("", "cannot flush the HDF5 image");
     const ssize_t size = H5Fget_file_image(file_.get(), nullptr, 0);
@@ -594,6 +698,7 @@ void WriteD4rl(const std::string& path, const D4rlDataset& d, const WriteOptions
         break;
     }
   }
+  w.PutRootAttribute(kChecksumAttribute, ContentChecksum(d));
   w.Finish();
 }
 
@@ -665,6 +770,10 @@ std::string DatasetInfoHere(const std::string& path) {
   }
   out << "rows: " << d.rows << " (observation " << d.obs_dim << ", action " << d.act_dim << ", "
       << (d.float_type == FloatType::kFloat64 ? "float64" : "float32") << ")\n";
+  out << "content checksum: "
+      << (d.stored_checksum.empty() ? std::string("none (not written by seer)")
+                                    : d.stored_checksum + " (seer_content_xxh64, verified)")
+      << "\n";
   out << "qlearning transitions: " << q.size << "\n";
   out << "trajectories: " << trajectories.size() << "\n";
   out << "terminals: " << terminals << "\n";
@@ -826,6 +935,7 @@ void PutDataset(PipeWriter& w, const D4rlDataset& d) {
     w.Vector(e.floats);
     w.Put<uint8_t>(e.float_type == FloatType::kFloat64);
   }
+  w.String(d.stored_checksum);
 }
 
 D4rlDataset GetDataset(PipeReader& r) {
@@ -860,6 +970,7 @@ D4rlDataset GetDataset(PipeReader& r) {
     e.float_type = r.Get<uint8_t>() == 1 ? FloatType::kFloat64 : FloatType::kFloat32;
     d.metadata.push_back(std::move(e));
   }
+  d.stored_checksum = r.String();
   return d;
 }
 
@@ -1008,6 +1119,7 @@ D4rlDataset ReadD4rl(const std::string& path, ReaderLimits limits) {
       [](PipeReader& r) { return GetDataset(r); });
   // The child checked it; checked again here, so that nothing it sent is taken on trust.
   Validate(d, path);
+  VerifyChecksum(d, path);
   return d;
 }
 

@@ -57,8 +57,18 @@ struct D4rlDataset {
 
   std::vector<MetadataEntry> metadata;
 
+  // The root attribute seer_content_xxh64 of the file read (ContentChecksum when seer wrote
+  // it), or "" for files from elsewhere, which carry none. Not written: WriteD4rl computes it.
+  std::string stored_checksum;
+
   const MetadataEntry* FindMetadata(const std::string& name) const;
 };
+
+// XXH64 (16 hex digits) of everything a read returns: the sizes, every column, and the
+// metadata in name order with each float at the precision of its file type. WriteD4rl stores it
+// as the root attribute seer_content_xxh64 and ReadD4rl compares it, so that a damaged file
+// seer wrote (a flipped bit inside a column, which HDF5 itself does not check) is an error.
+std::string ContentChecksum(const D4rlDataset& dataset);
 
 // Bounds on the child process that decodes a file (below). Zero fields take the defaults
 // computed from the file's size: 60 s plus 1 s per 4 MB, and 512 MiB plus 64 bytes per byte of

@@ -158,6 +158,8 @@ TEST(D4rlTest, InfoReportsKeysCountsAndReturns) {
   EXPECT_NE(info.find("  metadata/algorithm  scalar  string\n"), std::string::npos) << info;
   EXPECT_NE(info.find("  metadata/iteration  scalar  int64\n"), std::string::npos) << info;
   EXPECT_NE(info.find("rows: 12 (observation 11, action 3, float32)\n"), std::string::npos);
+  EXPECT_NE(info.find("content checksum: none (not written by seer)\n"), std::string::npos)
+      << info;
   EXPECT_NE(info.find("qlearning transitions: 10\n"), std::string::npos) << info;
   EXPECT_NE(info.find("trajectories: 3\n"), std::string::npos) << info;
   EXPECT_NE(info.find("terminals: 1\n"), std::string::npos) << info;
@@ -406,6 +408,54 @@ TEST(D4rl, ReaderPastItsMemoryLimitIsAnError) {
   }
   EXPECT_EQ(ReadD4rl(path).rows, rows);  // the default limit leaves room
   std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace seer::data
+
+namespace seer::data {
+namespace {
+
+// HDF5 checks no column's bytes: a flipped bit inside the observations is a valid file with
+// another value. seer's files carry ContentChecksum, so the read is an error; files from
+// elsewhere (the h5py fixtures) carry none and read as before.
+TEST(D4rl, FlippedBitInAColumnOfASeerFileIsAnError) {
+  D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
+  EXPECT_EQ(d.stored_checksum, "");
+  d.float_type = FloatType::kFloat32;
+  d.observations[7] = 1234.5f;
+  const std::string path = TempPath("flipped.hdf5");
+  WriteD4rl(path, d, {.gzip_level = 0});
+  const D4rlDataset back = ReadD4rl(path);
+  EXPECT_EQ(back.stored_checksum, ContentChecksum(d));
+  EXPECT_EQ(ContentChecksum(back), ContentChecksum(d));
+
+  std::string bytes = ReadTextFile(path);
+  const float marker = 1234.5f;
+  const size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&marker), 4));
+  ASSERT_NE(at, std::string::npos);
+  bytes[at] ^= 1;  // 1234.5 becomes 1234.50012: still a finite float32
+  WriteFileAtomic(path, bytes);
+  try {
+    (void)ReadD4rl(path);
+    FAIL() << "read a damaged file";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ": its values do not match the checksum"), std::string::npos)
+        << what;
+  }
+  EXPECT_THROW((void)DatasetInfo(path), Error);
+}
+
+TEST(D4rl, InfoShowsTheVerifiedChecksumOfASeerFile) {
+  const D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
+  const std::string path = TempPath("with_checksum.hdf5");
+  WriteD4rl(path, d, {.gzip_level = 0});
+  const std::string info = DatasetInfo(path);
+  EXPECT_NE(info.find("content checksum: " + ContentChecksum(d) +
+                      " (seer_content_xxh64, verified)\n"),
+            std::string::npos)
+      << info;
 }
 
 }  // namespace

@@ -22,6 +22,54 @@ namespace seer::data {
 namespace {
 
 constexpr const char* kFormat = "seer-offline-labels 1";
+constexpr const char* kContentKey = "content_xxh64";
+
+// XXH64 of a label file's text without its content_xxh64 line, as 16 hex digits.
+std::string ContentChecksum(const std::string& text_without_the_line) {
+  char buf[20];
+  std::snprintf(buf, sizeof(buf), "%016" PRIx64,
+                static_cast<uint64_t>(
+                    XXH64(text_without_the_line.data(), text_without_the_line.size(), 0)));
+  return buf;
+}
+
+// The file's content_xxh64 line, if it has one: its value, its number, and the checksum of
+// the rest of the file.
+struct ContentCheck {
+  bool present = false;
+  std::string stored, actual;
+  int line = 0;
+};
+
+ContentCheck FindContentCheck(const std::string& text) {
+  ContentCheck c;
+  const std::string prefix = std::string(kContentKey) + ":";
+  size_t begin = 0;
+  for (int n = 1; begin < text.size(); ++n) {
+    size_t end = text.find('\n', begin);
+    end = end == std::string::npos ? text.size() : end + 1;
+    if (text.compare(begin, prefix.size(), prefix) == 0) {
+      c.present = true;
+      c.line = n;
+      std::string value = text.substr(begin + prefix.size(), end - begin - prefix.size());
+      while (!value.empty() && (value.front() == ' ')) value.erase(value.begin());
+      while (!value.empty() && (value.back() == '\n' || value.back() == '\r')) value.pop_back();
+      c.stored = value;
+      c.actual = ContentChecksum(text.substr(0, begin) + text.substr(end));
+      break;
+    }
+    begin = end;
+  }
+  return c;
+}
+
+void VerifyContent(const ContentCheck& c, const std::string& path) {
+  if (!c.present || c.stored == c.actual) return;
+  throw Error(path + " line " + std::to_string(c.line) + ": key '" + kContentKey + "': " +
+              c.stored + " does not match the file's contents (" + c.actual +
+              "): the file is damaged, or was edited after seer wrote it (delete this line to "
+              "accept the edits)");
+}
 
 std::string Str(int64_t v) { return std::to_string(v); }
 
@@ -347,16 +395,28 @@ std::string FormatLabels(const OfflineLabels& l) {
   for (const auto& p : l.pairs) {
     o << p.start_1 << " " << p.start_2 << " " << PtLabel(p.label) << "\n";
   }
-  return o.str();
+  // The checksum of every other byte, on the line after "format:", so that damage anywhere
+  // (a flipped digit of a start or a label, a cut) is an error, not other labels.
+  std::string text = o.str();
+  const size_t after_format = text.find('\n', text.find("format: ")) + 1;
+  text.insert(after_format, std::string(kContentKey) + ": " + ContentChecksum(text) + "\n");
+  return text;
 }
 
 void WriteLabels(const std::string& path, const OfflineLabels& labels) {
   WriteFileAtomic(path, FormatLabels(labels));
 }
 
-OfflineLabels ParseLabels(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": no such file or not readable");
+namespace {
+
+// ParseLabels without the content check (ReadLabels checks the dataset first, so that a file
+// edited into a wrong one gets the specific error).
+OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error(path + ": no such file or not readable");
+  std::stringstream in;
+  in << file.rdbuf();
+  *check = FindContentCheck(in.str());
   // Header "key: value" lines up to "pairs:", then one pair per line.
   std::map<std::string, std::pair<std::string, int>> header;
   std::vector<std::string> pair_lines;
@@ -387,7 +447,7 @@ OfflineLabels ParseLabels(const std::string& path) {
         "format", "dataset", "dataset_xxh64", "transitions", "segment", "index", "source",
         "teacher", "ties", "seed", "margin", "thres_skip", "thres_equal", "asked", "skipped",
         "labels", "first", "second", "equal", "equal_share", "oracle_agreement",
-        "oracle_agreement_strict"};
+        "oracle_agreement_strict", kContentKey};
     if (!kKeys.count(key)) {
       throw Error(path + " line " + std::to_string(n) + ": unknown key '" + key + "'");
     }
@@ -462,9 +522,19 @@ OfflineLabels ParseLabels(const std::string& path) {
   return l;
 }
 
+}  // namespace
+
+OfflineLabels ParseLabels(const std::string& path) {
+  ContentCheck check;
+  OfflineLabels l = ParseLabelsUnverified(path, &check);
+  VerifyContent(check, path);
+  return l;
+}
+
 OfflineLabels ReadLabels(const std::string& path, const D4rlDataset& dataset,
                          const TransitionStore& view) {
-  OfflineLabels l = ParseLabels(path);
+  ContentCheck check;
+  OfflineLabels l = ParseLabelsUnverified(path, &check);
   const std::string checksum = DatasetChecksum(dataset);
   if (l.dataset_checksum != checksum) {
     throw Error(path + ": key 'dataset_xxh64': the labels were made for dataset '" + l.dataset +
@@ -488,6 +558,7 @@ OfflineLabels ReadLabels(const std::string& path, const D4rlDataset& dataset,
     }
   }
   CheckPairs(l.pairs, numbers, view, l.segment, path);
+  VerifyContent(check, path);
   return l;
 }
 

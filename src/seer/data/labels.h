@@ -105,11 +105,12 @@ std::string FormatLabels(const OfflineLabels& labels);
 void WriteLabels(const std::string& path, const OfflineLabels& labels);
 
 // Reads a label file and checks it against the dataset it is used with: the checksum, the
-// transitions, and every pair's segments (in the view, within one trajectory). Errors name
-// `path` and the key or line.
+// transitions, and every pair's segments (in the view, within one trajectory), then the file's
+// own content_xxh64 line, when it has one (seer writes it; a file written by hand may leave it
+// out). Errors name `path` and the key or line.
 OfflineLabels ReadLabels(const std::string& path, const D4rlDataset& dataset,
                          const TransitionStore& view);
-// Only the format (no dataset checks).
+// Only the format and content_xxh64 (no dataset checks).
 OfflineLabels ParseLabels(const std::string& path);
 
 // The last `n` pairs (all when n ≤ 0 or n ≥ the count), PT's rule for a smaller label budget.

@@ -164,6 +164,13 @@ TEST(OfflineLabels, SameSeedSameFile) {
   EXPECT_NE(FormatLabels(MakeScriptedLabels(d, view, "hand.hdf5", o)), ReadTextFile(a));
 }
 
+// A label file's text without its content_xxh64 line (as a file written by hand).
+std::string WithoutContentLine(std::string text) {
+  const size_t begin = text.find("content_xxh64: ");
+  if (begin != std::string::npos) text.erase(begin, text.find('\n', begin) + 1 - begin);
+  return text;
+}
+
 TEST(OfflineLabels, FileRoundTrip) {
   const D4rlDataset d = HandMade();
   const TransitionStore view = QLearningView(d);
@@ -184,7 +191,8 @@ TEST(OfflineLabels, FileRoundTrip) {
   EXPECT_EQ(r.dataset_checksum, DatasetChecksum(d));
   EXPECT_EQ(r.thres_equal, l.thres_equal);  // doubles written to read back exactly
   EXPECT_EQ(r.margin, l.margin);
-  EXPECT_EQ(FormatLabels(r).substr(0, 200), FormatLabels(l).substr(0, 200));
+  EXPECT_EQ(WithoutContentLine(FormatLabels(r)).substr(0, 200),
+            WithoutContentLine(FormatLabels(l)).substr(0, 200));
   // PT's rule for a smaller budget: the last ones.
   const auto last = LastPairs(r, 5);
   ASSERT_EQ(last.size(), 5u);
@@ -200,7 +208,8 @@ TEST(OfflineLabels, ChecksumIgnoresStorageButNotContent) {
   EXPECT_NE(DatasetChecksum(a), DatasetChecksum(c));
 }
 
-// A valid file for the hand-made dataset whose pair lines are replaced by `pair_lines`.
+// A valid file for the hand-made dataset whose pair lines are replaced by `pair_lines`, without
+// the content checksum (edited by hand).
 std::string LabelFileWith(const std::string& pair_lines, int64_t count) {
   const D4rlDataset d = HandMade();
   OfflineLabels l;
@@ -210,9 +219,40 @@ std::string LabelFileWith(const std::string& pair_lines, int64_t count) {
   l.segment = 10;
   l.source = "teacher";
   l.teacher = "oracle";
-  std::string text = FormatLabels(l);
+  std::string text = WithoutContentLine(FormatLabels(l));
   text.replace(text.find("labels: 0"), 9, "labels: " + std::to_string(count));
   return text + pair_lines;
+}
+
+// seer's file carries the checksum of its other bytes: a flipped digit that leaves a valid
+// file (another start, another label) or a cut after a whole line is an error naming the
+// content_xxh64 line; the same file without that line reads (a file edited on purpose).
+TEST(OfflineLabels, ContentChecksumCatchesDamageThatLeavesAValidFile) {
+  const D4rlDataset d = HandMade();
+  const TransitionStore view = QLearningView(d);
+  ScriptedLabelOptions o;
+  o.pairs = 6;
+  o.segment = 10;
+  const OfflineLabels l = MakeScriptedLabels(d, view, "hand.hdf5", o);
+  const std::string text = FormatLabels(l);
+  ASSERT_EQ(text.find("content_xxh64: "), text.find('\n', text.find("format: ")) + 1);
+  const std::string path = TempPath("damaged.labels");
+  WriteText(path, text);
+  EXPECT_EQ(ErrorOf([&] { ReadLabels(path, d, view); }), "");
+
+  // The label of the last pair turned into another valid label.
+  std::string flipped = text;
+  const size_t last = flipped.rfind(' ') + 1;
+  flipped[last] = flipped[last] == '1' ? '0' : '1';
+  WriteText(path, flipped);
+  for (const std::string& e : {ErrorOf([&] { ReadLabels(path, d, view); }),
+                               ErrorOf([&] { ParseLabels(path); })}) {
+    EXPECT_NE(e.find(path + " line 3: key 'content_xxh64'"), std::string::npos) << e;
+    EXPECT_NE(e.find("the file is damaged"), std::string::npos) << e;
+  }
+  // Without the checksum line, the edit is accepted.
+  WriteText(path, WithoutContentLine(flipped));
+  EXPECT_EQ(ErrorOf([&] { ReadLabels(path, d, view); }), "");
 }
 
 TEST(OfflineLabels, BadInputNamesFileAndLine) {
