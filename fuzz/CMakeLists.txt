@@ -37,3 +37,10 @@ seer_fuzz_target(labels LIBS seer_data_labels)
 seer_fuzz_target(pt_labels LIBS seer_data_labels)
 seer_fuzz_target(hdf5 LIBS seer_data)
 seer_fuzz_target(server LIBS seer_human_server seer_human)
+
+# The damaged-files campaign (scripts/damage_campaign.sh): not a fuzz target, a program.
+if(NOT SEER_FUZZ)
+  add_executable(damage_campaign damage_campaign.cc)
+  target_include_directories(damage_campaign PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(damage_campaign PRIVATE seer_data_labels seer_data seer_core)
+endif()

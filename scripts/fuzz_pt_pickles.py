@@ -10,6 +10,7 @@ them (bit flips, byte changes, insertions, deletions, truncation, splices of pic
 other seeds), and runs `to-text` and `to-pt` on them in this process. A clean outcome is a
 SystemExit with a message naming the file (or success); any other exception, and any input that
 runs longer than 10 s, is a finding: its files are written to DIR/finding-<n>/ and the run exits 1.
+The input running is kept in DIR/current/ (a crash of the interpreter leaves it there).
 Prints the inputs run and the findings.
 """
 import argparse
@@ -28,7 +29,8 @@ import types
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# SEER_PT_LABELS_DIR: another pt_labels.py to fuzz (an older version, to reproduce a finding).
+sys.path.insert(0, os.environ.get("SEER_PT_LABELS_DIR", os.path.dirname(os.path.abspath(__file__))))
 import pt_labels  # noqa: E402
 
 
@@ -132,6 +134,15 @@ def main():
         label_bytes = mutate(rng.choice(label_files), rng, all_bytes)
         with open(label_path, "wb") as f:
             f.write(label_bytes)
+        # The input about to run, kept in DIR/current/ until the next: if the interpreter itself
+        # dies (a segmentation fault), the input that killed it is there.
+        current = os.path.join(a.out, "current")
+        os.makedirs(current, exist_ok=True)
+        for name in os.listdir(current):
+            os.remove(os.path.join(current, name))
+        for name, data in list(files.items()) + [("labels.txt", label_bytes)]:
+            with open(os.path.join(current, name), "wb") as f:
+                f.write(data)
         for fn, fargs in ((run_to_text, (folder, os.path.join(work, "out.txt"))),
                           (run_to_pt, (label_path, os.path.join(work, "pt_out")))):
             signal.alarm(10)
@@ -156,6 +167,7 @@ def main():
             finally:
                 signal.alarm(0)
     shutil.rmtree(work, ignore_errors=True)
+    shutil.rmtree(os.path.join(a.out, "current"), ignore_errors=True)
     sys.stderr = sys.__stderr__
     print(f"fuzz pt_pickles: {a.seconds:.0f}s, {runs} inputs (x2 commands), {findings} findings"
           + (f" in {a.out}" if findings else ""))

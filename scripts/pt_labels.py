@@ -54,29 +54,56 @@ class ArraysOnly(pickle.Unpickler):
         raise pickle.UnpicklingError(f"refusing to load {module}.{name}")
 
 
-def load(path):
-    with open(path, "rb") as f:
+def load_flat_ints(path):
+    """The pickle's array as a flat list of Python ints, or sys.exit with a message naming the file.
+
+    numpy's array reconstruction trusts the state a pickle gives it (a dtype, raw bytes), and a
+    hostile or damaged file can make it crash the interpreter (fuzz_pt_pickles.py found a
+    segmentation fault). So the file is unpickled in a forked child, which sends back the
+    integers as text; a crash there is an error here."""
+    read_end, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: unpickle, check, send "ok" and the values, or "error" and why
+        os.close(read_end)
         try:
-            return ArraysOnly(f).load()
-        except Exception as e:  # a damaged, foreign or hostile file
-            sys.exit(f"{path}: not a readable pickle of arrays ({e})")
+            with open(path, "rb") as f:
+                try:
+                    obj = ArraysOnly(f).load()
+                except Exception as e:  # a damaged, foreign or hostile file
+                    raise ValueError(f"not a readable pickle of arrays ({e})")
+            try:
+                a = np.asarray(obj).reshape(-1)
+            except (ValueError, TypeError) as e:  # nested or ragged values: not PT's flat arrays
+                raise ValueError(f"not a flat array of integers ({e})")
+            if not np.issubdtype(a.dtype, np.integer):
+                raise ValueError(f"dtype {a.dtype}, expected integers")
+            message = "ok\n" + " ".join(str(int(v)) for v in a.tolist())
+        except BaseException as e:  # noqa: B902 - whatever it is, the parent reports it
+            message = f"error\n{e}"
+        with os.fdopen(write_end, "w") as w:
+            w.write(message)
+        os._exit(0)
+    os.close(write_end)
+    with os.fdopen(read_end) as r:
+        message = r.read()
+    _, status = os.waitpid(pid, 0)
+    if os.WIFSIGNALED(status):
+        sys.exit(f"{path}: reading the pickle crashed its reader (signal {os.WTERMSIG(status)}): "
+                 "the file is damaged or hostile")
+    kind, _, rest = message.partition("\n")
+    if kind == "ok":
+        return [int(v) for v in rest.split()]
+    if kind == "error":
+        sys.exit(f"{path}: {rest}")
+    sys.exit(f"{path}: its reader exited without a result (status {status})")
 
 
 def to_text(args):
     f1, f2, fl = find_pt_files(args.pt_dir)
-    arrays = []
-    for path in (f1, f2, fl):
-        try:
-            arrays.append(np.asarray(load(path)).reshape(-1))
-        except (ValueError, TypeError) as e:  # nested or ragged values: not PT's flat arrays
-            sys.exit(f"{path}: not a flat array of integers ({e})")
-    s1, s2, labels = arrays
-    for path, a in ((f1, s1), (f2, s2), (fl, labels)):
-        if not np.issubdtype(a.dtype, np.integer):
-            sys.exit(f"{path}: dtype {a.dtype}, expected integers")
+    s1, s2, labels = (load_flat_ints(path) for path in (f1, f2, fl))
     if not (len(s1) == len(s2) == len(labels)):
         sys.exit(f"{args.pt_dir}: lengths differ: {f1} {len(s1)}, {f2} {len(s2)}, {fl} {len(labels)}")
-    bad = [i for i, v in enumerate(labels.tolist()) if v not in (0, 1, -1)]
+    bad = [i for i, v in enumerate(labels) if v not in (0, 1, -1)]
     if bad:
         sys.exit(f"{fl}: label {labels[bad[0]]} at position {bad[0]} is not 0, 1 or -1")
     total = len(labels)

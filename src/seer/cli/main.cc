@@ -83,8 +83,7 @@ int Train(const std::vector<std::string>& overrides, const std::string& resume,
     const RunConfig saved = LoadResolvedConfig(dir.File("config.yaml"));
     SetThreads(saved.threads);
     std::printf("%s\n", Banner().c_str());
-    dir.Log(Banner());
-    trainer = Trainer::Resume(std::move(dir), steps);
+    trainer = Trainer::Resume(std::move(dir), steps, Banner());
   } else {
     std::string yaml, described;
     RunConfig config = ComposeRunConfig(config_dir, overrides, &yaml, &described);
@@ -117,8 +116,7 @@ int Offline(const std::vector<std::string>& overrides, const std::string& resume
     RunDir dir = RunDir::Open(resume);
     SetThreads(LoadOfflineConfig(dir.File("config.yaml")).threads);
     std::printf("%s\n", Banner().c_str());
-    dir.Log(Banner());
-    trainer = OfflineTrainer::Resume(std::move(dir), steps);
+    trainer = OfflineTrainer::Resume(std::move(dir), steps, Banner());
   } else {
     std::string yaml, described;
     OfflineConfig config = ComposeOfflineConfig(config_dir, overrides, &yaml, &described);

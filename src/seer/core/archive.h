@@ -32,6 +32,12 @@ class ArchiveReader {
   // The same checks on bytes already in memory; `path` names them in errors.
   static ArchiveReader Parse(std::span<const uint8_t> data, const std::string& path);
   bool Has(const std::string& name) const { return entries_.count(name) > 0; }
+  // Every entry's name, sorted.
+  std::vector<std::string> Names() const {
+    std::vector<std::string> names;
+    for (const auto& [name, data] : entries_) names.push_back(name);
+    return names;
+  }
   // The data of entry `name`; throws seer::Error naming the file when it is missing.
   const std::vector<uint8_t>& Get(const std::string& name) const;
   std::string GetText(const std::string& name) const;

@@ -40,12 +40,21 @@ TEST(Archive, DetectsCorruptionAndTruncation) {
   const auto path = TempPath("bad.ckpt");
   w.Save(path);
   auto bytes = ReadFile(path);
-  // Flip a payload byte: the checksum must catch it.
+  // Flip a payload byte: the whole-file checksum must catch it, and in a version 1 file (no
+  // trailer) the entry's own checksum.
   auto flipped = bytes;
-  flipped[flipped.size() - 10] ^= 1;
+  flipped[flipped.size() - 18] ^= 1;
   WriteFileAtomic(path, flipped);
   try {
     ArchiveReader::Load(path);
+    FAIL() << "corruption not detected";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fails its whole-file checksum"), std::string::npos);
+  }
+  std::vector<uint8_t> v1(flipped.begin(), flipped.end() - 8);
+  v1[8] = 1;
+  try {
+    ArchiveReader::Parse(v1, "v1");
     FAIL() << "corruption not detected";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("entry 'payload' fails its checksum"), std::string::npos);
@@ -67,6 +76,32 @@ namespace seer {
 namespace {
 
 // Parse reads bytes in memory with Load's checks (the checkpoint fuzz target's entry).
+// The whole-file checksum (version 2) covers what the entry checksums do not: a flipped bit in
+// an entry's name loaded as an entry of another name. Version 1 files (no trailer) still read.
+TEST(Archive, WholeFileChecksumCatchesADamagedNameAndVersionOneStillReads) {
+  ArchiveWriter w;
+  w.PutText("payload", "abc");
+  const auto path = TempPath("name.ckpt");
+  w.Save(path);
+  auto bytes = ReadFile(path);
+  ASSERT_EQ(bytes.size(), 8u + 4 + 8 + (8 + 7) + 8 + 8 + 3 + 8);
+  EXPECT_EQ(bytes[8], 2);  // version
+  auto renamed = bytes;
+  renamed[8 + 4 + 8 + 8] ^= 0x20;  // "payload" -> "Payload"
+  WriteFileAtomic(path, renamed);
+  try {
+    ArchiveReader::Load(path);
+    FAIL() << "a damaged name was not detected";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fails its whole-file checksum"), std::string::npos)
+        << e.what();
+  }
+  // The same file as version 1 wrote it: no trailer, version 1; the entry checksums still hold.
+  std::vector<uint8_t> v1(bytes.begin(), bytes.end() - 8);
+  v1[8] = 1;
+  EXPECT_EQ(ArchiveReader::Parse(v1, "v1").GetText("payload"), "abc");
+}
+
 TEST(Archive, ParseFromMemory) {
   ArchiveWriter w;
   w.PutText("format", "test 1");

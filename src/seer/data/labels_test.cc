@@ -5,6 +5,7 @@
 #include "seer/data/labels.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -321,6 +322,27 @@ TEST(OfflineLabels, BadInputNamesFileAndLine) {
 int Shell(const std::string& command) { return std::system(command.c_str()); }
 
 bool HaveNumpy() { return Shell("/usr/bin/python3 -c 'import numpy' 2>/dev/null") == 0; }
+
+// A PT folder whose pickle gives numpy a damaged dtype state (found by fuzz_pt_pickles.py;
+// fuzz/regressions/pt_pickles/): numpy's reconstruction crashed the interpreter with a
+// segmentation fault. The converter unpickles in a child process, so this is a clean error
+// naming the file, and nothing is written.
+TEST(PtLabels, APickleThatCrashesNumpyIsACleanError) {
+  if (!HaveNumpy()) GTEST_SKIP() << "/usr/bin/python3 with numpy is needed for the converter";
+  const std::string text = TempPath("crash.txt");
+  const std::string log = TempPath("crash.log");
+  std::filesystem::remove(text);
+  const int status = Shell("/usr/bin/python3 " + SourceDir() + "/scripts/pt_labels.py to-text " +
+                           SourceDir() + "/fuzz/regressions/pt_pickles/numpy_dtype_state_segfault" +
+                           " --out " + text + " 2> " + log);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string message = ReadTextFile(log);
+  EXPECT_NE(message.find("indices_2_num1: reading the pickle crashed its reader (signal 11)"),
+            std::string::npos)
+      << message;
+  EXPECT_FALSE(std::filesystem::exists(text));
+}
 
 TEST(PtLabels, PickleFixtureReadOntoTheRightSegments) {
   if (!HaveNumpy()) GTEST_SKIP() << "/usr/bin/python3 with numpy is needed for the converter";

@@ -566,13 +566,15 @@ void OfflineTrainer::LoadCheckpoint(const ArchiveReader& a) {
 }
 
 std::unique_ptr<OfflineTrainer> OfflineTrainer::Resume(RunDir run_dir,
-                                                       std::optional<int64_t> new_steps) {
+                                                       std::optional<int64_t> new_steps,
+                                                       const std::string& log_first) {
   OfflineConfig config = LoadOfflineConfig(run_dir.File("config.yaml"));
   const int64_t saved_steps = config.train.steps;
   if (new_steps) config.train.steps = *new_steps;
   // The newest intact checkpoint (the damaged ones before it are named and set aside), then
   // the trainer (it reads the dataset), then the checkpoint into it.
   RunDir::IntactCheckpoint found = run_dir.OpenNewestIntactCheckpoint();
+  if (!log_first.empty()) run_dir.Log(log_first);
   const ArchiveReader* archive = &found.archive;
   const auto& tried = found.skipped;
   auto t = std::make_unique<OfflineTrainer>(config);

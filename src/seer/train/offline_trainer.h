@@ -111,7 +111,9 @@ class OfflineTrainer {
   // <name>.damaged and the next older is tried); the CSVs roll back to its step. `new_steps`
   // (a train.steps override) extends the run: config.yaml is rewritten with it (atomically,
   // once the checkpoint has loaded), so the run directory records what the run trains to.
-  static std::unique_ptr<OfflineTrainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps);
+  // `log_first`: as Trainer::Resume's (logged once an intact checkpoint is found).
+  static std::unique_ptr<OfflineTrainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps,
+                                                const std::string& log_first = "");
 
   Outcome Run();
   const OfflineConfig& config() const { return config_; }

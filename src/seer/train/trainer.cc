@@ -347,10 +347,12 @@ const PreferenceDataset* Trainer::preference_dataset() const { return parts_->da
 int64_t Trainer::total_feedback() const { return parts_->total_feedback; }
 int64_t Trainer::labeled_feedback() const { return parts_->labeled_feedback; }
 
-std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> new_steps) {
+std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> new_steps,
+                                         const std::string& log_first) {
   RunConfig config = LoadResolvedConfig(run_dir.File("config.yaml"));
   // The newest intact checkpoint (the damaged ones before it are named and set aside).
   RunDir::IntactCheckpoint found = run_dir.OpenNewestIntactCheckpoint();
+  if (!log_first.empty()) run_dir.Log(log_first);
   const ArchiveReader* archive = &found.archive;
   const auto& tried = found.skipped;
   if (new_steps) config.train.steps = *new_steps;

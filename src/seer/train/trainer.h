@@ -70,7 +70,10 @@ class Trainer {
   // (truncated, failing its checksum, or named by LATEST but missing) is reported, renamed to
   // <name>.damaged so that the rotation never keeps it, and the next older one is tried; the
   // CSVs roll back to the step resumed from. Throws, listing every file tried, if none is intact.
-  static std::unique_ptr<Trainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps);
+  // `log_first` (the program's banner) goes to log.txt once an intact checkpoint is found, so
+  // that a resume refused for want of one writes nothing to the run.
+  static std::unique_ptr<Trainer> Resume(RunDir run_dir, std::optional<int64_t> new_steps,
+                                         const std::string& log_first = "");
 
   Outcome Run();
   const RunConfig& config() const { return config_; }
