@@ -162,6 +162,7 @@ TEST(Trainer, ResumeSkipsDamagedNewestCheckpoint) {
   const std::string name = "none";
   NewRun(root, name, {"train.steps=1500"})->Run();
   const std::string before = Read(base / name / "eval.csv");
+  const std::string log_before = Read(base / name / "log.txt");
   for (const char* f : {"step_1000.ckpt", "step_1500.ckpt"}) {
     const fs::path ckpt = base / name / "checkpoints" / f;
     std::vector<uint8_t> bytes = ReadFile(ckpt.string());
@@ -169,7 +170,7 @@ TEST(Trainer, ResumeSkipsDamagedNewestCheckpoint) {
     WriteFileAtomic(ckpt.string(), bytes);
   }
   try {
-    Trainer::Resume(RunDir::Open((base / name).string()), 3000);
+    Trainer::Resume(RunDir::Open((base / name).string()), 3000, "the program's banner");
     FAIL() << "resumed without an intact checkpoint";
   } catch (const Error& e) {
     const std::string what = e.what();
@@ -178,6 +179,7 @@ TEST(Trainer, ResumeSkipsDamagedNewestCheckpoint) {
     EXPECT_NE(what.find("step_1000.ckpt"), std::string::npos) << what;
   }
   EXPECT_EQ(before, Read(base / name / "eval.csv"));
+  EXPECT_EQ(log_before, Read(base / name / "log.txt"));  // not even the banner
 }
 
 TEST(Trainer, SeerRunIsDeterministic) {
