@@ -20,13 +20,13 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(config checkpoint labels pt_labels hdf5 server)
 
-if ! command -v clang++-14 >/dev/null ||
+if ! command -v clang++-14 >/dev/null || [ ! -x /usr/bin/time ] ||
    ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   sudo=""
   [ "$(id -u)" = 0 ] || sudo=sudo
   $sudo apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends \
-    clang-14 libfuzzer-14-dev
+    clang-14 libfuzzer-14-dev time
 fi
 bash scripts/setup.sh >/dev/null
 
@@ -47,6 +47,8 @@ for t in "${targets[@]}"; do
   [ -f "fuzz/dict/$t.dict" ] && extra+=("-dict=fuzz/dict/$t.dict")
   rc=0
   marker=$(mktemp)  # findings are the artifacts this run writes, not those of earlier runs
+  # CPU time of the fuzzer and its children (the hdf5 reader's), as the issue counts minutes.
+  /usr/bin/time -f "%U %S" -o "$log.cpu" \
   "build-fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t/" "${extra[@]}" \
     "build-fuzz/corpus/$t" "fuzz/corpus/$t" > "$log" 2>&1 || rc=$?
@@ -55,7 +57,8 @@ for t in "${targets[@]}"; do
   found=$(find "build-fuzz/artifacts/$t" -type f -newer "$marker" | wc -l)
   rm -f "$marker"
   corpus=$(find "build-fuzz/corpus/$t" -type f | wc -l)
-  echo "fuzz $t: ${seconds}s, $runs inputs, corpus $corpus, coverage $cov edges, findings $found (exit $rc; log $log)"
+  cpu=$(awk 'END { printf "%.0f", $1 + $2 }' "$log.cpu" 2>/dev/null || echo "?")
+  echo "fuzz $t: ${seconds}s (${cpu} s CPU), $runs inputs, corpus $corpus, coverage $cov edges, findings $found (exit $rc; log $log)"
   if [ "$found" -gt 0 ] || [ "$rc" -ne 0 ]; then status=1; fi
 done
 exit $status
