@@ -354,7 +354,7 @@ TEST_F(ServerTest, HostileRequestsAreRefused) {
     add("W2", "wrong cookie GET " + r, [=, this] { return Get(r, RandomToken()); });
   }
   const std::string body = json{{"pair_id", p1}, {"choice", "left"}}.dump();
-  for (const std::string r : std::vector<std::string>{"/api/label", "/api/undo"}) {
+  for (const std::string& r : std::vector<std::string>{"/api/label", "/api/undo"}) {
     const std::string b = r == "/api/label" ? body : json{{"pair_id", p0}}.dump();
     add("W2", "no cookie POST " + r, [=, this] { return Post(r, b, ""); });
     add("W2", "wrong cookie POST " + r, [=, this] { return Post(r, b, RandomToken()); });
@@ -548,7 +548,9 @@ TEST_F(ServerTest, HostileRequestsAreRefused) {
     const int status = StatusOf(r);
     EXPECT_TRUE(status >= 400 && status < 500) << k.klass << " " << k.name << ": " << status
                                                << "\n" << r.substr(0, 300);
-    if (k.klass == "W8") EXPECT_EQ(status, 404) << k.name;
+    if (k.klass == "W8") {
+      EXPECT_EQ(status, 404) << k.name;
+    }
     ++per_class[k.klass];
     // Still up after each.
     ASSERT_EQ(StatusOf(Get("/api/progress", c)), 200) << "down after " << k.name;
