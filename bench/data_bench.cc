@@ -1,7 +1,9 @@
 // Reading a D4RL-layout dataset of hopper's shape, 1M rows (observations 11, actions 3, qpos 6,
 // qvel 6, action log-probs; float32), uncompressed and gzip-4: ReadD4rl (libhdf5 in a child
 // process, the result sent through a pipe and checked again) against the same read in this
-// process. Prints the child's overhead as a ratio. Torch-free.
+// process, and against a plain read of the same bytes (issue 19: MB/s of loading against the
+// file system's). Prints the child's overhead and each read's MB/s of file as ratios.
+// Torch-free.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -19,7 +21,10 @@ using seer::data::D4rlDataset;
 
 std::string DatasetPath(bool gzip) {
   const std::string dir = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : "/tmp";
-  const std::string path = dir + (gzip ? "/seer_data_bench_gzip.hdf5" : "/seer_data_bench.hdf5");
+  // v2: written with seer_content_xxh64, which every read checks (a file cached by an older
+  // build, without it, would leave the check out of the figures).
+  const std::string path =
+      dir + (gzip ? "/seer_data_bench_gzip_v2.hdf5" : "/seer_data_bench_v2.hdf5");
   if (std::filesystem::exists(path)) return path;
   D4rlDataset d;
   d.rows = 1000000;
@@ -41,9 +46,15 @@ std::string DatasetPath(bool gzip) {
   return path;
 }
 
+void SetFileBytes(benchmark::State& state, const std::string& path) {
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) *
+                          static_cast<int64_t>(std::filesystem::file_size(path)));
+}
+
 void BM_ReadD4rl(benchmark::State& state) {
   const std::string path = DatasetPath(state.range(0) == 1);
   for (auto _ : state) benchmark::DoNotOptimize(seer::data::ReadD4rl(path).rows);
+  SetFileBytes(state, path);
 }
 BENCHMARK(BM_ReadD4rl)->ArgName("gzip")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
     ->UseRealTime()->MinTime(2.0);
@@ -51,8 +62,25 @@ BENCHMARK(BM_ReadD4rl)->ArgName("gzip")->Arg(0)->Arg(1)->Unit(benchmark::kMillis
 void BM_ReadD4rlInProcess(benchmark::State& state) {
   const std::string path = DatasetPath(state.range(0) == 1);
   for (auto _ : state) benchmark::DoNotOptimize(seer::data::ReadD4rlInProcess(path).rows);
+  SetFileBytes(state, path);
 }
 BENCHMARK(BM_ReadD4rlInProcess)->ArgName("gzip")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->MinTime(2.0);
+
+// The floor: the file's bytes read into memory (from the page cache, as the reads above).
+void BM_PlainRead(benchmark::State& state) {
+  const std::string path = DatasetPath(state.range(0) == 1);
+  std::vector<char> buf(std::filesystem::file_size(path));
+  for (auto _ : state) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    const size_t n = f != nullptr ? std::fread(buf.data(), 1, buf.size(), f) : 0;
+    if (f != nullptr) std::fclose(f);
+    benchmark::DoNotOptimize(n);
+    benchmark::DoNotOptimize(buf.data());
+  }
+  SetFileBytes(state, path);
+}
+BENCHMARK(BM_PlainRead)->ArgName("gzip")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
     ->UseRealTime()->MinTime(2.0);
 
 // The ratio of the isolated read to the in-process one, per file.
@@ -60,7 +88,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+    for (const Run& r : runs) {
+      times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+      const auto it = r.counters.find("bytes_per_second");
+      if (it != r.counters.end()) rates_[r.benchmark_name()] = it->second;
+    }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
@@ -68,15 +100,21 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const std::string a = std::string("BM_ReadD4rl/") + arg + "/min_time:2.000/real_time";
       const std::string b =
           std::string("BM_ReadD4rlInProcess/") + arg + "/min_time:2.000/real_time";
+      const std::string c = std::string("BM_PlainRead/") + arg + "/min_time:2.000/real_time";
       if (times_.count(a) && times_.count(b)) {
         std::printf("ReadD4rl in a child / in process (%s, 1M rows): %.2f\n", arg,
                     times_[a] / times_[b]);
+      }
+      if (times_.count(a) && times_.count(c)) {
+        std::printf("ReadD4rl / plain read of the same bytes (%s): %.1f (MB/s of file: %.0f "
+                    "against %.0f)\n",
+                    arg, times_[a] / times_[c], rates_[a] / 1e6, rates_[c] / 1e6);
       }
     }
   }
 
  private:
-  std::map<std::string, double> times_;
+  std::map<std::string, double> times_, rates_;
 };
 
 }  // namespace
