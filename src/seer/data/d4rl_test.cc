@@ -307,17 +307,24 @@ namespace {
 // A file that makes libhdf5 1.10.8 overflow a heap buffer (found by fuzz_hdf5; kept in
 // fuzz/regressions/hdf5/). It is decoded in a child process, so the caller gets a seer::Error
 // naming the file, whatever the library does in the child (crash, abort, garbage).
-TEST(D4rl, LibraryCrashOnACorruptFileIsAnError) {
+std::string Regression(const std::string& name) {
   const char* root = std::getenv("SEER_SOURCE_DIR");
-  const std::string path =
-      std::string(root != nullptr ? root : ".") + "/fuzz/regressions/hdf5/h5t_copy_heap_overflow";
+  return std::string(root != nullptr ? root : ".") + "/fuzz/regressions/hdf5/" + name;
+}
+
+// Both readers refuse `path` with a seer::Error; ReadD4rl's names the file.
+void ExpectRejectedNamingTheFile(const std::string& path) {
   try {
     (void)ReadD4rl(path);
-    FAIL() << "read a corrupt file";
+    ADD_FAILURE() << "read a corrupt file";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)DatasetInfo(path), Error);
+}
+
+TEST(D4rl, LibraryCrashOnACorruptFileIsAnError) {
+  ExpectRejectedNamingTheFile(Regression("h5t_copy_heap_overflow"));
   // The fixture still reads (the child's result arrives whole).
   const D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
   EXPECT_GT(d.rows, 0);
@@ -329,11 +336,6 @@ TEST(D4rl, LibraryCrashOnACorruptFileIsAnError) {
 namespace seer::data {
 namespace {
 
-std::string Regression(const std::string& name) {
-  const char* root = std::getenv("SEER_SOURCE_DIR");
-  return std::string(root != nullptr ? root : ".") + "/fuzz/regressions/hdf5/" + name;
-}
-
 // A 35 KB file on which libhdf5 allocates and fills 1.6 GB twice while it reads one string
 // (found by fuzz_hdf5 as a 10 s timeout; fuzz/regressions/hdf5/). Without a memory limit the
 // read succeeds after seconds; the child's limit (512 MiB for a file this small) makes the
@@ -342,13 +344,7 @@ TEST(D4rl, FileThatMakesTheLibraryAllocateGigabytesIsAnError) {
   const std::string path = Regression("global_heap_allocates_gigabytes");
   const ReaderLimits limits = DefaultReaderLimits(path);
   EXPECT_EQ(limits.memory_bytes, (int64_t{512} << 20) + 64 * 35520);
-  try {
-    (void)ReadD4rl(path);
-    FAIL() << "read a corrupt file";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
-  EXPECT_THROW((void)DatasetInfo(path), Error);
+  ExpectRejectedNamingTheFile(path);
 }
 
 // A path that never answers (a FIFO without a writer: the child blocks opening it) is stopped
