@@ -519,7 +519,14 @@ int Main(int argc, char** argv) {
     return ReportCommand(result_runs, result_by, result_finished_at, report_options, result_out,
                          argc, argv);
   }
-  if (label_serve->parsed()) return LabelServeCommand(label_run, label_options);
+  if (label_serve->parsed()) {
+    // Without --instruction, the run's own (pref.human_instruction of its config.yaml).
+    const std::filesystem::path run_config = std::filesystem::path(label_run) / "config.yaml";
+    if (label_options.instruction.empty() && std::filesystem::exists(run_config)) {
+      label_options.instruction = LoadResolvedConfig(run_config.string()).pref.human_instruction;
+    }
+    return LabelServeCommand(label_run, label_options);
+  }
   if (label_dataset->parsed()) {
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);

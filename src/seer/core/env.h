@@ -50,6 +50,8 @@ struct StepInfo {
   bool success = false;     // the task's success flag (Sokoban: all boxes on targets)
   std::string_view reason;  // why the episode ended early, when it did for a reason other than
                             // success (e.g. a physics warning); empty otherwise
+  bool predicate = false;   // the state meets the task's behaviour predicate (EnvSpec::predicate,
+                            // e.g. dmc-cheetah-hind-legs: on its hind legs); false without one
 };
 
 struct TimeStep {
@@ -74,6 +76,9 @@ struct EnvSpec {
   Box observation;
   Space action;
   int max_episode_steps = 0;
+  // Name of the task's per-step behaviour predicate (StepInfo::predicate), measured by the
+  // evaluation as the fraction of steps where it holds ("on_hind_legs"); empty: none.
+  std::string predicate;
 };
 
 // Opaque serialized env state.

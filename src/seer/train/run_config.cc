@@ -93,6 +93,8 @@ void Bind(ConfigBinder& b, RunConfig& c) {
   b.Add("pref.human_frame_size", &c.pref.human_frame_size,
         "human: clip frame size (0: image tasks as they are, else 128)")
       .Range(0, 4096);
+  b.Add("pref.human_instruction", &c.pref.human_instruction,
+        "human: the task as the labeller reads it (seer label serve shows it)");
   b.Add("pref.ties", &c.pref.ties, "label of exactly tied returns (B-Pref: first)")
       .Choices({"equal", "first"});
   b.Add("pref.reset_critic", &c.pref.reset_critic, "reset the critic after the first session");

@@ -73,6 +73,8 @@ struct PrefConfig {
   bool human_keep_stepping = false;  // act and update on the current reward while a session is
                                      // open (false: the agent waits, as with a script)
   int human_frame_size = 0;       // clip frame width = height (0: image tasks as they are, else 128)
+  std::string human_instruction;  // what the labeller is asked for, shown by `seer label serve`
+                                  // (its --instruction wins); "": none (task presets set it)
   std::string ties = "equal";     // label of exactly equal returns: equal | first (B-Pref)
   bool reset_critic = true;       // PEBBLE's critic reset after the first session
   int reset_updates = 100;        // updates right after the reset (PEBBLE: 100)

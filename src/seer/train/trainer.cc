@@ -119,6 +119,7 @@ EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* t
   EvalResult r;
   if (seeds) episodes = static_cast<int>(seeds->size());
   if (episodes == 0) return r;
+  int64_t steps = 0, on_predicate = 0;
   for (int i = 0; i < episodes; ++i) {
     TimeStep ts = env.ResetToEpisode(seeds ? (*seeds)[i]
                                            : EvalEpisodeSeed(static_cast<uint64_t>(i)));
@@ -132,6 +133,8 @@ EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* t
       }
       ts = env.Step(a);
       ret += ts.reward;
+      ++steps;
+      on_predicate += ts.info.predicate ? 1 : 0;
       if (trace) {
         trace->reward.push_back(static_cast<float>(ts.reward));
         trace->episode_end.push_back(ts.done());
@@ -142,6 +145,7 @@ EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* t
   }
   r.mean_return /= episodes;
   r.success_rate /= episodes;
+  if (steps > 0) r.predicate_fraction = static_cast<double>(on_predicate) / steps;
   return r;
 }
 
@@ -329,10 +333,13 @@ void Trainer::RandomBaseline() {
   Rng rng = Rng(static_cast<uint64_t>(config_.seed)).Derive("random-baseline");
   const EvalResult r =
       Evaluate(*eval_env_, *parts_->random_agent, config_.train.eval_episodes, rng);
+  const std::string& predicate = eval_env_->spec().predicate;
   WriteFileAtomic(run_dir_.File(kRandomBaselineFile),
-                  "episodes,true_episode_reward,success_rate\n" +
+                  "episodes,true_episode_reward,success_rate" +
+                      (predicate.empty() ? "" : "," + predicate + "_fraction") + "\n" +
                       std::to_string(config_.train.eval_episodes) + "," +
-                      CsvNumber(r.mean_return) + "," + CsvNumber(r.success_rate) + "\n");
+                      CsvNumber(r.mean_return) + "," + CsvNumber(r.success_rate) +
+                      (predicate.empty() ? "" : "," + CsvNumber(r.predicate_fraction)) + "\n");
   random_return_ = r.mean_return;
   char buf[160];
   std::snprintf(buf, sizeof(buf),
@@ -369,7 +376,11 @@ std::unique_ptr<Trainer> Trainer::Resume(RunDir run_dir, std::optional<int64_t> 
 
 void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   train_csv_.Open(run_dir_.File("train.csv"), kTrainColumns, keep_through_step);
-  eval_csv_.Open(run_dir_.File("eval.csv"), kEvalColumns, keep_through_step);
+  // Tasks with a behaviour predicate get one more column: the share of steps it held.
+  std::vector<std::string> eval_columns = kEvalColumns;
+  const std::string& predicate = env_->spec().predicate;
+  if (!predicate.empty()) eval_columns.push_back(predicate + "_fraction");
+  eval_csv_.Open(run_dir_.File("eval.csv"), eval_columns, keep_through_step);
   if (config_.pref.enabled) {
     feedback_csv_.Open(run_dir_.File("feedback.csv"), kFeedbackColumns, keep_through_step);
   }
@@ -965,13 +976,23 @@ void Trainer::EvaluateNow() {
     ContinuousValueAccuracy();
   }
   last_eval_return_ = r.mean_return;
-  eval_csv_.Write({static_cast<double>(step_), static_cast<double>(episode_), r.mean_return,
-                   r.mean_return, r.success_rate, static_cast<double>(parts_->total_feedback),
-                   static_cast<double>(parts_->labeled_feedback)});
-  char buf[160];
+  std::vector<double> row = {static_cast<double>(step_), static_cast<double>(episode_),
+                             r.mean_return, r.mean_return, r.success_rate,
+                             static_cast<double>(parts_->total_feedback),
+                             static_cast<double>(parts_->labeled_feedback)};
+  const std::string& predicate = eval_env_->spec().predicate;
+  if (!predicate.empty()) row.push_back(r.predicate_fraction);
+  eval_csv_.Write(row);
+  char buf[200];
   std::snprintf(buf, sizeof(buf), "eval step %ld: return %.3f, success %.2f (%d held-out episodes)",
                 step_, r.mean_return, r.success_rate, config_.train.eval_episodes);
-  Say(buf);
+  std::string line = buf;
+  if (!predicate.empty()) {
+    std::snprintf(buf, sizeof(buf), ", %s %.3f of the steps", predicate.c_str(),
+                  r.predicate_fraction);
+    line += buf;
+  }
+  Say(line);
 }
 
 void Trainer::SaveCheckpoint() {

@@ -40,6 +40,9 @@ std::atomic<int>& StopSignal();
 struct EvalResult {
   double mean_return = 0;
   double success_rate = 0;
+  // Share of all evaluation steps whose state met the task's behaviour predicate
+  // (EnvSpec::predicate; dmc-cheetah-hind-legs: on its hind legs); 0 for tasks without one.
+  double predicate_fraction = 0;
 };
 
 // What an evaluation saw, step by step (for the value-accuracy diagnostics).

@@ -32,17 +32,41 @@ DmcTask MakeTask(std::string name, std::string description, DmcDomain domain, st
 
 // ---- Cheetah run ------------------------------------------------------------------------------
 
+// Both cheetah tasks measure the behaviour predicate "on hind legs" (below): the hind-legs task
+// to score the gait, cheetah run as the control of the human experiment (results/human).
 class CheetahRun : public DmcEnv {
  public:
+  static constexpr double kPi = std::numbers::pi;
+  static constexpr double kOnPitchLow = kPi / 6, kOnPitchHigh = 2 * kPi / 3;
+  static constexpr double kOnFootHeight = 0.4;
+
   explicit CheetahRun(DmcTask task) : DmcEnv(std::move(task)) {
     speed_adr_ = SensorAdr("torso_subtreelinvel", 3);
+    torso_ = BodyId("torso");
+    ffoot_ = BodyId("ffoot");
+  }
+
+  // Nose-up pitch of the torso in (-π, π]: the angle of its long axis above the horizontal.
+  double Pitch() const {
+    const mjtNum* R = data()->xmat + 9 * torso_;
+    return std::atan2(R[6], R[0]);
+  }
+  // Height of the front foot's body (m).
+  double FrontFootHeight() const { return data()->xpos[3 * ffoot_ + 2]; }
+
+  // "On hind legs": pitch in [30°, 120°] and the front foot at least 0.4 m high (a cheetah on
+  // four legs has pitch near 0 and its front foot below 0.3 m; see dmc_test).
+  bool Predicate() const override {
+    const double pitch = Pitch();
+    return pitch >= kOnPitchLow && pitch <= kOnPitchHigh && FrontFootHeight() >= kOnFootHeight;
   }
 
   double Reward() const override {
     // Run at 10 m/s or faster; linearly less down to standing still.
-    const double speed = data()->sensordata[speed_adr_];
-    return Tolerance(speed, kRunSpeed, kInf, kRunSpeed, Sigmoid::kLinear, 0.0);
+    return Tolerance(Speed(), kRunSpeed, kInf, kRunSpeed, Sigmoid::kLinear, 0.0);
   }
+  // Forward speed of the centre of mass (m/s).
+  double Speed() const { return data()->sensordata[speed_adr_]; }
 
  protected:
   void InitializeEpisode(Rng& rng) override {
@@ -64,6 +88,36 @@ class CheetahRun : public DmcEnv {
   static constexpr double kRunSpeed = 10.0;
   static constexpr int kSettleSteps = 200;
   int speed_adr_ = 0;
+  int torso_ = 0;
+  int ffoot_ = 0;
+};
+
+// ---- Cheetah on its hind legs (seer's own; the paper's human experiment) ------------------------
+
+// Cheetah run's body, start states and observation; only the reward differs, and the task has
+// a behaviour predicate. The paper (its "Human Experiments") teaches the gait with 200 human
+// labels and gives no reward; this documented reward is seer's, used only by the scripted
+// stand-in teacher and by evaluation (results/human/PLAN.md, docs/envs/dmc.md):
+//   r = up · lift · (1 + 4 · move) / 5
+//   up   = tolerance(pitch, [45°, 90°], margin 45°, gaussian 0.1)    nose-up pitch of the torso
+//   lift = tolerance(z_ffoot, [0.6 m, ∞), margin 0.4 m, gaussian 0.1)  front foot off the ground
+//   move = tolerance(v_x, [3 m/s, ∞), margin 3 m/s, linear 0)          forward speed
+// Standing on the hind legs is worth 0.2 a step, running forward on them up to 1. The
+// predicate "on hind legs" is CheetahRun's.
+class CheetahHindLegs : public CheetahRun {
+ public:
+  static constexpr double kUpLow = kPi / 4, kUpHigh = kPi / 2, kUpMargin = kPi / 4;
+  static constexpr double kLiftHeight = 0.6, kLiftMargin = 0.4;
+  static constexpr double kHindSpeed = 3.0;
+
+  explicit CheetahHindLegs(DmcTask task) : CheetahRun(std::move(task)) {}
+
+  double Reward() const override {
+    const double up = Tolerance(Pitch(), kUpLow, kUpHigh, kUpMargin);
+    const double lift = Tolerance(FrontFootHeight(), kLiftHeight, kInf, kLiftMargin);
+    const double move = Tolerance(Speed(), kHindSpeed, kInf, kHindSpeed, Sigmoid::kLinear, 0.0);
+    return up * lift * (1.0 + 4.0 * move) / 5.0;
+  }
 };
 
 // ---- Walker walk ------------------------------------------------------------------------------
@@ -212,15 +266,33 @@ class QuadrupedWalk : public DmcEnv {
   std::vector<int> hinges_, imu_, force_torque_;
 };
 
+DmcTask CheetahRunTask() {
+  DmcTask t = MakeTask("dmc-cheetah-run",
+                       "DMC cheetah run: planar cheetah, 6 motors, 17-d state, 1000 steps of 0.01 s",
+                       DmcDomain::kCheetah, "cheetah.xml", 1, 17);
+  t.predicate = "on_hind_legs";  // measured only (results/human's control)
+  return t;
+}
+
+constexpr const char* kHindLegsName = "dmc-cheetah-hind-legs";
+
+DmcTask HindLegsTask() {
+  DmcTask t = MakeTask(kHindLegsName,
+                       "cheetah on its hind legs (seer's own reward, for the stand-in teacher and "
+                       "evaluation only): cheetah run's body and state, 1000 steps of 0.01 s",
+                       DmcDomain::kCheetah, "cheetah.xml", 1, 17);
+  t.predicate = "on_hind_legs";
+  return t;
+}
+
 }  // namespace
 
 // ---- Task list --------------------------------------------------------------------------------
 
 const std::vector<DmcTask>& DmcTasks() {
   static const std::vector<DmcTask> tasks = {
-      MakeTask("dmc-cheetah-run",
-               "DMC cheetah run: planar cheetah, 6 motors, 17-d state, 1000 steps of 0.01 s",
-               DmcDomain::kCheetah, "cheetah.xml", 1, 17),
+      CheetahRunTask(),
+      HindLegsTask(),
       MakeTask("dmc-walker-walk",
                "DMC walker walk: planar biped, 6 motors, 24-d state, 1000 steps of 0.025 s",
                DmcDomain::kWalker, "walker.xml", 10, 24),
@@ -234,6 +306,7 @@ const std::vector<DmcTask>& DmcTasks() {
 std::unique_ptr<DmcEnv> DmcEnv::Make(const DmcTask& task) {
   switch (task.domain) {
     case DmcDomain::kCheetah:
+      if (task.name == kHindLegsName) return std::make_unique<CheetahHindLegs>(task);
       return std::make_unique<CheetahRun>(task);
     case DmcDomain::kWalker:
       return std::make_unique<WalkerWalk>(task);
@@ -255,6 +328,7 @@ DmcEnv::DmcEnv(DmcTask task)
                  .state_version = kStateVersion,
                  .state_has_sensordata = true}),
       task_(std::move(task)) {
+  mutable_spec().predicate = task_.predicate;
   // The agent's actions are [-1, 1]^nu; each actuator's ctrlrange is where they land.
   const mjModel* m = model();
   for (int i = 0; i < m->nu; ++i) {
@@ -322,7 +396,19 @@ TimeStep DmcEnv::DoReset(uint64_t episode_seed) {
   ForwardWithoutActuation();
   BeginEpisode();
   UpdateObservation();
-  return MakeTimeStep(0.0);
+  return Moment(0.0);
+}
+
+TimeStep DmcEnv::DoRestore(std::span<const uint8_t> state) {
+  TimeStep ts = MujocoEnv::DoRestore(state);
+  if (ts.observation.size > 0 && !task_.predicate.empty()) ts.info.predicate = Predicate();
+  return ts;
+}
+
+TimeStep DmcEnv::Moment(double reward) const {
+  TimeStep ts = MakeTimeStep(reward);
+  ts.info.predicate = Predicate();
+  return ts;
 }
 
 TimeStep DmcEnv::Step(const Action& action) {
@@ -344,7 +430,7 @@ TimeStep DmcEnv::Step(const Action& action) {
   EndStep(before, /*unhealthy=*/false);
   const double reward = Reward();
   UpdateObservation();
-  return MakeTimeStep(reward);
+  return Moment(reward);
 }
 
 TimeStep DmcEnv::SetPhysicsState(std::span<const double> qpos, std::span<const double> qvel) {
@@ -356,7 +442,7 @@ TimeStep DmcEnv::SetPhysicsState(std::span<const double> qpos, std::span<const d
   std::copy(qvel.begin(), qvel.end(), d->qvel);
   mj_forward(m, d);
   UpdateObservation();
-  return MakeTimeStep(Reward());
+  return Moment(Reward());
 }
 
 }  // namespace seer

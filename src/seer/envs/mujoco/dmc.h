@@ -1,5 +1,6 @@
 // DeepMind Control Suite tasks on MuJoCo 2.2.2, as PEBBLE/SEER use them through dmc2gym:
-// dmc-cheetah-run, dmc-walker-walk and dmc-quadruped-walk (docs/envs/dmc.md).
+// dmc-cheetah-run, dmc-walker-walk and dmc-quadruped-walk (docs/envs/dmc.md), and seer's own
+// dmc-cheetah-hind-legs (the paper's human experiment: results/human/PLAN.md).
 //
 // The models are the project's own MJCF (models/*.xml) restating DMC's figures. A step writes
 // the action, rescaled from [-1, 1] to each actuator's ctrlrange, into ctrl, runs n_sub_steps
@@ -35,6 +36,7 @@ struct DmcTask {
   int observation_size = 0;
   int max_steps = 1000;
   std::string camera;  // default camera of Render
+  std::string predicate;  // the behaviour predicate's name (EnvSpec::predicate); empty: none
 };
 
 // The registered tasks, in `seer env list` order.
@@ -56,11 +58,15 @@ class DmcEnv : public MujocoEnv {
   TimeStep SetPhysicsState(std::span<const double> qpos, std::span<const double> qvel);
   // The task's reward for the current physics state.
   virtual double Reward() const = 0;
+  // The task's behaviour predicate on the current physics state (StepInfo::predicate); tasks
+  // without one (task().predicate empty) return false.
+  virtual bool Predicate() const { return false; }
 
  protected:
   explicit DmcEnv(DmcTask task);
 
   TimeStep DoReset(uint64_t episode_seed) override;
+  TimeStep DoRestore(std::span<const uint8_t> state) override;
 
   // The task's randomisation of the initial state (data already reset and forwarded).
   virtual void InitializeEpisode(Rng& rng) = 0;
@@ -76,6 +82,8 @@ class DmcEnv : public MujocoEnv {
   // Uniform in range for every limited hinge/slide joint; unlimited hinges uniform in [-pi, pi]
   // when `unlimited_hinges` (dm_control's randomize_limited_and_rotational_joints).
   void RandomizeJoints(Rng& rng, bool unlimited_hinges);
+  // The moment of the current state: MujocoEnv's, with the behaviour predicate.
+  TimeStep Moment(double reward) const;
 
  private:
   void UpdateObservation() final { WriteObservation(observation_buffer()); }

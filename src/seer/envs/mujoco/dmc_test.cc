@@ -48,8 +48,8 @@ class RandomActions {
 class DmcTaskTest : public ::testing::TestWithParam<std::string> {};
 
 INSTANTIATE_TEST_SUITE_P(Tasks, DmcTaskTest,
-                         ::testing::Values("dmc-cheetah-run", "dmc-walker-walk",
-                                           "dmc-quadruped-walk"),
+                         ::testing::Values("dmc-cheetah-run", "dmc-cheetah-hind-legs",
+                                           "dmc-walker-walk", "dmc-quadruped-walk"),
                          [](const auto& info) {
                            std::string n = info.param.substr(4);
                            for (char& c : n) c = c == '-' ? '_' : c;
@@ -229,6 +229,70 @@ TEST(DmcRewardTest, Cheetah) {
   const TimeStep ts = env->SetPhysicsState(qpos, qvel);
   for (int i = 0; i < 8; ++i) EXPECT_FLOAT_EQ(ts.observation.f32[i], 0.01f * (i + 2));
   EXPECT_FLOAT_EQ(ts.observation.f32[8], -3.0f);
+}
+
+// seer's hind-legs reward and predicate (dmc.cc): r = up · lift · (1 + 4 · move) / 5.
+TEST(DmcRewardTest, CheetahHindLegs) {
+  auto env = Make("dmc-cheetah-hind-legs");
+  EXPECT_EQ(env->spec().predicate, "on_hind_legs");
+  EXPECT_EQ(Make("dmc-cheetah-run")->spec().predicate, "on_hind_legs");  // measured only
+  EXPECT_TRUE(Make("dmc-walker-walk")->spec().predicate.empty());
+  const int ffoot = mj_name2id(env->model(), mjOBJ_BODY, "ffoot");
+  const int bfoot = mj_name2id(env->model(), mjOBJ_BODY, "bfoot");
+  const double kDeg = std::numbers::pi / 180;
+
+  // After the reset the cheetah stands on four legs: pitch near 0, front foot low, not on its
+  // hind legs, and the reward is (almost) nothing.
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const TimeStep ts = env->Reset(seed);
+    EXPECT_FALSE(ts.info.predicate) << seed;
+    EXPECT_LT(env->data()->xpos[3 * ffoot + 2], 0.3) << seed;
+    EXPECT_LT(ts.reward, 1e-3) << seed;
+  }
+
+  // Nose up by 60° (rooty = −60°: rotating about +y lowers +x), raised so that the back foot
+  // is near the ground: on its hind legs; up = 1 and lift = 1.
+  std::vector<double> qpos = Qpos0(*env), qvel(9, 0.0);
+  qpos[2] = -60 * kDeg;
+  qpos[1] = 0.1;  // rootz, from the model's 0.7 m
+  TimeStep ts = env->SetPhysicsState(qpos, qvel);
+  const double ffoot_z = env->data()->xpos[3 * ffoot + 2];
+  EXPECT_GT(ffoot_z, 0.6);
+  EXPECT_LT(env->data()->xpos[3 * bfoot + 2], 0.3);
+  EXPECT_TRUE(ts.info.predicate);
+  EXPECT_NEAR(ts.reward, 0.2, 1e-9);  // standing still on the hind legs
+  auto run = Make("dmc-cheetah-run");  // the same predicate, cheetah run's own reward
+  run->Reset(0);
+  const TimeStep run_ts = run->SetPhysicsState(qpos, qvel);
+  EXPECT_TRUE(run_ts.info.predicate);
+  EXPECT_NEAR(run_ts.reward, 0.0, 1e-9);
+  qvel[0] = 1.5;                      // half the 3 m/s: move 0.5
+  EXPECT_NEAR(env->SetPhysicsState(qpos, qvel).reward, (1.0 + 4.0 * 0.5) / 5.0, 1e-6);
+  qvel[0] = 4.0;
+  EXPECT_NEAR(env->SetPhysicsState(qpos, qvel).reward, 1.0, 1e-9);
+
+  // Nose up by 20° only: pitch 25° below the 45° bound, up = 0.1^((25/45)²); and it is below
+  // the predicate's 30°.
+  qvel[0] = 0.0;
+  qpos[2] = -20 * kDeg;
+  ts = env->SetPhysicsState(qpos, qvel);
+  EXPECT_FALSE(ts.info.predicate);
+  const double lift20 = std::min(1.0, std::pow(0.1, std::pow(
+      std::max(0.0, 0.6 - env->data()->xpos[3 * ffoot + 2]) / 0.4, 2)));
+  EXPECT_NEAR(ts.reward, std::pow(0.1, std::pow(25.0 / 45.0, 2)) * lift20 / 5.0, 1e-6);
+
+  // Flipped past 120° (on its back): not on its hind legs.
+  qpos[2] = -130 * kDeg;
+  qpos[1] = 0.3;
+  EXPECT_FALSE(env->SetPhysicsState(qpos, qvel).info.predicate);
+
+  // The predicate survives State / Restore.
+  qpos[2] = -60 * kDeg;
+  qpos[1] = 0.1;
+  env->Reset(3);
+  env->SetPhysicsState(qpos, qvel);
+  auto other = Make("dmc-cheetah-hind-legs");
+  EXPECT_TRUE(other->Restore(env->State()).info.predicate);
 }
 
 TEST(DmcRewardTest, Walker) {
