@@ -11,6 +11,13 @@ if(SEER_BUILD_TESTS)
   set_tests_properties(install_test PROPERTIES TIMEOUT 600)
 endif()
 
+# The scripted stand-in labels through the label server: the run equals the scripted oracle's.
+if(SEER_BUILD_TESTS)
+  add_test(NAME human_standin_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/human_standin_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(human_standin_test PROPERTIES TIMEOUT 300)
+endif()
+
 # The label page in Debian's headless chromium (tests/browser; scripts/setup.sh runs npm ci).
 find_program(SEER_NODE node)
 if(SEER_BUILD_TESTS AND SEER_NODE)
@@ -19,6 +26,11 @@ if(SEER_BUILD_TESTS AND SEER_NODE)
                    --seer $<TARGET_FILE:seer> --fixture $<TARGET_FILE:seer_label_fixture>
                    --out ${PROJECT_BINARY_DIR}/label-page.png)
   set_tests_properties(label_browser_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # A person labelling for a running trainer, through the page.
+  add_test(NAME label_trainer_browser_test
+           COMMAND ${SEER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/label_trainer.test.js
+                   --seer $<TARGET_FILE:seer> --fixture $<TARGET_FILE:seer_label_fixture>)
+  set_tests_properties(label_trainer_browser_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
 elseif(SEER_BUILD_TESTS)
   message(WARNING "node not found: label_browser_test is not registered (run scripts/setup.sh)")
 endif()

@@ -47,3 +47,8 @@ if(TARGET human_server_test)
                              SEER_LABEL_FIXTURE="$<TARGET_FILE:seer_label_fixture>")
   add_dependencies(human_server_test seer_label_fixture)
 endif()
+
+# The scripted stand-in for a person (results/human): labels through the server's HTTP API.
+add_executable(seer_standin_labeller standin_labeller.cc)
+target_link_libraries(seer_standin_labeller PRIVATE seer_human_teacher PkgConfig::HTTPLIB
+                      nlohmann_json::nlohmann_json)
