@@ -5,7 +5,14 @@
 # at STEPS) is skipped; one with a checkpoint resumes (bit-identical); one without starts again.
 # Each process's wall and CPU time (getrusage, through bash's `times`) is appended to
 # <run>/cputime.csv, and a finished run's raw outputs are committed at once (checkpoints are
-# ignored by git).
+# ignored by git). A driver may define run_train DIR ARGS... before sourcing this file to run
+# the training process its own way (results/human's trainer, server and stand-in labeller).
+if ! declare -F run_train > /dev/null; then
+  run_train() {
+    shift
+    nice -n 10 "$BIN" train "$@" >> "$ROOT/driver.log" 2>&1
+  }
+fi
 run_one() {
   local task=$1 method=$2 seed=$3
   shift 3
@@ -23,7 +30,7 @@ run_one() {
   fi
   local t0 rc=0
   t0=$(date +%s.%N)
-  nice -n 10 "$BIN" train "${args[@]}" >> "$ROOT/driver.log" 2>&1 || rc=$?
+  run_train "$dir" "${args[@]}" || rc=$?
   # `times` must run in this shell, not in a pipeline's subshell (whose children are none).
   local cpu tfile
   tfile=$(mktemp)

@@ -2,7 +2,7 @@
 # Builds the `seer` program of one recorded commit into its own folder, once: an experiment that
 # runs over many sessions then never sees the work tree's later changes (the presets are compiled
 # in). Usage: pin_build.sh COMMIT DIR. Prints the program's path. A DIR built from another commit
-# is an error, never silently replaced.
+# is an error, never silently replaced. PIN_TARGETS (default "seer") names the targets built.
 set -euo pipefail
 commit=$1 dir=$2
 cd "$(dirname "$0")/../.."
@@ -16,7 +16,8 @@ if [ ! -x "$dir/build/seer" ] || [ ! -f "$dir/COMMIT" ]; then
   mkdir -p "$dir/src"
   git archive "$commit" | tar -x -C "$dir/src"
   cmake -S "$dir/src" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-  nice -n 5 cmake --build "$dir/build" -j "$(nproc)" --target seer >&2
+  # shellcheck disable=SC2086
+  nice -n 5 cmake --build "$dir/build" -j "$(nproc)" --target ${PIN_TARGETS:-seer} >&2
   echo "$commit" > "$dir/COMMIT"
 fi
 echo "$dir/build/seer"
