@@ -10,6 +10,7 @@
 #include <string>
 
 #include "seer/core/csv.h"
+#include "seer/core/fs.h"
 
 namespace fs = std::filesystem;
 
@@ -159,6 +160,38 @@ TEST(Cli, TrainWritesRunDirectoryAndResumes) {
   r = RunSeer("train --resume " + (root / "nope").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("is not a directory"), std::string::npos) << r.out;
+}
+
+// A run's actor save plays in `seer env video --actor` (results/human's clips); tasks of one body
+// share it; another body's task is refused. The run's eval.csv measures the hind-legs predicate.
+TEST(Cli, EnvVideoPlaysAnActorSave) {
+  const fs::path root = Temp("actor_video");
+  Result r = RunSeer("train task=dmc-cheetah-hind-legs method=sac seed=1 train.steps=1100 "
+                     "train.seed_steps=1000 train.eval_every=1100 train.eval_episodes=1 "
+                     "train.actor_every=1100 runs_dir=" + root.string() + " name=r");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path run = root / "dmc-cheetah-hind-legs" / "sac" / "r";
+  const auto eval = seer::ReadCsv((run / "eval.csv").string());
+  EXPECT_EQ(eval.columns.back(), "on_hind_legs_fraction");
+  const std::string actor = (run / "actors" / "step_1100.ckpt").string();
+  ASSERT_TRUE(fs::exists(actor));
+  auto video = [&](const std::string& task, const std::string& policy, const std::string& out) {
+    return RunSeer("env video --task " + task + " " + policy + " --frames 12 --size 48 --out " +
+                   (root / out).string());
+  };
+  r = video("dmc-cheetah-hind-legs", "--actor " + actor, "a.webp");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = video("dmc-cheetah-run", "--actor " + actor, "b.webp");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = video("dmc-cheetah-run", "--policy zero", "zero.webp");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string a = seer::ReadTextFile((root / "a.webp").string());
+  EXPECT_EQ(a, seer::ReadTextFile((root / "b.webp").string()));  // one body, one policy
+  EXPECT_NE(a, seer::ReadTextFile((root / "zero.webp").string()));  // the actor acts
+  r = video("dmc-walker-walk", "--actor " + actor, "w.webp");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("whose sizes are not dmc-walker-walk's"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(root / "w.webp"));
 }
 
 TEST(Cli, ReportFinishedAtLeavesOutUnfinishedRuns) {

@@ -220,7 +220,7 @@ int EnvPlay(const std::string& task, uint64_t seed, const std::string& actions,
 
 // `seer env video`: one episode under a policy as an animated WebP (clips for labellers).
 int EnvVideo(const std::string& task, VideoOptions options, const std::string& size,
-             const std::string& out) {
+             const std::string& out, const std::string& actor) {
   // --size is WxH, or N for N x N.
   const size_t x = size.find('x');
   try {
@@ -235,6 +235,14 @@ int EnvVideo(const std::string& task, VideoOptions options, const std::string& s
     throw Error("--size: each side must be 8..4096 pixels, got '" + size + "'");
   }
   auto env = MakeEnv(task);
+  std::unique_ptr<Agent> agent;
+  if (!actor.empty()) {
+    // The saved policy's mean action (ActMode::kEvaluate), as every evaluation acts.
+    agent = data::LoadActorSave(actor, env->spec());
+    options.act = [&agent](const ObsView& obs, Rng& rng) {
+      return agent->Act(obs, ActMode::kEvaluate, rng);
+    };
+  }
   const VideoSummary v = RecordVideo(*env, options, out);
   std::printf("wrote %s (%dx%d, %d frames at %.4g fps, %d steps, every %d step%s shown) | "
               "return %.2f | %s\n",
@@ -351,6 +359,10 @@ int Main(int argc, char** argv) {
   video->add_option("--seed", video_options.seed, "seed of the episode and the policy")
       ->default_val(0);
   video->add_option("--policy", video_options.policy, "random or zero")->default_val("random");
+  std::string video_actor;
+  video->add_option("--actor", video_actor,
+                    "a run's actor save (RUN/actors/step_N.ckpt, train.actor_every) acting with "
+                    "its mean action, instead of --policy");
   video->add_option("--out", video_out, "animated WebP file to write")->required();
   video->add_option("--frames", video_options.frames, "frames to record (0: the whole episode)")
       ->default_val(0);
@@ -551,7 +563,7 @@ int Main(int argc, char** argv) {
     if (env->get_subcommand("list")->parsed()) return EnvList();
     if (show->parsed()) return EnvShow(task, seed, png, size);
     if (play->parsed()) return EnvPlay(task, seed, actions, png, size);
-    if (video->parsed()) return EnvVideo(task, video_options, video_size, video_out);
+    if (video->parsed()) return EnvVideo(task, video_options, video_size, video_out, video_actor);
   }
   return 0;
 }

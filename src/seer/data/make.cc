@@ -343,6 +343,29 @@ D4rlDataset TransitionsToD4rl(int obs_dim, int act_dim, const std::vector<float>
   return d;
 }
 
+std::unique_ptr<Agent> LoadActorSave(const std::string& path, const EnvSpec& spec,
+                                     RunConfig* config) {
+  const ArchiveReader archive = ArchiveReader::Load(path);
+  const RunConfig cfg = ParseResolvedConfig(archive.GetText("config.yaml"), path + ": config.yaml");
+  if (cfg.agent.kind != "sac" || !std::holds_alternative<Box>(spec.action)) {
+    throw Error(path + ": not an actor save of continuous SAC (agent.kind " + cfg.agent.kind +
+                ", task " + spec.name + ")");
+  }
+  if (cfg.task != spec.name) {
+    // Tasks of one body (cheetah run, cheetah on its hind legs) share an actor's sizes.
+    const EnvSpec own = MakeEnv(cfg.task)->spec();
+    if (own.observation.size() != spec.observation.size() ||
+        std::get<Box>(own.action).size() != std::get<Box>(spec.action).size()) {
+      throw Error(path + ": an actor of task " + cfg.task + ", whose sizes are not " + spec.name +
+                  "'s");
+    }
+  }
+  auto sac = MakeSac(cfg, spec);
+  sac->Load(archive, "agent/");
+  if (config) *config = cfg;
+  return sac;
+}
+
 D4rlDataset Concatenate(const D4rlDataset& a, const D4rlDataset& b) {
   SEER_CHECK(a.obs_dim == b.obs_dim && a.act_dim == b.act_dim && a.nq == b.nq && a.nv == b.nv)
       << "Concatenate: sizes differ";

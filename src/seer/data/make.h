@@ -23,10 +23,17 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "seer/data/d4rl.h"
+
+namespace seer {
+class Agent;
+struct EnvSpec;
+struct RunConfig;
+}  // namespace seer
 
 namespace seer::data {
 
@@ -54,6 +61,12 @@ D4rlDataset TransitionsToD4rl(int obs_dim, int act_dim, const std::vector<float>
                               const std::vector<float>& actions, const std::vector<float>& rewards,
                               const std::vector<float>& next_obs,
                               const std::vector<uint8_t>& terminals, int64_t max_episode_steps);
+
+// The policy of an actor save (RUN/actors/step_<N>.ckpt, written by `train.actor_every`) of a
+// SAC-backbone run (sac, pebble, seer): its agent and the run config it holds. Throws
+// seer::Error naming the file when it is not one, or its task's sizes differ from `spec`.
+std::unique_ptr<Agent> LoadActorSave(const std::string& path, const EnvSpec& spec,
+                                     RunConfig* config = nullptr);
 
 // Rows of `a` followed by rows of `b` (same sizes and columns).
 D4rlDataset Concatenate(const D4rlDataset& a, const D4rlDataset& b);

@@ -190,4 +190,12 @@ RunConfig LoadResolvedConfig(const std::string& path) {
   return c;
 }
 
+RunConfig ParseResolvedConfig(const std::string& yaml, const std::string& what) {
+  RunConfig c;
+  ConfigBinder b;
+  Bind(b, c);
+  b.ApplyYamlText(yaml, what);
+  return c;
+}
+
 }  // namespace seer

@@ -137,5 +137,7 @@ RunConfig ComposeRunConfig(const std::string& config_dir, const std::vector<std:
 
 // Reads a resolved config.yaml back (resume).
 RunConfig LoadResolvedConfig(const std::string& path);
+// The same from its text (an actor save's copy); `what` names it in errors.
+RunConfig ParseResolvedConfig(const std::string& yaml, const std::string& what);
 
 }  // namespace seer

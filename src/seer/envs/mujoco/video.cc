@@ -108,7 +108,7 @@ void AnimatedWebpWriter::Finish(const std::string& path) {
 }
 
 VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::string& path) {
-  if (options.policy != "random" && options.policy != "zero") {
+  if (!options.act && options.policy != "random" && options.policy != "zero") {
     throw Error("--policy: unknown policy '" + options.policy + "' (policies: random, zero)");
   }
   const auto* mujoco = dynamic_cast<const MujocoEnv*>(&env);
@@ -136,7 +136,8 @@ VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::strin
   Rng rng = Rng(options.seed).Derive("video-policy");
   const Space& space = env.spec().action;
   std::vector<float> values;
-  auto next_action = [&]() -> Action {
+  auto next_action = [&](const ObsView& obs) -> Action {
+    if (options.act) return options.act(obs, rng);
     if (const auto* d = std::get_if<Discrete>(&space)) {
       return Action::Discrete(options.policy == "zero" ? 0
                                                        : static_cast<int64_t>(rng.Below(d->n())));
@@ -162,7 +163,7 @@ VideoSummary RecordVideo(Env& env, const VideoOptions& options, const std::strin
                                   : "truncated at the time limit";
       break;
     }
-    ts = env.Step(next_action());
+    ts = env.Step(next_action(ts.observation));
     summary.episode_return += ts.reward;
     ++summary.steps;
     if (summary.steps % summary.step_stride == 0 || ts.done()) writer.Add(render());

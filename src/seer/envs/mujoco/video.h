@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,9 @@ struct VideoOptions {
   std::string camera;  // DMC tasks: camera name; empty for the task's default
   double fps = 0;      // 0: real time at up to 50 fps (DMC), 10 fps otherwise
   int frames = 0;      // 0: until the episode ends
+  // A trained policy (`seer env video --actor`): when set, it acts instead of `policy`, with
+  // draws from the video's policy stream.
+  std::function<Action(const ObsView&, Rng&)> act;
 };
 
 struct VideoSummary {
