@@ -7,7 +7,7 @@ target_link_libraries(seer_agent PUBLIC seer_core)
 # runtime): a fixed summation order per build, so runs stay deterministic.
 set_source_files_properties(discrete_kl.cc PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 add_library(seer_rl q_network.cc discrete_kl.cc dqn.cc sac_discrete.cc sac.cc td3.cc mrn.cc
-            iql.cc td3bc.cc)
+            iql.cc td3bc.cc ipl.cc)
 target_link_libraries(seer_rl PUBLIC seer_agent seer_replay_buffer seer_nn)
 target_precompile_headers(seer_rl REUSE_FROM seer_torch_pch)
 
@@ -22,8 +22,8 @@ if(TARGET rl_continuous_test)
   target_precompile_headers(rl_continuous_test REUSE_FROM seer_torch_pch)
 endif()
 
-# Offline learners (IQL, TD3+BC): losses on hand-computed values, updates, save/load.
-seer_test(rl_offline_test SOURCES iql_test.cc td3bc_test.cc LIBS seer_rl)
+# Offline learners (IQL, TD3+BC, IPL): losses on hand-computed values, updates, save/load.
+seer_test(rl_offline_test SOURCES iql_test.cc td3bc_test.cc ipl_test.cc LIBS seer_rl)
 if(TARGET rl_offline_test)
   target_precompile_headers(rl_offline_test REUSE_FROM seer_torch_pch)
 endif()
