@@ -6,7 +6,8 @@ target_link_libraries(seer_teacher PUBLIC seer_replay)
 add_library(seer_pref_dataset dataset.cc)
 target_link_libraries(seer_pref_dataset PUBLIC seer_replay)
 
-add_library(seer_pref query.cc preference_loss.cc reward_model.cc surf.cc surf_loss.cc)
+add_library(seer_pref query.cc preference_loss.cc reward_model.cc surf.cc surf_loss.cc
+            sequence_reward.cc)
 target_link_libraries(seer_pref PUBLIC seer_pref_dataset seer_teacher seer_replay seer_replay_buffer
                       seer_nn)
 target_precompile_headers(seer_pref REUSE_FROM seer_torch_pch)
@@ -16,4 +17,10 @@ seer_test(pref_test
   LIBS seer_pref seer_envs)
 if(TARGET pref_test)
   target_precompile_headers(pref_test REUSE_FROM seer_torch_pch)
+endif()
+
+# The Preference Transformer and the LSTM reward model (issue 23).
+seer_test(pref_seq_test SOURCES sequence_reward_test.cc LIBS seer_pref)
+if(TARGET pref_seq_test)
+  target_precompile_headers(pref_seq_test REUSE_FROM seer_torch_pch)
 endif()

@@ -1,0 +1,190 @@
+// Non-Markovian preference reward models: the Preference Transformer (PT; Kim et al., "Preference
+// Transformer: Modeling Human Preferences using Transformers for RL", ICLR 2023) and PT's LSTM
+// baseline. Torch stays behind this header. docs/algorithms/pt.md has the numbered details and
+// every deviation from PT's paper and reference code.
+//
+// PT (paper §4, Fig. 2). A segment σ = (s_1, a_1, …, s_H, a_H) becomes 2H tokens, per step the
+// action token then the state token, each a linear embedding plus a learned embedding of the
+// step's timestep; a causal GPT-2 transformer maps them to outputs, and step t's output x_t is
+// its state token's. The preference-attention layer (paper eq. 4–5) projects x_t to a query q_t,
+// a key k_t and a scalar value r̂_t (the non-Markovian reward), and with causal weights
+//     α_{i,t} = softmax_{t ≤ i}(⟨q_i, k_t⟩ / √D)       z_i = Σ_{t ≤ i} α_{i,t} r̂_t
+// the segment score is S(σ) = (1/H) Σ_i z_i = Σ_t w_t r̂_t, w_t = (1/H) Σ_{i ≥ t} α_{i,t}
+// (weights that sum to 1), and P[σ1 ≻ σ0] = exp S(σ1) / (exp S(σ0) + exp S(σ1)) (paper eq. 5).
+// `weighted_sum = false` (PT's README run, use_weighted_sum False) drops the preference
+// attention: a linear head gives y_t from x_t and S(σ) = (1/H) Σ_t y_t (PT's train_type "mean").
+//
+// LSTM (PT's non-Markovian baseline): an LSTM over the per-step inputs [s_t, a_t], an MLP head per
+// step y_t = MLP(h_t), and S(σ) = Σ_t y_t.
+//
+// Steps carry a mask (1 real, 0 padding). Padding is only before a segment's first real step (the
+// windows of relabelling at a trajectory's start); a padded step never influences a real step's
+// output (attention masks, and an LSTM state held at zero through the padding).
+//
+// Training (both models): AdamW with PT's warm-up-cosine schedule, the soft cross-entropy on the
+// two scores (equal labels → (0.5, 0.5)), minibatches of a seeded permutation per epoch, early
+// stopping on a validation set's preference accuracy (the best epoch's parameters are kept) and an
+// epoch cap. Every random draw (initialisation, permutations, dropout) comes from seer::Rng
+// streams or torch generators seeded from them: the same seed gives the same bits.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "seer/core/rng.h"
+#include "seer/pref/label.h"
+
+namespace at {
+class Tensor;
+}  // namespace at
+
+namespace seer {
+
+enum class SequenceNet { kTransformer, kLstm };
+
+SequenceNet ParseSequenceNet(const std::string& name);  // pt | lstm
+const char* SequenceNetName(SequenceNet n);
+
+struct SequenceRewardConfig {
+  SequenceNet net = SequenceNet::kTransformer;  // pt (Preference Transformer) | lstm
+  // ---- PT (algorithms.md §b.6: PT's README run and config defaults) ----
+  int64_t embd = 256;            // token embedding width (PT README: embd_dim 256)
+  int layers = 1;                // transformer blocks (PT README: n_layer 1)
+  int heads = 4;                 // attention heads per block (PT README: n_head 4)
+  double dropout = 0.1;          // embedding, attention and residual dropout (PT: 0.1 each)
+  int64_t n_positions = 1024;    // timestep-embedding table size; larger timesteps are clamped
+                                 // (PT: n_positions 1024)
+  int64_t pref_attn_embd = 256;  // D, query/key width of the preference attention (PT: 256)
+  bool weighted_sum = false;     // true: S = preference-attention weighted sum (paper eq. 4–5);
+                                 // false: S = mean of the head's y_t (PT README: use_weighted_sum
+                                 // False, train_type "mean")
+  // ---- LSTM ----
+  int64_t lstm_hidden = 256;  // LSTM state width (PT's LSTM baseline: 256, assumed)
+  int64_t head_hidden = 256;  // MLP head: [h_t] → head_hidden → ReLU → 1 (one hidden layer)
+  // ---- Training ----
+  double lr = 1e-4;            // base learning rate (PT: trans_lr 1e-4)
+  double peak_factor = 10;     // warm-up peak = peak_factor · lr (PT: 10 · 1e-4 = 1e-3)
+  double warmup = 0.1;         // share of the planned steps spent warming up (PT: 10 %)
+  double weight_decay = 1e-4;  // AdamW's decoupled decay (optax.adamw's default 1e-4, assumed)
+  int64_t batch = 256;         // pairs per minibatch (PT README: batch 256)
+  int max_epochs = 100;        // epoch cap; the schedule spans max_epochs epochs (PT: n_epochs)
+  int patience = 10;           // stop after this many epochs without a better validation
+                               // accuracy (seer's; PT keeps the best-evaluation checkpoint)
+  // ---- Inference ----
+  int64_t seq_len = 25;  // relabelling window (PT's IQL relabel: seq_len 25, "last")
+};
+
+// N sequences of L steps, row-major: obs [N, L, obs_dim], act [N, L, act_dim], timestep [N, L]
+// (the step's index in its trajectory; 0 for padding), mask [N, L] (1 real step, 0 padding —
+// only before the first real step).
+struct SequenceBatch {
+  int64_t n = 0, length = 0, obs_dim = 0, act_dim = 0;
+  std::vector<float> obs, act, mask;
+  std::vector<int64_t> timestep;
+
+  SequenceBatch() = default;
+  SequenceBatch(int64_t n, int64_t length, int64_t obs_dim, int64_t act_dim);
+  float* obs_row(int64_t i, int64_t t) { return obs.data() + (i * length + t) * obs_dim; }
+  float* act_row(int64_t i, int64_t t) { return act.data() + (i * length + t) * act_dim; }
+};
+
+// Labelled pairs: sequence 2i is σ1 of pair i, sequence 2i + 1 its σ2 (all of one length).
+struct SequencePairs {
+  SequenceBatch segments;     // n = 2 · labels.size()
+  std::vector<Label> labels;  // kFirst, kSecond or kEqual
+  int64_t size() const { return static_cast<int64_t>(labels.size()); }
+};
+
+// What a forward pass (evaluation mode: no dropout) gives for each sequence.
+struct SequenceOutputs {
+  int64_t n = 0, length = 0;
+  std::vector<float> step;    // [n, L] per-step outputs: z_t (weighted sum), y_t otherwise
+  std::vector<float> score;   // [n] segment scores S(σ)
+  std::vector<float> weight;  // [n, L] w_t: the weights of the score's sum over steps (PT)
+  // PT only: the last block's token attention [n, heads, 2L, 2L] (query row, key column) and,
+  // with weighted_sum, the preference attention α [n, L, L]; empty otherwise.
+  std::vector<float> attention, pref_attention;
+  int64_t heads = 0;
+};
+
+struct SequenceTrainStats {
+  int epochs = 0;                    // epochs run
+  int best_epoch = 0;                // the epoch whose parameters were kept (1-based)
+  int64_t steps = 0;                 // optimizer steps taken
+  double loss = 0;                   // mean training loss of the last epoch
+  double train_accuracy = NAN;       // of the kept parameters, equal labels excluded
+  double validation_accuracy = NAN;  // of the kept parameters (NaN: no validation pairs)
+  double seconds = 0;                // wall time
+  double cpu_seconds = 0;            // this process's CPU time
+};
+
+// ---- Pure functions (torch), testable on hand-made tensors ------------------------------------
+
+// PT's learning rate at optimizer step k of `total`: linear warm-up from lr to peak_factor · lr
+// over round(warmup · total) steps, then a cosine back to lr at step total (optax's
+// warmup_cosine_decay_schedule with init = end = lr); lr after total.
+double WarmupCosineLr(int64_t k, int64_t total, double lr, double peak_factor, double warmup);
+
+// Allowed attention [B, T, T] (bool) for queries i and keys j: j ≤ i (causal) and key j real;
+// a padded query may attend only to itself (so that no row is empty).
+at::Tensor AttentionMask(const at::Tensor& valid);  // valid: [B, T] bool
+
+// Softmax attention weights [B, (h,) T, T] from scores, with exactly zero weight where not allowed
+// (allowed broadcast over heads); every row sums to 1.
+at::Tensor MaskedSoftmax(const at::Tensor& scores, const at::Tensor& allowed);
+
+// The score weights w_t = (1/n) Σ_{i ≥ t, i real} α_{i,t} over the n real queries of each
+// sequence, from α [B, T, T] and valid [B, T]: [B, T], summing to 1 per sequence.
+at::Tensor StepWeights(const at::Tensor& alpha, const at::Tensor& valid);
+
+// ---- The model --------------------------------------------------------------------------------
+
+class SequenceRewardModel {
+ public:
+  // Initialises the parameters from `init_rng`; dropout draws from a torch generator seeded from
+  // `init_rng` too (re-seeded by Train from its stream).
+  SequenceRewardModel(int64_t obs_dim, int64_t act_dim, SequenceRewardConfig config, Rng& init_rng);
+  ~SequenceRewardModel();
+  SequenceRewardModel(const SequenceRewardModel&) = delete;
+  SequenceRewardModel& operator=(const SequenceRewardModel&) = delete;
+
+  const SequenceRewardConfig& config() const { return config_; }
+  int64_t obs_dim() const { return obs_dim_; }
+  int64_t act_dim() const { return act_dim_; }
+
+  // Evaluation-mode forward pass of every sequence of `batch` (in blocks of rows).
+  SequenceOutputs Evaluate(const SequenceBatch& batch) const;
+
+  // Trains on `train` (permutations and dropout from `rng`), early-stopping on the accuracy of
+  // `validation` (may be empty: then all max_epochs run and the last parameters are kept).
+  SequenceTrainStats Train(const SequencePairs& train, const SequencePairs& validation, Rng& rng);
+
+  // Preference accuracy (S(σ1) > S(σ2) against the labels; equal labels excluded); NaN when no
+  // pair counts.
+  double Accuracy(const SequencePairs& pairs) const;
+
+  // PT's windowed relabelling of one trajectory of T steps (obs [T, obs_dim], act [T, act_dim],
+  // step k's timestep first_timestep + k): r̂_t = the last step output of the window of seq_len
+  // steps ending at t, zero-padded and masked before the trajectory's start. Returns T values.
+  std::vector<float> WindowedRewards(const float* obs, const float* act, int64_t T,
+                                     int64_t first_timestep = 0) const;
+  // The window WindowedRewards evaluates for step t (one sequence of seq_len steps).
+  SequenceBatch Window(const float* obs, const float* act, int64_t T, int64_t t,
+                       int64_t first_timestep = 0) const;
+
+  // Parameters and AdamW state (what the offline trainer checkpoints after training).
+  std::vector<uint8_t> Save() const;
+  void Load(std::span<const uint8_t> data);
+
+ private:
+  struct Impl;
+  int64_t obs_dim_, act_dim_;
+  SequenceRewardConfig config_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace seer
