@@ -6,11 +6,13 @@
 // PT (paper §4, Fig. 2). A segment σ = (s_1, a_1, …, s_H, a_H) becomes 2H tokens, per step the
 // action token then the state token, each a linear embedding plus a learned embedding of the
 // step's timestep; a causal GPT-2 transformer maps them to outputs, and step t's output x_t is
-// its state token's. The preference-attention layer (paper eq. 4–5) projects x_t to a query q_t,
+// its state token's. The preference-attention layer (paper §4) projects x_t to a query q_t,
 // a key k_t and a scalar value r̂_t (the non-Markovian reward), and with causal weights
 //     α_{i,t} = softmax_{t ≤ i}(⟨q_i, k_t⟩ / √D)       z_i = Σ_{t ≤ i} α_{i,t} r̂_t
 // the segment score is S(σ) = (1/H) Σ_i z_i = Σ_t w_t r̂_t, w_t = (1/H) Σ_{i ≥ t} α_{i,t}
-// (weights that sum to 1), and P[σ1 ≻ σ0] = exp S(σ1) / (exp S(σ0) + exp S(σ1)) (paper eq. 5).
+// (weights that sum to 1), and P[σ1 ≻ σ0] = exp S(σ1) / (exp S(σ0) + exp S(σ1)) (the paper's
+// weighted-sum preference predictor; the equations are written out here because the paper is not
+// in shared/reference and its equation numbers could not be checked).
 // `weighted_sum = false` (PT's README run, use_weighted_sum False) drops the preference
 // attention: a linear head gives y_t from x_t and S(σ) = (1/H) Σ_t y_t (PT's train_type "mean").
 //
@@ -59,7 +61,7 @@ struct SequenceRewardConfig {
   int64_t n_positions = 1024;    // timestep-embedding table size; larger timesteps are clamped
                                  // (PT: n_positions 1024)
   int64_t pref_attn_embd = 256;  // D, query/key width of the preference attention (PT: 256)
-  bool weighted_sum = false;     // true: S = preference-attention weighted sum (paper eq. 4–5);
+  bool weighted_sum = false;     // true: S = preference-attention weighted sum (paper §4);
                                  // false: S = mean of the head's y_t (PT README: use_weighted_sum
                                  // False, train_type "mean")
   // ---- LSTM ----

@@ -318,8 +318,22 @@ SequencePairs MakePairs(int64_t n, Rng& rng) {
   return p;
 }
 
-void ShuffleLabels(SequencePairs& p, Rng& rng) {
-  for (int64_t i = p.size() - 1; i > 0; --i) std::swap(p.labels[i], p.labels[rng.Below(i + 1)]);
+// The negative control's labels: a permutation of the true labels (the same counts), redrawn
+// until exactly half of the pairs keep their true preference. A plain permutation leaves the
+// shuffled labels agreeing with the truth on a Binomial(n, ½) share (±1.6 % for 1000 pairs), and
+// a model that can represent the true rule follows that residue: in the first run seed 1's
+// training labels agreed on 51.4 % and PT reached 0.605 on the test pairs. With exactly half the
+// true rule explains the shuffled labels no better than its negation, so what the control can
+// still find is leakage, not the rule.
+void ShuffleLabels(SequencePairs& p, const std::vector<Label>& truth, Rng& rng) {
+  const int64_t n = p.size();
+  for (;;) {
+    p.labels = truth;
+    for (int64_t i = n - 1; i > 0; --i) std::swap(p.labels[i], p.labels[rng.Below(i + 1)]);
+    int64_t agree = 0;
+    for (int64_t i = 0; i < n; ++i) agree += p.labels[i] == truth[i];
+    if (2 * agree == n) return;
+  }
 }
 
 struct Task {
@@ -366,10 +380,10 @@ Trained TrainSequence(SequenceNet net, const Task& task, uint64_t seed, bool shu
   Rng init = root.Derive("reward-init"), train_rng = root.Derive("reward-train");
   SequenceRewardModel model(kObs, kAct, TestConfig(net), init);
   SequencePairs train = task.train, validation = task.validation;
-  if (shuffled) {  // the negative control: the training and validation labels permuted
+  if (shuffled) {  // the negative control: training and validation labels permuted
     Rng shuffle = root.Derive("shuffle");
-    ShuffleLabels(train, shuffle);
-    ShuffleLabels(validation, shuffle);
+    ShuffleLabels(train, task.train.labels, shuffle);
+    ShuffleLabels(validation, task.validation.labels, shuffle);
   }
   Trained t;
   t.stats = model.Train(train, validation, train_rng);
