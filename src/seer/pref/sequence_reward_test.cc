@@ -375,10 +375,13 @@ struct Trained {
   SequenceTrainStats stats;
 };
 
-Trained TrainSequence(SequenceNet net, const Task& task, uint64_t seed, bool shuffled) {
+Trained TrainSequence(SequenceNet net, const Task& task, uint64_t seed, bool shuffled,
+                      bool weighted_sum = false) {
   Rng root(seed);
   Rng init = root.Derive("reward-init"), train_rng = root.Derive("reward-train");
-  SequenceRewardModel model(kObs, kAct, TestConfig(net), init);
+  SequenceRewardConfig config = TestConfig(net);
+  config.weighted_sum = weighted_sum;
+  SequenceRewardModel model(kObs, kAct, config, init);
   SequencePairs train = task.train, validation = task.validation;
   if (shuffled) {  // the negative control: training and validation labels permuted
     Rng shuffle = root.Derive("shuffle");
@@ -451,6 +454,20 @@ TEST(SyntheticNonMarkovian, SequenceModelsLearnItAndControlsDoNot) {
          {pt.stats.cpu_seconds, lstm.stats.cpu_seconds, shuffled.stats.cpu_seconds, mlp_cpu}) {
       EXPECT_LT(s, 60.0) << "seed " << seed;
     }
+  }
+}
+
+// The paper's form, the preference-attention weighted sum (the README run's default is the mean):
+// the same threshold, fixed before the first run.
+TEST(SyntheticNonMarkovian, PreferenceAttentionLearnsItToo) {
+  SetThreads(1);
+  for (uint64_t seed : {1, 2, 3}) {
+    const Task task = MakeTask(seed);
+    const Trained pt = TrainSequence(SequenceNet::kTransformer, task, seed, false, true);
+    std::printf("seed %lu: pt weighted_sum %.3f (%d epochs, best %d, %.1f s cpu)\n", seed,
+                pt.accuracy, pt.stats.epochs, pt.stats.best_epoch, pt.stats.cpu_seconds);
+    EXPECT_GE(pt.accuracy, 0.9) << "seed " << seed;
+    EXPECT_LT(pt.stats.cpu_seconds, 60.0) << "seed " << seed;
   }
 }
 
