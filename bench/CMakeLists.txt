@@ -39,3 +39,7 @@ target_precompile_headers(discrete_bench REUSE_FROM seer_torch_pch)
 # Reading a 1M-row D4RL-layout dataset: libhdf5 in a child process against in process.
 add_executable(data_bench data_bench.cc)
 target_link_libraries(data_bench PRIVATE seer_data benchmark::benchmark)
+
+add_executable(sequence_bench sequence_bench.cc)
+target_link_libraries(sequence_bench PRIVATE seer_pref benchmark::benchmark)
+target_precompile_headers(sequence_bench REUSE_FROM seer_torch_pch)
