@@ -377,6 +377,8 @@ SequenceOutputs SequenceRewardModel::Evaluate(const SequenceBatch& b) const {
 }
 
 double SequenceRewardModel::Accuracy(const SequencePairs& pairs) const {
+  if (pairs.size() == 0) return NAN;
+  SEER_CHECK(pairs.segments.n == 2 * pairs.size()) << "sequence pairs: two segments per label";
   const auto s = impl_->Scores(pairs.segments);
   int64_t n = 0, correct = 0;
   const float* p = s.data_ptr<float>();

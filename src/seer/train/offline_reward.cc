@@ -35,7 +35,34 @@ Segment ViewSegment(const data::TransitionStore& view, int64_t start, int64_t H)
   return s;
 }
 
+// Transitions [start, start + H) of the view as row `row` of a sequence batch, the timesteps
+// their indices in their trajectories.
+void ViewSequence(const data::TransitionStore& view, int64_t start, int64_t H,
+                  const std::vector<int64_t>& timestep, SequenceBatch& b, int64_t row) {
+  for (int64_t k = 0; k < H; ++k) {
+    std::memcpy(b.obs_row(row, k), view.observation(start + k), view.obs_dim * sizeof(float));
+    std::memcpy(b.act_row(row, k), view.action(start + k), view.act_dim * sizeof(float));
+    b.timestep[row * H + k] = timestep[start + k];
+  }
+}
+
 }  // namespace
+
+std::vector<std::pair<int64_t, int64_t>> ViewTrajectories(const data::TransitionStore& view) {
+  // The rule of ViewTrajectoryReturns (offline_data.cc): a trajectory ends at a done
+  // transition, before a gap in the source rows, and at the view's end.
+  std::vector<std::pair<int64_t, int64_t>> out;
+  int64_t begin = 0;
+  for (int64_t i = 0; i < view.size; ++i) {
+    const bool last = i + 1 == view.size;
+    const bool gap = !last && view.source_row[i + 1] != view.source_row[i] + 1;
+    if (view.done(i) || gap || last) {
+      out.emplace_back(begin, i + 1);
+      begin = i + 1;
+    }
+  }
+  return out;
+}
 
 double PearsonCorrelation(std::span<const float> a, std::span<const float> b) {
   SEER_CHECK(a.size() == b.size()) << "correlation of series of different lengths";
@@ -152,7 +179,7 @@ std::string OfflineRewardReport::Line() const {
 OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
                                        const std::vector<data::OfflinePair>& pairs, int64_t H,
                                        const StepLayout& layout, const OfflineRewardConfig& config,
-                                       uint64_t seed)
+                                       uint64_t seed, const SequenceRewardConfig* sequence)
     : layout_(layout), config_(config), seed_(seed), H_(H) {
   SEER_CHECK(layout.obs_dtype == DType::kFloat32 && layout.num_actions == 0 &&
              layout.obs_size == view.obs_dim && layout.act_size == view.act_dim)
@@ -183,6 +210,29 @@ OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
       train_labels_.push_back(p.label);
     }
   }
+  Rng init = Rng(seed).Derive("reward-init");
+  if (sequence) {
+    // The same split as sequences: timesteps are indices in the view's trajectories.
+    std::vector<int64_t> timestep(view.size);
+    for (const auto& [b, e] : ViewTrajectories(view)) {
+      for (int64_t i = b; i < e; ++i) timestep[i] = i - b;
+    }
+    const int64_t nh = static_cast<int64_t>(heldout_pairs_.size());
+    const int64_t nt = static_cast<int64_t>(train_pairs_.size());
+    seq_train_.segments = SequenceBatch(2 * nt, H, view.obs_dim, view.act_dim);
+    seq_heldout_.segments = SequenceBatch(2 * nh, H, view.obs_dim, view.act_dim);
+    int64_t it = 0, ih = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      SequencePairs& sp = is_held[i] ? seq_heldout_ : seq_train_;
+      int64_t& k = is_held[i] ? ih : it;
+      ViewSequence(view, pairs[i].start_1, H, timestep, sp.segments, 2 * k);
+      ViewSequence(view, pairs[i].start_2, H, timestep, sp.segments, 2 * k + 1);
+      sp.labels.push_back(pairs[i].label);
+      ++k;
+    }
+    sequence_ = std::make_unique<SequenceRewardModel>(view.obs_dim, view.act_dim, *sequence, init);
+    return;
+  }
   RewardModelConfig rc;
   rc.members = config.members;
   rc.hidden = config.hidden;
@@ -192,7 +242,6 @@ OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
   rc.max_epochs = config.epochs;
   rc.stop_accuracy = config.stop_accuracy;
   rc.label_smoothing = config.label_smoothing;
-  Rng init = Rng(seed).Derive("reward-init");
   ensemble_ =
       std::make_unique<RewardEnsemble>(layout, std::vector<int64_t>{layout.obs_size}, rc, init);
 }
@@ -203,18 +252,27 @@ OfflineRewardReport OfflineRewardModel::Train(const data::TransitionStore& view,
                                               std::vector<float>* rhat_out) {
   const auto t0 = std::chrono::steady_clock::now();
   Rng rng = Rng(seed_).Derive("reward-train");
-  const RewardTrainStats s = ensemble_->Train(*train_, rng);
   OfflineRewardReport o;
+  if (sequence_) {
+    const SequenceTrainStats s = sequence_->Train(seq_train_, seq_heldout_, rng);
+    o.epochs = s.epochs;
+    o.loss = s.loss;
+    o.train_accuracy = s.train_accuracy;
+    o.train_accuracy_mean = s.train_accuracy;
+    o.heldout_accuracy = sequence_->Accuracy(seq_heldout_);
+  } else {
+    const RewardTrainStats s = ensemble_->Train(*train_, rng);
+    o.epochs = s.epochs;
+    o.loss = s.loss;
+    o.train_accuracy = s.train_accuracy;
+    o.train_accuracy_mean = ensemble_->Accuracy(train_pairs_, train_labels_);
+    o.heldout_accuracy = ensemble_->Accuracy(heldout_pairs_, heldout_labels_);
+  }
   o.pairs = static_cast<int64_t>(train_pairs_.size() + heldout_pairs_.size());
   o.train_pairs = static_cast<int64_t>(train_pairs_.size());
   o.heldout_pairs = static_cast<int64_t>(heldout_pairs_.size());
   for (Label l : heldout_labels_) o.heldout_decisive += l != Label::kEqual;
   o.equal_labels = equal_labels_;
-  o.epochs = s.epochs;
-  o.loss = s.loss;
-  o.train_accuracy = s.train_accuracy;
-  o.train_accuracy_mean = ensemble_->Accuracy(train_pairs_, train_labels_);
-  o.heldout_accuracy = ensemble_->Accuracy(heldout_pairs_, heldout_labels_);
   std::vector<float> rhat = Predict(view);
   std::vector<float> truth(view.size);
   for (int64_t i = 0; i < view.size; ++i) truth[i] = view.reward(i);
@@ -234,6 +292,21 @@ std::vector<float> OfflineRewardModel::Predict(const data::TransitionStore& view
   std::vector<float> out(view.size);
   const int od = view.obs_dim, ad = view.act_dim;
   std::vector<float> obs, act;
+  if (sequence_) {
+    // PT's windowed relabelling, trajectory by trajectory (timesteps from 0 at its start).
+    for (const auto& [b, e] : ViewTrajectories(view)) {
+      const int64_t len = e - b;
+      obs.resize(len * od);
+      act.resize(len * ad);
+      for (int64_t i = 0; i < len; ++i) {
+        std::memcpy(obs.data() + i * od, view.observation(b + i), od * sizeof(float));
+        std::memcpy(act.data() + i * ad, view.action(b + i), ad * sizeof(float));
+      }
+      const std::vector<float> r = sequence_->WindowedRewards(obs.data(), act.data(), len);
+      std::copy(r.begin(), r.end(), out.begin() + b);
+    }
+    return out;
+  }
   for (int64_t r = 0; r < view.size; r += kChunk) {
     const int64_t len = std::min(kChunk, view.size - r);
     obs.resize(len * od);
@@ -246,6 +319,18 @@ std::vector<float> OfflineRewardModel::Predict(const data::TransitionStore& view
                        out.data() + r);
   }
   return out;
+}
+
+std::vector<uint8_t> OfflineRewardModel::Save() const {
+  return sequence_ ? sequence_->Save() : ensemble_->Save();
+}
+
+void OfflineRewardModel::Load(std::span<const uint8_t> data) {
+  if (sequence_) {
+    sequence_->Load(data);
+  } else {
+    ensemble_->Load(data);
+  }
 }
 
 }  // namespace seer

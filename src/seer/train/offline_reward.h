@@ -8,6 +8,11 @@
 // and actions are the view's rows, its true rewards the view's rewards (kept for the report's
 // correlation, never seen by the model). Equal labels are (0.5, 0.5) targets (pref's loss).
 // Torch stays behind this header. docs/algorithms/offline.md, "MR", has the details.
+//
+// The methods pt and lstm use a sequence model instead (pref/sequence_reward.h, docs/algorithms/
+// pt.md): the same pairs, held-out share and streams; the held-out pairs are also its
+// early-stopping set; the timestep of a transition is its index in its trajectory of the view
+// (offline_data.h's rule); every transition is relabelled by PT's windowed inference.
 #pragma once
 
 #include <cmath>
@@ -15,11 +20,13 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seer/data/d4rl.h"
 #include "seer/data/labels.h"
 #include "seer/pref/reward_model.h"
+#include "seer/pref/sequence_reward.h"
 
 namespace seer {
 
@@ -69,33 +76,41 @@ class OfflineRewardModel {
   // data::ReadLabels), holds out round(heldout · n) of them (at most n − 1) by a permutation
   // from the stream "reward-split" of `seed`, and initialises the ensemble from "reward-init".
   // `layout` is the task's (float32 vector observations). Throws seer::Error for no pairs.
+  // `sequence` (may be null: the MLP ensemble) selects a sequence model of that configuration;
+  // config.heldout and config.queries still apply.
   OfflineRewardModel(const data::TransitionStore& view, const std::vector<data::OfflinePair>& pairs,
                      int64_t H, const StepLayout& layout, const OfflineRewardConfig& config,
-                     uint64_t seed);
+                     uint64_t seed, const SequenceRewardConfig* sequence = nullptr);
   ~OfflineRewardModel();
 
   // B-Pref's training on the training pairs (permutations from "reward-train" of the seed), then
   // the accuracies and, over the view's transitions, r̂'s correlation with the true reward; the
   // ensemble-mean r̂ of every transition goes to `rhat` (Predict's values).
   OfflineRewardReport Train(const data::TransitionStore& view, std::vector<float>* rhat);
-  // Ensemble-mean r̂ of every transition of the view.
+  // Ensemble-mean r̂ of every transition of the view (a sequence model: windowed r̂).
   std::vector<float> Predict(const data::TransitionStore& view) const;
 
-  const RewardEnsemble& ensemble() const { return *ensemble_; }
-  std::vector<uint8_t> Save() const { return ensemble_->Save(); }
-  void Load(std::span<const uint8_t> data) { ensemble_->Load(data); }
+  bool is_sequence() const { return sequence_ != nullptr; }
+  const RewardEnsemble& ensemble() const { return *ensemble_; }  // mr, seer only
+  std::vector<uint8_t> Save() const;
+  void Load(std::span<const uint8_t> data);
 
  private:
   StepLayout layout_;
   OfflineRewardConfig config_;
   uint64_t seed_;
   int64_t H_;
-  std::unique_ptr<RewardEnsemble> ensemble_;
+  std::unique_ptr<RewardEnsemble> ensemble_;       // mr, seer
+  std::unique_ptr<SequenceRewardModel> sequence_;  // pt, lstm
+  SequencePairs seq_train_, seq_heldout_;
   std::unique_ptr<PreferenceDataset> train_;
   std::vector<SegmentPair> train_pairs_, heldout_pairs_;
   std::vector<Label> train_labels_, heldout_labels_;
   int64_t equal_labels_ = 0;
 };
+
+// The trajectories of the view (offline_data.h's rule) as [begin, end) transition ranges.
+std::vector<std::pair<int64_t, int64_t>> ViewTrajectories(const data::TransitionStore& view);
 
 // Replaces the reward of every transition of `view` by `rewards` (one per transition).
 void SetViewRewards(data::TransitionStore& view, std::span<const float> rewards);

@@ -68,7 +68,7 @@ void CheckLabelsKey(const OfflineConfig& c) {
   if (!OfflineMethodUsesLabels(c.method) && !c.labels.empty()) {
     throw Error("config key 'labels': method '" + c.method +
                 "' trains on the dataset's true reward and takes no labels (labels=" + c.labels +
-                "); methods mr and seer learn a reward from them");
+                "); methods mr, pt, lstm and seer learn a reward from them");
   }
   // Only TD3+BC's actor normalises the states it acts on; any other learner would train on
   // normalised states and act on raw ones.
@@ -81,16 +81,58 @@ void CheckLabelsKey(const OfflineConfig& c) {
 }  // namespace
 
 bool OfflineMethodUsesLabels(const std::string& method) {
-  return method == "mr" || method == "seer";
+  return method == "mr" || method == "pt" || method == "lstm" || method == "seer";
 }
+
+namespace {
+// The sequence reward model's keys under `prefix` ("pt" or "lstm").
+void BindSequence(ConfigBinder& b, const std::string& prefix, SequenceRewardConfig& c) {
+  const std::string m = prefix + ": ";
+  if (c.net == SequenceNet::kTransformer) {
+    b.Add(prefix + ".embd", &c.embd, m + "token embedding width").Range(1, 1e6);
+    b.Add(prefix + ".layers", &c.layers, m + "transformer blocks").Range(1, 100);
+    b.Add(prefix + ".heads", &c.heads, m + "attention heads (divide embd)").Range(1, 1024);
+    b.Add(prefix + ".dropout", &c.dropout, m + "embedding, attention, residual dropout")
+        .Range(0, 0.9);
+    b.Add(prefix + ".n_positions", &c.n_positions, m + "timestep embedding rows").Range(1, 1e7);
+    b.Add(prefix + ".pref_attn_embd", &c.pref_attn_embd,
+          m + "query/key width D of the preference attention")
+        .Range(1, 1e6);
+    b.Add(prefix + ".weighted_sum", &c.weighted_sum,
+          m + "segment score: preference-attention weighted sum (true) or mean (false)");
+  } else {
+    b.Add(prefix + ".hidden", &c.lstm_hidden, m + "LSTM state width").Range(1, 1e6);
+    b.Add(prefix + ".head_hidden", &c.head_hidden, m + "per-step MLP head width").Range(1, 1e6);
+  }
+  b.Add(prefix + ".lr", &c.lr, m + "AdamW base learning rate").Range(0, 1);
+  b.Add(prefix + ".peak_factor", &c.peak_factor, m + "warm-up peak = peak_factor * lr")
+      .Range(0, 1e6);
+  b.Add(prefix + ".warmup", &c.warmup, m + "share of the planned steps warming up").Range(0, 1);
+  b.Add(prefix + ".weight_decay", &c.weight_decay, m + "AdamW weight decay").Range(0, 1);
+  b.Add(prefix + ".batch", &c.batch, m + "pairs per minibatch").Range(1, 1e6);
+  b.Add(prefix + ".epochs", &c.max_epochs, m + "epoch cap (the schedule's length)").Range(1, 1e7);
+  b.Add(prefix + ".patience", &c.patience,
+        m + "epochs without a better held-out accuracy before stopping")
+      .Range(1, 1e7);
+  b.Add(prefix + ".seq_len", &c.seq_len, m + "relabelling window (steps)").Range(1, 1e6);
+}
+
+// The sequence model configuration of a method (null: not a sequence method).
+const SequenceRewardConfig* SequenceConfigOf(const OfflineConfig& c) {
+  if (c.method == "pt") return &c.pt;
+  if (c.method == "lstm") return &c.lstm;
+  return nullptr;
+}
+}  // namespace
 
 void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("task", &c.task, "registered continuous task whose env evaluates (seer env list)")
       .Choices(TaskNames());
   b.Add("dataset", &c.dataset, "D4RL-layout HDF5 file");
   b.Add("method", &c.method, "offline method (configs/offline/<method>.yaml)")
-      .Choices({"iql", "td3bc", "mr", "seer"});
-  b.Add("labels", &c.labels, "offline label file (methods mr, seer; seer dataset labels)");
+      .Choices({"iql", "td3bc", "mr", "pt", "lstm", "seer"});
+  b.Add("labels", &c.labels,
+        "offline label file (methods mr, pt, lstm, seer; seer dataset labels)");
   b.Add("seed", &c.seed, "seed of every RNG of the run").Range(0, 9.0e15);
   b.Add("threads", &c.threads, "torch and OpenBLAS threads").Range(1, 256);
   b.Add("name", &c.name, "run name (empty: <date>-<time>_seed<seed>)");
@@ -164,6 +206,8 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("reward.queries", &c.reward.queries,
         "reward model: labels used, the file's last N (PT's rule); 0: all")
       .Range(0, 1e9);
+  BindSequence(b, "pt", c.pt);
+  BindSequence(b, "lstm", c.lstm);
   b.Add("offline_seer.eta", &c.offline_seer.eta,
         "offline SEER: weight eta of the regularizer toward exp(Q_xi / tau_reg) (0: off)")
       .Range(0, 1e6);
@@ -304,7 +348,8 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
   Rng init = Rng(static_cast<uint64_t>(config.seed)).Derive("init");
   IqlConfig iql = config.iql;
   if (iql.schedule_steps == 0) iql.schedule_steps = config.train.steps;
-  if (config.method == "iql" || config.method == "mr") {
+  if (config.method == "iql" || config.method == "mr" || config.method == "pt" ||
+      config.method == "lstm") {
     auto a = std::make_unique<IqlAgent>(*layout, iql, init);
     IqlAgent* p = a.get();
     *update = [p](const ReplayBatch& b) { return p->Update(b); };
@@ -323,7 +368,7 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
     *agent = std::move(a);
   } else {
     throw Error("config key 'method': unknown offline method '" + config.method +
-                "' (iql, td3bc, mr, seer)");
+                "' (iql, td3bc, mr, pt, lstm, seer)");
   }
 }
 
@@ -361,9 +406,9 @@ OfflineTrainer::OfflineTrainer(OfflineConfig config)
     if (pairs.empty()) {
       throw Error("config key 'labels': " + config_.labels + " holds no labelled pair");
     }
-    p.reward = std::make_unique<OfflineRewardModel>(*p.view, pairs, labels.segment, p.layout,
-                                                    config_.reward,
-                                                    static_cast<uint64_t>(config_.seed));
+    p.reward = std::make_unique<OfflineRewardModel>(
+        *p.view, pairs, labels.segment, p.layout, config_.reward,
+        static_cast<uint64_t>(config_.seed), SequenceConfigOf(config_));
   } else {
     PrepareData();
   }
@@ -386,9 +431,15 @@ void OfflineTrainer::PrepareData() {
 
 void OfflineTrainer::TrainRewardModel() {
   Parts& p = *parts_;
-  Say("training the reward model on " + config_.labels + " (" +
-      std::to_string(config_.reward.members) + " members, at most " +
-      std::to_string(config_.reward.epochs) + " epochs)");
+  if (const SequenceRewardConfig* sc = SequenceConfigOf(config_)) {
+    Say("training the reward model on " + config_.labels + " (" + config_.method + ", at most " +
+        std::to_string(sc->max_epochs) + " epochs, early stopping after " +
+        std::to_string(sc->patience) + " without a better held-out accuracy)");
+  } else {
+    Say("training the reward model on " + config_.labels + " (" +
+        std::to_string(config_.reward.members) + " members, at most " +
+        std::to_string(config_.reward.epochs) + " epochs)");
+  }
   std::vector<float> rhat;
   const OfflineRewardReport report = p.reward->Train(*p.view, &rhat);
   p.reward_report = report;

@@ -56,8 +56,9 @@ struct OfflineDataConfig {
 struct OfflineConfig {
   std::string task = "gym-hopper";  // registered continuous task whose env evaluates the policy
   std::string dataset;              // D4RL-layout HDF5 file (required)
-  std::string method = "iql";       // iql | td3bc | mr | seer (configs/offline/<method>.yaml)
-  std::string labels;               // offline label file (docs/formats.md; mr and seer, required)
+  std::string method = "iql";       // iql | td3bc | mr | pt | lstm | seer (configs/offline/)
+  std::string labels;               // offline label file (docs/formats.md; mr, pt, lstm and seer,
+                                    // required)
   int64_t seed = 1;                 // seed of every RNG of the run
   int threads = 1;                  // torch + OpenBLAS threads
   std::string name;                 // run name; empty: <date>-<time>_seed<seed>
@@ -66,7 +67,14 @@ struct OfflineConfig {
   OfflineDataConfig data;
   IqlConfig iql;
   Td3BcConfig td3bc;
-  OfflineRewardConfig reward;       // mr's and seer's reward model
+  OfflineRewardConfig reward;       // mr's and seer's reward model (heldout, queries: every
+                                    // label-using method's)
+  SequenceRewardConfig pt;          // pt: the Preference Transformer (docs/algorithms/pt.md)
+  SequenceRewardConfig lstm = [] {  // lstm: PT's LSTM baseline
+    SequenceRewardConfig c;
+    c.net = SequenceNet::kLstm;
+    return c;
+  }();
   OfflineSeerConfig offline_seer;   // seer: Q_ξ, V_ξ and the regularizer (the backbone is iql.*)
 };
 

@@ -263,6 +263,22 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_DOUBLE_EQ(mr.reward.heldout, 0.1);
   EXPECT_DOUBLE_EQ(mr.reward.label_smoothing, 0.0);
   EXPECT_TRUE(fs::path(mr.labels).is_absolute());
+  // pt and lstm: PT's README network and schedule, the sequence methods' caps, mr's data rule.
+  const auto pt = ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=pt", "labels=l"});
+  EXPECT_EQ(pt.pt.net, SequenceNet::kTransformer);
+  EXPECT_EQ(pt.pt.embd, 256);
+  EXPECT_EQ(pt.pt.heads, 4);
+  EXPECT_EQ(pt.pt.layers, 1);
+  EXPECT_FALSE(pt.pt.weighted_sum);
+  EXPECT_DOUBLE_EQ(pt.pt.lr, 1e-4);
+  EXPECT_EQ(pt.pt.seq_len, 25);
+  EXPECT_DOUBLE_EQ(pt.data.reward_shift, 0.5);
+  EXPECT_DOUBLE_EQ(pt.iql.expectile, 0.7);
+  const auto lstm =
+      ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=lstm", "labels=l"});
+  EXPECT_EQ(lstm.lstm.net, SequenceNet::kLstm);
+  EXPECT_EQ(lstm.lstm.lstm_hidden, 256);
+  EXPECT_DOUBLE_EQ(lstm.reward.heldout, 0.1);
   // seer: mr's model with SEER's λ = 0.05, the IQL backbone, Q_ξ with β = 6, η = 0.1, τ_reg = 1,
   // the in-sample regularizer.
   const auto seer =
@@ -386,6 +402,15 @@ const std::vector<std::string> kSmallSeer = {"method=seer",          "train.step
                                              "data.reward_scale=20", "reward.members=2",
                                              "reward.hidden=16",     "reward.epochs=10",
                                              "reward.batch=16",      "offline_seer.hidden=16"};
+const std::vector<std::string> kSmallPt = {
+    "method=pt",      "train.steps=40",      "train.eval_every=10",  "train.eval_episodes=2",
+    "train.batch=32", "iql.hidden=16",       "data.reward_scale=20", "pt.embd=16",
+    "pt.heads=2",     "pt.pref_attn_embd=8", "pt.epochs=4",          "pt.batch=16",
+    "pt.seq_len=5"};
+const std::vector<std::string> kSmallLstm = {
+    "method=lstm",         "train.steps=40", "train.eval_every=10",  "train.eval_episodes=2",
+    "train.batch=32",      "iql.hidden=16",  "data.reward_scale=20", "lstm.hidden=16",
+    "lstm.head_hidden=16", "lstm.epochs=4",  "lstm.batch=16",        "lstm.seq_len=5"};
 const std::vector<std::string> kSmallTd3bc = {"method=td3bc", "train.steps=40",
                                               "train.eval_every=10", "train.eval_episodes=2",
                                               "train.batch=32", "td3bc.hidden=16"};
@@ -453,6 +478,18 @@ TEST(OfflineTrainer, Td3BcResumeEqualsUninterrupted) {
 // dataset with the saved one: it never trains again.
 TEST(OfflineTrainer, MrResumeEqualsUninterrupted) {
   ExpectResumeEqualsUninterrupted("mr", kSmallMr);
+}
+
+// pt and lstm: the sequence model is trained once and saved; the resumed run relabels the dataset
+// with PT's windowed inference from the saved model, bit for bit.
+TEST(OfflineTrainer, PtResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("pt", kSmallPt);
+}
+TEST(OfflineTrainer, PtWeightedSumResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("pt_weighted", With(kSmallPt, {"pt.weighted_sum=true"}));
+}
+TEST(OfflineTrainer, LstmResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("lstm", kSmallLstm);
 }
 
 // Offline SEER's checkpoints add Q_ξ, V_ξ, V̄_ξ, their optimizers and (reverse_kl) the noise
