@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
+#include <thread>
 #include <utility>
 
 #include "seer/core/error.h"
@@ -132,6 +134,25 @@ void Exec(sqlite3* db, const char* sql, const std::string& path) {
   }
 }
 
+// Exec, retried while another connection holds the lock. Switching a new file to WAL needs an
+// exclusive lock, and SQLite can answer SQLITE_BUSY there without calling the busy handler: two
+// processes opening a fresh store at once (the trainer creating it, `label serve` starting)
+// would otherwise see "database is locked".
+void ExecRetryingWhileLocked(sqlite3* db, const char* sql, const std::string& path) {
+  for (int attempt = 0;; ++attempt) {
+    char* err = nullptr;
+    const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err);
+    if (rc == SQLITE_OK) return;
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    const int primary = rc & 0xff;
+    if ((primary != SQLITE_BUSY && primary != SQLITE_LOCKED) || attempt >= 400) {
+      throw Error("label store '" + path + "': " + msg);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));  // up to 10 s in all
+  }
+}
+
 // BEGIN IMMEDIATE … COMMIT, rolled back when the scope is left without Commit().
 class Transaction {
  public:
@@ -239,7 +260,8 @@ LabelStore LabelStore::Open(const std::string& path) {
   LabelStore store(db, path);
   // Several processes share the file (server, trainer): wait for each other's transactions.
   sqlite3_busy_timeout(db, 10000);
-  Exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;", path);
+  ExecRetryingWhileLocked(
+      db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;", path);
   {
     Transaction t(db, store.path_);
     Exec(db, kSchema, store.path_);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <set>
 #include <thread>
@@ -181,6 +182,35 @@ TEST_F(LabelStoreTest, ConcurrentWritersNeitherLoseNorDuplicate) {
   std::set<int64_t> pairs;
   for (const auto& l : labels) pairs.insert(l.pair_id);
   EXPECT_EQ(pairs.size(), 200u);
+}
+
+// Processes open a store that does not exist yet at the same moment (the trainer creates it
+// while `label serve` starts): every open succeeds, whichever comes first. 20 fresh files, 8
+// openers each, released together.
+TEST_F(LabelStoreTest, ConcurrentOpensOfAFreshStoreAllSucceed) {
+  for (int round = 0; round < 20; ++round) {
+    const std::string path = (dir_ / ("fresh" + std::to_string(round) + ".sqlite")).string();
+    constexpr int kOpeners = 8;
+    std::atomic<int> ready{0}, failures{0};
+    std::vector<std::string> errors(kOpeners);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kOpeners; ++i) {
+      threads.emplace_back([&, i] {
+        ready.fetch_add(1);
+        while (ready.load() < kOpeners) std::this_thread::yield();
+        try {
+          LabelStore s = LabelStore::Open(path);
+          s.Sessions();
+        } catch (const Error& e) {
+          failures.fetch_add(1);
+          errors[i] = e.what();
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    for (const auto& e : errors) EXPECT_TRUE(e.empty()) << "round " << round << ": " << e;
+    ASSERT_EQ(failures.load(), 0) << "round " << round;
+  }
 }
 
 // Gold (repeat) pairs measure consistency; the reward model's stored probability measures its

@@ -164,7 +164,9 @@ TEST(IplAgent, SameSeedSameUpdatesAndSaveLoadContinuesExactly) {
     const UpdateStats sa = a->Update(wa.Pairs(4, 3), wa.Data(16));
     const UpdateStats sb = b->Update(wb.Pairs(4, 3), wb.Data(16));
     for (const auto& [k, v] : sa) {
-      if (!std::isnan(v)) EXPECT_EQ(v, sb.at(k)) << k << " at update " << i;
+      if (!std::isnan(v)) {
+        EXPECT_EQ(v, sb.at(k)) << k << " at update " << i;
+      }
     }
   }
   World probe;
@@ -183,7 +185,9 @@ TEST(IplAgent, SameSeedSameUpdatesAndSaveLoadContinuesExactly) {
     const UpdateStats sa = a->Update(w1.Pairs(4, 3), w1.Data(16));
     const UpdateStats sc = c->Update(w2.Pairs(4, 3), w2.Data(16));
     for (const auto& [k, v] : sa) {
-      if (!std::isnan(v)) EXPECT_EQ(v, sc.at(k)) << k << " after the load, update " << i;
+      if (!std::isnan(v)) {
+        EXPECT_EQ(v, sc.at(k)) << k << " after the load, update " << i;
+      }
     }
   }
   EXPECT_EQ(MeanAction(*a, states), MeanAction(*c, states));
