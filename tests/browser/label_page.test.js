@@ -13,24 +13,16 @@
 // node label_page.test.js --seer BIN --fixture BIN [--out PNG]
 'use strict';
 
-const { chromium } = require('playwright-core');
 const { spawn, execFileSync } = require('child_process');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
+const { arg, check, waitFor, launchChromium } = require('./common');
 
-function arg(name, fallback) {
-  const i = process.argv.indexOf('--' + name);
-  return i > 0 ? process.argv[i + 1] : fallback;
-}
 const SEER = arg('seer');
 const FIXTURE = arg('fixture');
 const OUT = arg('out', '');
-const CHROMIUM = process.env.SEER_CHROMIUM || '/usr/bin/chromium';
 
-function check(cond, msg) {
-  if (!cond) throw new Error('check failed: ' + msg);
-}
 
 // Starts the server and resolves with the login URL it prints once.
 function serve(runDir) {
@@ -67,13 +59,6 @@ async function sample(page) {
   });
 }
 
-async function waitFor(page, fn, arg, what) {
-  try {
-    await page.waitForFunction(fn, arg, { timeout: 15000, polling: 20 });
-  } catch (e) {
-    throw new Error('timed out waiting for ' + what);
-  }
-}
 
 async function main() {
   check(SEER && FIXTURE, 'usage: --seer BIN --fixture BIN [--out PNG]');
@@ -81,11 +66,7 @@ async function main() {
   const store = path.join(runDir, 'labels.sqlite');
   execFileSync(FIXTURE, ['publish', store, '--pairs', '20', '--seed', '1']);
   const { child, url } = await serve(runDir);
-  const browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--disable-dev-shm-usage'],  // root in a container; small /dev/shm
-  });
+  const browser = await launchChromium();
   try {
     const page = await browser.newPage({ viewport: { width: 800, height: 720 } });
     const errors = [];

@@ -13,25 +13,20 @@
 // node label_trainer.test.js --seer BIN --fixture BIN
 'use strict';
 
-const { chromium } = require('playwright-core');
 const { spawn, execFileSync } = require('child_process');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
+const common = require('./common');
+const { arg, check, launchChromium } = common;
+// A session comes only after the trainer's reward update: wait up to 30 s.
+const waitFor = (page, fn, a, what) => common.waitFor(page, fn, a, what, 30000);
 
-function arg(name, fallback) {
-  const i = process.argv.indexOf('--' + name);
-  return i > 0 ? process.argv[i + 1] : fallback;
-}
 const SEER = arg('seer');
 const FIXTURE = arg('fixture');
-const CHROMIUM = process.env.SEER_CHROMIUM || '/usr/bin/chromium';
 const PAIRS_PER_SESSION = 10;
 const SESSIONS = 3;
 
-function check(cond, msg) {
-  if (!cond) throw new Error('check failed: ' + msg);
-}
 
 async function until(fn, what, ms = 30000) {
   const end = Date.now() + ms;
@@ -42,13 +37,6 @@ async function until(fn, what, ms = 30000) {
   throw new Error('timed out waiting for ' + what);
 }
 
-async function waitFor(page, fn, a, what) {
-  try {
-    await page.waitForFunction(fn, a, { timeout: 30000, polling: 20 });
-  } catch (e) {
-    throw new Error('timed out waiting for ' + what);
-  }
-}
 
 function readCsv(file) {
   const [head, ...rows] = fs.readFileSync(file, 'utf8').trim().split('\n');
@@ -85,11 +73,7 @@ async function main() {
     await until(() => /token=[0-9a-f]{32}/.test(out), 'the login URL');
     const url = out.match(/http:\/\/127\.0\.0\.1:\d+\/login\?token=[0-9a-f]{32}/)[0];
 
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      headless: true,
-      args: ['--no-sandbox', '--disable-dev-shm-usage'],
-    });
+    browser = await launchChromium();
     const page = await browser.newPage({ viewport: { width: 800, height: 720 } });
     const errors = [];
     page.on('pageerror', (e) => errors.push(String(e)));

@@ -1,11 +1,8 @@
 #include "seer/rl/ipl.h"
 
-#include <algorithm>
 #include <cmath>
 
-#include "seer/core/bytes.h"
 #include "seer/core/error.h"
-#include "seer/nn/init.h"
 #include "seer/rl/dqn.h"
 
 namespace seer {
@@ -35,36 +32,10 @@ torch::Tensor Chi2Regularizer(const torch::Tensor& r_fb, const torch::Tensor& r_
 double IplValueBound(double c, double gamma) { return 1.0 / (c * (1.0 - gamma)); }
 
 IplAgent::IplAgent(const StepLayout& layout, IqlConfig iql, IplConfig ipl, Rng& rng)
-    : layout_(layout), iql_(iql), ipl_(ipl), act_buf_(layout.act_size) {
-  SEER_CHECK(layout.num_actions == 0 && layout.act_size > 0) << "IPL needs a continuous action space";
-  SEER_CHECK(iql_.expectile > 0 && iql_.expectile < 1) << "IPL: expectile must lie in (0, 1)";
+    : IqlAgent(layout, iql, rng), ipl_(ipl) {
   SEER_CHECK(ipl_.chi2_coeff > 0) << "IPL: the χ² coefficient must be positive";
   SEER_CHECK(ipl_.replay_weight >= 0 && ipl_.replay_weight <= 1)
       << "IPL: the replay weight must lie in [0, 1]";
-  // IQL's networks in IQL's order and from one stream: π, V, then the twin critic and Q̄.
-  actor_ = IqlActor(layout_.obs_size, layout_.act_size, iql_.hidden, iql_.depth);
-  InitOrthogonal(*actor_, rng);
-  value_ = Mlp(MlpOptions{.input = layout_.obs_size, .output = 1, .hidden = iql_.hidden,
-                          .depth = iql_.depth});
-  InitOrthogonal(*value_, rng);
-  auto twin = MakeTwinCritic(layout_, iql_.hidden, iql_.depth, iql_.critic_lr, 0.9, 0.999,
-                             OptimizerKind::kAdam, 0.0, rng);
-  critic_ = twin.critic;
-  critic_target_ = twin.target;
-  critic_opt_ = std::move(twin.optimizer);
-  actor_opt_ =
-      MakeOptimizer(actor_->parameters(), iql_.actor_lr, 0.9, 0.999, OptimizerKind::kAdam, 0.0);
-  value_opt_ =
-      MakeOptimizer(value_->parameters(), iql_.value_lr, 0.9, 0.999, OptimizerKind::kAdam, 0.0);
-}
-
-Action IplAgent::Act(const ObsView& obs, ActMode, Rng&) {
-  torch::InferenceMode guard;
-  ObservationToTensor(obs, layout_, obs_buf_);
-  const auto mean = actor_->Mean(obs_buf_).contiguous();
-  const float* m = mean.data_ptr<float>();
-  for (int64_t i = 0; i < layout_.act_size; ++i) act_buf_[i] = std::clamp(m[i], -1.0f, 1.0f);
-  return Action::Continuous(act_buf_);
 }
 
 std::pair<torch::Tensor, torch::Tensor> IplAgent::Rewards(const torch::Tensor& obs,
@@ -76,13 +47,13 @@ std::pair<torch::Tensor, torch::Tensor> IplAgent::Rewards(const torch::Tensor& o
     torch::NoGradGuard ng;
     v_next = value_->forward(next_obs).squeeze(1);
     if (ipl_.target_clipping) {
-      const double bound = IplValueBound(ipl_.chi2_coeff, iql_.gamma);
+      const double bound = IplValueBound(ipl_.chi2_coeff, config_.gamma);
       v_next = v_next.clamp(-bound, bound);
     }
   }
   const auto [q1, q2] = critic_->forward(obs, act);
-  return {IplImpliedReward(q1, v_next, not_done, iql_.gamma),
-          IplImpliedReward(q2, v_next, not_done, iql_.gamma)};
+  return {IplImpliedReward(q1, v_next, not_done, config_.gamma),
+          IplImpliedReward(q2, v_next, not_done, config_.gamma)};
 }
 
 UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& data) {
@@ -111,8 +82,8 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   // V: the τ-expectile of Q̄ on the (1 − w, w) mixture.
   const auto v_fb = value_->forward(fb_obs).squeeze(1);
   const auto v_data = value_->forward(data.obs).squeeze(1);
-  const auto value_loss = (1.0 - w) * ExpectileLoss(q_fb - v_fb, iql_.expectile) +
-                          w * ExpectileLoss(q_data - v_data, iql_.expectile);
+  const auto value_loss = (1.0 - w) * ExpectileLoss(q_fb - v_fb, config_.expectile) +
+                          w * ExpectileLoss(q_data - v_data, config_.expectile);
   value_opt_->zero_grad();
   value_loss.backward();
   value_opt_->step();
@@ -123,14 +94,14 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
     torch::NoGradGuard ng;
     adv_fb = q_fb - value_->forward(fb_obs).squeeze(1);
     adv_data = q_data - value_->forward(data.obs).squeeze(1);
-    w_fb = AwrWeights(adv_fb, iql_.temperature, iql_.max_weight);
-    w_data = AwrWeights(adv_data, iql_.temperature, iql_.max_weight);
+    w_fb = AwrWeights(adv_fb, config_.temperature, config_.max_weight);
+    w_data = AwrWeights(adv_data, config_.temperature, config_.max_weight);
   }
   const double actor_lr =
-      iql_.cosine_schedule ? CosineLearningRate(iql_.actor_lr, updates_, iql_.schedule_steps)
-                           : iql_.actor_lr;
+      config_.cosine_schedule ? CosineLearningRate(config_.actor_lr, updates_, config_.schedule_steps)
+                           : config_.actor_lr;
   SetLearningRate(*actor_opt_, actor_lr, OptimizerKind::kAdam);
-  const auto log_std = actor_->LogStd(iql_.log_std_min, iql_.log_std_max);
+  const auto log_std = actor_->LogStd(config_.log_std_min, config_.log_std_max);
   const auto lp_fb = DiagonalGaussianLogProb(fb_act, actor_->Mean(fb_obs), log_std);
   const auto lp_data = DiagonalGaussianLogProb(data.action, actor_->Mean(data.obs), log_std);
   const auto actor_loss =
@@ -156,7 +127,7 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   critic_opt_->zero_grad();
   critic_loss.backward();
   critic_opt_->step();
-  SoftUpdate(*critic_target_, *critic_, iql_.tau);
+  SoftUpdate(*critic_target_, *critic_, config_.tau);
   ++updates_;
 
   // Accuracy of the members' mean logit on the decisive labels.
@@ -196,37 +167,6 @@ torch::Tensor IplAgent::Q(const torch::Tensor& obs, const torch::Tensor& act) {
   torch::NoGradGuard ng;
   const auto [q1, q2] = critic_->forward(obs, act);
   return torch::min(q1, q2);
-}
-
-void IplAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {
-  ar.Put(prefix + "nets",
-         SaveModules({{"actor", actor_.ptr().get()}, {"value", value_.ptr().get()},
-                      {"critic", critic_.ptr().get()}, {"critic_target", critic_target_.ptr().get()}},
-                     {{"actor_opt", actor_opt_.get()}, {"value_opt", value_opt_.get()},
-                      {"critic_opt", critic_opt_.get()}}));
-  ByteWriter w;
-  w.Put(updates_);
-  ar.Put(prefix + "counters", w.Take());
-}
-
-void IplAgent::Load(const ArchiveReader& ar, const std::string& prefix) {
-  LoadModules(ar.Get(prefix + "nets"), "IPL agent",
-              {{"actor", actor_.ptr().get()}, {"value", value_.ptr().get()},
-               {"critic", critic_.ptr().get()}, {"critic_target", critic_target_.ptr().get()}},
-              {{"actor_opt", actor_opt_.get()}, {"value_opt", value_opt_.get()},
-               {"critic_opt", critic_opt_.get()}});
-  ByteReader r(ar.Get(prefix + "counters"), "IPL counters");
-  updates_ = r.Get<int64_t>();
-  r.ExpectEnd();
-  // libtorch 1.13 does not restore learning rates: set them from the config (and the schedule).
-  SetLearningRate(*critic_opt_, iql_.critic_lr, OptimizerKind::kAdam);
-  SetLearningRate(*value_opt_, iql_.value_lr, OptimizerKind::kAdam);
-  SetLearningRate(*actor_opt_,
-                  iql_.cosine_schedule
-                      ? CosineLearningRate(iql_.actor_lr, updates_, iql_.schedule_steps)
-                      : iql_.actor_lr,
-                  OptimizerKind::kAdam);
-  for (auto& p : critic_target_->parameters()) p.requires_grad_(false);
 }
 
 }  // namespace seer

@@ -49,13 +49,12 @@ torch::Tensor Chi2Regularizer(const torch::Tensor& r_fb, const torch::Tensor& r_
 // The bound of V(s′) under target clipping: 1 / (c (1 − γ)).
 double IplValueBound(double c, double gamma);
 
-class IplAgent : public Agent {
+// IQL's networks, Act, Save and Load (the checkpoint is IQL's layout); only the update differs.
+class IplAgent : public IqlAgent {
  public:
-  // A continuous task's layout; networks drawn from `rng` in IQL's order (π, V, Q, Q̄).
+  // A continuous task's layout; networks drawn from `rng` as IQL's (π, V, Q, Q̄).
   IplAgent(const StepLayout& layout, IqlConfig iql, IplConfig ipl, Rng& rng);
 
-  // tanh(μ(s)), as IQL. Draws nothing from `rng`.
-  Action Act(const ObsView& obs, ActMode mode, Rng& rng) override;
   // One update on labelled pairs and a batch of dataset transitions (whose rewards are never
   // read). Stats: pref_loss, chi2, critic_loss (their sum), pref_accuracy (the members' mean
   // logit against the decisive labels; NaN without one), r_fb, r_data (mean implied reward),
@@ -66,9 +65,6 @@ class IplAgent : public Agent {
                               const torch::Tensor& next_obs, const torch::Tensor& not_done);
   // min_j Q_j(s, a) of the online critic, without gradient.
   torch::Tensor Q(const torch::Tensor& obs, const torch::Tensor& act);
-  void Save(ArchiveWriter& archive, const std::string& prefix) const override;
-  void Load(const ArchiveReader& archive, const std::string& prefix) override;
-  int64_t updates() const { return updates_; }
 
  private:
   // Both members' implied rewards [2, N] for N transitions, V(s′) without gradient.
@@ -76,16 +72,7 @@ class IplAgent : public Agent {
                                                   const torch::Tensor& next_obs,
                                                   const torch::Tensor& not_done);
 
-  StepLayout layout_;
-  IqlConfig iql_;
   IplConfig ipl_;
-  IqlActor actor_{nullptr};
-  DoubleQCritic critic_{nullptr}, critic_target_{nullptr};
-  Mlp value_{nullptr};
-  std::unique_ptr<torch::optim::Optimizer> actor_opt_, critic_opt_, value_opt_;
-  int64_t updates_ = 0;
-  torch::Tensor obs_buf_;
-  std::vector<float> act_buf_;
 };
 
 }  // namespace seer

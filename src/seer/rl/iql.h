@@ -83,7 +83,8 @@ class IqlAgent : public Agent {
   // π's log σ clipped as the update uses it: [A], without gradient.
   torch::Tensor log_std() const;
 
- private:
+ protected:
+  // Learners on IQL's networks (IPL, rl/ipl.h) share them, Act, Save and Load.
   StepLayout layout_;
   IqlConfig config_;
   IqlActor actor_{nullptr};
