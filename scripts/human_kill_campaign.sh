@@ -23,7 +23,7 @@ done
 rm -rf "$work"
 mkdir -p "$work"
 run=$work/debug-chain-8/seer/run
-args=(task=debug-chain-8 method=seer seed=7 train.steps=12000 train.seed_steps=200
+args=(task=debug-chain-8 method=seer seed=7 train.steps=20000 train.seed_steps=200
       train.unsup_steps=0 train.eval_every=500 train.eval_episodes=2 train.value_states=0
       pref.feedback_every=300 pref.budget=300 pref.sessions=30 pref.segment=8
       pref.reward_epochs=5 pref.heldout_pairs=0 agent.batch=32 pref.teacher=human
@@ -66,7 +66,7 @@ wait "$person" 2>/dev/null || true
 person=""
 
 # The store's answers against the trainer's counts.
-python3 - "$run" <<'EOF'
+/usr/bin/python3 - "$run" <<'EOF'
 import csv, sqlite3, sys
 run = sys.argv[1]
 db = sqlite3.connect(f"file:{run}/labels.sqlite?mode=ro", uri=True)

@@ -18,6 +18,15 @@ if(SEER_BUILD_TESTS)
   set_tests_properties(human_standin_test PROPERTIES TIMEOUT 300)
 endif()
 
+# kill -9 of the trainer with a person in the loop, 20 times under labelling: every answer is
+# applied exactly once (scripts/human_kill_campaign.sh; docs/human.md).
+if(SEER_BUILD_TESTS)
+  add_test(NAME human_kill_campaign_test
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/human_kill_campaign.sh ${PROJECT_BINARY_DIR} 20
+                   ${PROJECT_BINARY_DIR}/human_kill_campaign)
+  set_tests_properties(human_kill_campaign_test PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
 # The label page in Debian's headless chromium (tests/browser; scripts/setup.sh runs npm ci).
 find_program(SEER_NODE node)
 if(SEER_BUILD_TESTS AND SEER_NODE)
