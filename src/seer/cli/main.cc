@@ -316,7 +316,7 @@ int Main(int argc, char** argv) {
   auto* offline = app.add_subcommand(
       "offline",
       "offline RL on a D4RL-layout dataset: seer offline task=... dataset=FILE "
-      "method=iql|td3bc|mr|pt|lstm|seer [labels=FILE]");
+      "method=iql|td3bc|mr|pt|lstm|seer|ipl [labels=FILE]");
   offline->add_option("overrides", overrides, "configuration as key=value (dataset=FILE ...)");
   offline->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint");
   offline->add_option("--config-dir", config_dir,

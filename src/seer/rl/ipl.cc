@@ -29,6 +29,14 @@ torch::Tensor Chi2Regularizer(const torch::Tensor& r_fb, const torch::Tensor& r_
   return c * MixedMean(r_fb.pow(2), r_data.pow(2), w);
 }
 
+double IplAccuracy(const torch::Tensor& logit, const torch::Tensor& label) {
+  const auto decisive = (label - 0.5).abs() > 0.25;
+  const int64_t n_decisive = decisive.sum().item<int64_t>();
+  if (n_decisive == 0) return NAN;
+  const auto right = (logit > 0) == (label > 0.5);
+  return (right & decisive).sum().item<double>() / static_cast<double>(n_decisive);
+}
+
 double IplValueBound(double c, double gamma) { return 1.0 / (c * (1.0 - gamma)); }
 
 IplAgent::IplAgent(const StepLayout& layout, IqlConfig iql, IplConfig ipl, Rng& rng)
@@ -131,13 +139,7 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   ++updates_;
 
   // Accuracy of the members' mean logit on the decisive labels.
-  const auto decisive = (pref.label - 0.5).abs() > 0.25;
-  const int64_t n_decisive = decisive.sum().item<int64_t>();
-  double accuracy = NAN;
-  if (n_decisive > 0) {
-    const auto right = (logit_sum > 0) == (pref.label > 0.5);
-    accuracy = (right & decisive).sum().item<double>() / static_cast<double>(n_decisive);
-  }
+  const double accuracy = IplAccuracy(logit_sum, pref.label);
   s["pref_loss"] = pref_loss.item<double>();
   s["chi2"] = chi2.item<double>();
   s["critic_loss"] = critic_loss.item<double>();
@@ -161,6 +163,19 @@ torch::Tensor IplAgent::ImpliedReward(const torch::Tensor& obs, const torch::Ten
   torch::NoGradGuard ng;
   const auto [r1, r2] = Rewards(obs, act, next_obs, not_done);
   return torch::min(r1, r2);
+}
+
+torch::Tensor IplAgent::PairLogits(const PreferenceBatch& pref) {
+  torch::NoGradGuard ng;
+  const int64_t P = pref.obs1.size(0), T = pref.obs1.size(1);
+  const auto flat = [](const torch::Tensor& x) { return x.reshape({-1, x.size(-1)}); };
+  const auto [r1, r2] = Rewards(torch::cat({flat(pref.obs1), flat(pref.obs2)}),
+                                torch::cat({flat(pref.act1), flat(pref.act2)}),
+                                torch::cat({flat(pref.next_obs1), flat(pref.next_obs2)}),
+                                torch::cat({pref.not_done1.reshape({-1}),
+                                            pref.not_done2.reshape({-1})}));
+  const auto r = (0.5 * (r1 + r2)).reshape({2, P, T});
+  return r[1].sum(1) - r[0].sum(1);
 }
 
 torch::Tensor IplAgent::Q(const torch::Tensor& obs, const torch::Tensor& act) {

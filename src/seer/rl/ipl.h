@@ -46,6 +46,9 @@ torch::Tensor MixedMean(const torch::Tensor& a, const torch::Tensor& b, double w
 // c · [(1 − w) · mean(r_fb²) + w · mean(r_data²)].
 torch::Tensor Chi2Regularizer(const torch::Tensor& r_fb, const torch::Tensor& r_data, double c,
                               double w);
+// The share of the decisive pairs (label not 0.5) whose logit has the label's sign (logit > 0:
+// σ2 preferred); NaN without a decisive pair. logit, label [P].
+double IplAccuracy(const torch::Tensor& logit, const torch::Tensor& label);
 // The bound of V(s′) under target clipping: 1 / (c (1 − γ)).
 double IplValueBound(double c, double gamma);
 
@@ -63,6 +66,8 @@ class IplAgent : public IqlAgent {
   // The implied reward min_j r_j(s, a) of transitions (the value-accuracy report's reward).
   torch::Tensor ImpliedReward(const torch::Tensor& obs, const torch::Tensor& act,
                               const torch::Tensor& next_obs, const torch::Tensor& not_done);
+  // The members' mean logit Σ_t r(σ2_t) − Σ_t r(σ1_t) of each pair [P], without gradient.
+  torch::Tensor PairLogits(const PreferenceBatch& pref);
   // min_j Q_j(s, a) of the online critic, without gradient.
   torch::Tensor Q(const torch::Tensor& obs, const torch::Tensor& act);
 

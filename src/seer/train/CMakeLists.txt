@@ -3,7 +3,8 @@
 add_library(seer_run_config run_config.cc)
 target_link_libraries(seer_run_config PUBLIC seer_envs seer_teacher seer_core)
 
-add_library(seer_train trainer.cc offline_data.cc offline_reward.cc offline_trainer.cc)
+add_library(seer_train trainer.cc offline_data.cc offline_reward.cc offline_trainer.cc
+            preference_pairs.cc)
 target_link_libraries(seer_train PUBLIC seer_run_config seer_data seer_data_labels seer_rl seer_offline_seer seer_pref seer_qhat seer_qhat_continuous seer_entropy seer_report seer_agent seer_human_teacher seer_envs seer_core)
 target_precompile_headers(seer_train REUSE_FROM seer_torch_pch)
 

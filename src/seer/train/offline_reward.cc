@@ -174,6 +174,20 @@ std::string OfflineRewardReport::Line() const {
   return buf;
 }
 
+std::vector<uint8_t> HeldOutPairs(int64_t n, double share, uint64_t seed) {
+  // The first round(share · n) of a seeded permutation, at most n − 1.
+  if (n <= 0) return {};
+  int64_t held = std::llround(share * static_cast<double>(n));
+  held = std::clamp<int64_t>(held, 0, n - 1);
+  std::vector<int64_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  Rng split = Rng(seed).Derive("reward-split");
+  for (int64_t i = n - 1; i > 0; --i) std::swap(perm[i], perm[split.Below(i + 1)]);
+  std::vector<uint8_t> is_held(n, 0);
+  for (int64_t i = 0; i < held; ++i) is_held[perm[i]] = 1;
+  return is_held;
+}
+
 // ---- The model ----------------------------------------------------------------------------
 
 OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
@@ -186,15 +200,8 @@ OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
       << "the offline reward model needs the view's float observations and continuous actions";
   const int64_t n = static_cast<int64_t>(pairs.size());
   if (n == 0) throw Error("config key 'labels': the label file holds no labelled pair");
-  // The held-out pairs: the first round(share · n) of a seeded permutation (at most n − 1).
-  int64_t held = std::llround(config.heldout * static_cast<double>(n));
-  held = std::clamp<int64_t>(held, 0, n - 1);
-  std::vector<int64_t> perm(n);
-  std::iota(perm.begin(), perm.end(), 0);
-  Rng split = Rng(seed).Derive("reward-split");
-  for (int64_t i = n - 1; i > 0; --i) std::swap(perm[i], perm[split.Below(i + 1)]);
-  std::vector<uint8_t> is_held(n, 0);
-  for (int64_t i = 0; i < held; ++i) is_held[perm[i]] = 1;
+  const std::vector<uint8_t> is_held = HeldOutPairs(n, config.heldout, seed);
+  const int64_t held = std::count(is_held.begin(), is_held.end(), uint8_t{1});
   // Training pairs in file order; the ring holds them all.
   train_ = std::make_unique<PreferenceDataset>(layout, H, std::max<int64_t>(1, n - held));
   for (int64_t i = 0; i < n; ++i) {

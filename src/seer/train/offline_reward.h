@@ -70,6 +70,12 @@ struct OfflineRewardReport {
 // constant or they are shorter than 2.
 double PearsonCorrelation(std::span<const float> a, std::span<const float> b);
 
+// Which of n labelled pairs are held out (1) from training: the first round(share · n), at most
+// n − 1, of a permutation drawn from the stream "reward-split" of `seed`. Every label-using
+// method of a run (mr, pt, lstm, seer, ipl) holds out the same pairs, so that they train on the
+// same labels.
+std::vector<uint8_t> HeldOutPairs(int64_t n, double share, uint64_t seed);
+
 class OfflineRewardModel {
  public:
   // Builds the segments of `pairs` (windows of H transitions of `view`, already checked by

@@ -20,9 +20,11 @@
 #include "seer/envs/registry.h"
 #include "seer/report/report.h"
 #include "seer/rl/iql.h"
+#include "seer/rl/ipl.h"
 #include "seer/rl/offline_seer.h"
 #include "seer/rl/td3bc.h"
 #include "seer/train/offline_data.h"
+#include "seer/train/preference_pairs.h"
 #include "seer/train/trainer.h"
 
 namespace fs = std::filesystem;
@@ -68,7 +70,7 @@ void CheckLabelsKey(const OfflineConfig& c) {
   if (!OfflineMethodUsesLabels(c.method) && !c.labels.empty()) {
     throw Error("config key 'labels': method '" + c.method +
                 "' trains on the dataset's true reward and takes no labels (labels=" + c.labels +
-                "); methods mr, pt, lstm and seer learn a reward from them");
+                "); methods mr, pt, lstm, seer and ipl learn from them");
   }
   // Only TD3+BC's actor normalises the states it acts on; any other learner would train on
   // normalised states and act on raw ones.
@@ -81,7 +83,8 @@ void CheckLabelsKey(const OfflineConfig& c) {
 }  // namespace
 
 bool OfflineMethodUsesLabels(const std::string& method) {
-  return method == "mr" || method == "pt" || method == "lstm" || method == "seer";
+  return method == "mr" || method == "pt" || method == "lstm" || method == "seer" ||
+         method == "ipl";
 }
 
 namespace {
@@ -130,9 +133,9 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
       .Choices(TaskNames());
   b.Add("dataset", &c.dataset, "D4RL-layout HDF5 file");
   b.Add("method", &c.method, "offline method (configs/offline/<method>.yaml)")
-      .Choices({"iql", "td3bc", "mr", "pt", "lstm", "seer"});
+      .Choices({"iql", "td3bc", "mr", "pt", "lstm", "seer", "ipl"});
   b.Add("labels", &c.labels,
-        "offline label file (methods mr, pt, lstm, seer; seer dataset labels)");
+        "offline label file (methods mr, pt, lstm, seer, ipl; seer dataset labels)");
   b.Add("seed", &c.seed, "seed of every RNG of the run").Range(0, 9.0e15);
   b.Add("threads", &c.threads, "torch and OpenBLAS threads").Range(1, 256);
   b.Add("name", &c.name, "run name (empty: <date>-<time>_seed<seed>)");
@@ -236,6 +239,19 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
       .Range(0, 1);
   b.Add("offline_seer.tau", &c.offline_seer.tau, "offline SEER: Polyak rate of the V_xi target")
       .Range(0, 1);
+  b.Add("ipl.chi2_coeff", &c.ipl.chi2_coeff, "IPL: c of the chi^2 regularizer c * E[r^2]")
+      .Range(1e-9, 1e9);
+  b.Add("ipl.replay_weight", &c.ipl.replay_weight,
+        "IPL: share w of the dataset batch in the chi^2, V and pi mixtures")
+      .Range(0, 1);
+  b.Add("ipl.target_clipping", &c.ipl.target_clipping,
+        "IPL: clip V(s') in r = Q - gamma V(s') to +-1/(c (1 - gamma))");
+  b.Add("ipl.feedback_pairs", &c.ipl.feedback_pairs, "IPL: labelled pairs per update")
+      .Range(1, 1e6);
+  b.Add("ipl.feedback_steps", &c.ipl.feedback_steps,
+        "IPL: steps of each segment per update (a window at a random offset; at most the "
+        "segment length)")
+      .Range(1, 1e6);
 }
 
 std::vector<std::string> OfflinePresets(const std::string& config_dir) {
@@ -325,6 +341,10 @@ struct OfflineTrainer::Parts {
   std::unique_ptr<Agent> agent;
   std::function<UpdateStats(const ReplayBatch&)> update;
   Rng sample_rng;
+  // ipl: the training pairs, the held-out pairs (absent when none is held out), their stream.
+  std::unique_ptr<OfflinePairSampler> pairs, heldout_pairs;
+  Rng pair_rng;
+  std::string ipl_summary;
   CsvWriter eval_csv, train_csv, updates_csv;
   std::map<std::string, double> update_sums;
   std::map<std::string, int64_t> update_counts;
@@ -348,7 +368,14 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
   Rng init = Rng(static_cast<uint64_t>(config.seed)).Derive("init");
   IqlConfig iql = config.iql;
   if (iql.schedule_steps == 0) iql.schedule_steps = config.train.steps;
-  if (config.method == "iql" || config.method == "mr" || config.method == "pt" ||
+  if (config.method == "ipl") {
+    // IQL's networks from "init"; the trainer sets the update once the pair sampler exists.
+    auto a = std::make_unique<IplAgent>(*layout, iql, config.ipl, init);
+    *update = [](const ReplayBatch&) -> UpdateStats {
+      throw Error("ipl: the update needs the trainer's labelled pairs");
+    };
+    *agent = std::move(a);
+  } else if (config.method == "iql" || config.method == "mr" || config.method == "pt" ||
       config.method == "lstm") {
     auto a = std::make_unique<IqlAgent>(*layout, iql, init);
     IqlAgent* p = a.get();
@@ -368,7 +395,7 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
     *agent = std::move(a);
   } else {
     throw Error("config key 'method': unknown offline method '" + config.method +
-                "' (iql, td3bc, mr, pt, lstm, seer)");
+                "' (iql, td3bc, mr, pt, lstm, seer, ipl)");
   }
 }
 
@@ -393,15 +420,22 @@ OfflineTrainer::OfflineTrainer(OfflineConfig config)
                          static_cast<int>(p.layout.act_size), "dataset '" + file + "'",
                          config_.task);
   p.view = data::QLearningView(d);
-  if (OfflineMethodUsesLabels(config_.method)) {
-    // The labels: read and checked against this dataset (checksum, size, every segment); the
-    // segments are copied out of the view now, the reward model is trained in Start.
-    data::OfflineLabels labels;
+  const auto read_labels = [&] {
     try {
-      labels = data::ReadLabels(config_.labels, d, *p.view);
+      return data::ReadLabels(config_.labels, d, *p.view);
     } catch (const Error& e) {
       throw Error(std::string("config key 'labels': ") + e.what());
     }
+  };
+  if (config_.method == "ipl") {
+    // No reward model: the dataset is prepared now, the labels are read per update.
+    const data::OfflineLabels labels = read_labels();
+    PrepareData();
+    PrepareIpl(labels);
+  } else if (OfflineMethodUsesLabels(config_.method)) {
+    // The labels: read and checked against this dataset (checksum, size, every segment); the
+    // segments are copied out of the view now, the reward model is trained in Start.
+    const data::OfflineLabels labels = read_labels();
     const auto pairs = data::LastPairs(labels, config_.reward.queries);
     if (pairs.empty()) {
       throw Error("config key 'labels': " + config_.labels + " holds no labelled pair");
@@ -427,6 +461,43 @@ void OfflineTrainer::PrepareData() {
   if (auto* td3bc = dynamic_cast<Td3BcAgent*>(p.agent.get()); td3bc && config_.data.normalize_states) {
     td3bc->SetStateNormalization(p.data->state_mean(), p.data->state_denom());
   }
+}
+
+void OfflineTrainer::PrepareIpl(const data::OfflineLabels& labels) {
+  // The pairs the reward models would train on: the file's last reward.queries, less the
+  // pairs that HeldOutPairs holds out for the accuracy (the same split for every method).
+  Parts& p = *parts_;
+  const auto pairs = data::LastPairs(labels, config_.reward.queries);
+  if (pairs.empty()) {
+    throw Error("config key 'labels': " + config_.labels + " holds no labelled pair");
+  }
+  const auto held = HeldOutPairs(static_cast<int64_t>(pairs.size()), config_.reward.heldout,
+                                 static_cast<uint64_t>(config_.seed));
+  std::vector<data::OfflinePair> train, heldout;
+  int64_t equal = 0;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    (held[i] ? heldout : train).push_back(pairs[i]);
+    equal += pairs[i].label == Label::kEqual;
+  }
+  p.pairs = std::make_unique<OfflinePairSampler>(std::move(train), labels.segment,
+                                                 config_.ipl.feedback_steps);
+  if (!heldout.empty()) {
+    p.heldout_pairs =
+        std::make_unique<OfflinePairSampler>(std::move(heldout), labels.segment, labels.segment);
+  }
+  p.pair_rng = Rng(static_cast<uint64_t>(config_.seed)).Derive("ipl-pairs");
+  auto* agent = static_cast<IplAgent*>(p.agent.get());
+  p.update = [agent, &p, P = config_.ipl.feedback_pairs](const ReplayBatch& batch) {
+    return agent->Update(p.pairs->Sample(*p.data, P, p.pair_rng), batch);
+  };
+  char buf[300];
+  std::snprintf(buf, sizeof(buf),
+                "ipl: %zu labelled pairs (%ld equal), %ld for training, %ld held out for the "
+                "accuracy; per update %ld pairs, windows of %ld of their %ld steps",
+                pairs.size(), equal, p.pairs->size(),
+                p.heldout_pairs ? p.heldout_pairs->size() : int64_t{0},
+                config_.ipl.feedback_pairs, config_.ipl.feedback_steps, labels.segment);
+  p.ipl_summary = buf;
 }
 
 void OfflineTrainer::TrainRewardModel() {
@@ -474,6 +545,7 @@ void OfflineTrainer::Start(RunDir run_dir, const std::string& resolved_yaml) {
                 "a uniform random policy on the %d held-out episodes: return %.3f, D4RL score %.2f",
                 config_.train.eval_episodes, r.mean_return, r.d4rl_score);
   Say(buf);
+  if (!p.ipl_summary.empty()) Say(p.ipl_summary);
   if (p.reward && !p.data) TrainRewardModel();
 }
 
@@ -509,6 +581,13 @@ void OfflineTrainer::WriteUpdateStats() {
   // Means of the update statistics since the last evaluation.
   Parts& p = *parts_;
   if (p.period_updates == 0) return;
+  if (p.heldout_pairs) {
+    // ipl: the preference accuracy of the implied reward on the held-out pairs' whole segments.
+    auto* agent = static_cast<IplAgent*>(p.agent.get());
+    const PreferenceBatch all = p.heldout_pairs->All(*p.data);
+    p.update_sums["heldout_accuracy"] = IplAccuracy(agent->PairLogits(all), all.label);
+    p.update_counts["heldout_accuracy"] = 1;
+  }
   if (p.update_columns.empty()) {
     std::set<std::string> keys;
     for (const auto& kv : p.update_sums) keys.insert(kv.first);
@@ -556,6 +635,11 @@ void OfflineTrainer::SaveCheckpoint() {
   d.Put(p.data->fingerprint());
   a.Put("dataset", d.Take());
   p.agent->Save(a, "agent/");
+  if (p.pairs) {
+    ByteWriter q;
+    q.Put(p.pair_rng.state());
+    a.Put("ipl_pairs", q.Take());
+  }
   if (p.reward) {
     a.Put("reward_model", p.reward->Save());
     a.Put("reward_report", p.reward_report.value().Serialize());
@@ -587,6 +671,14 @@ void OfflineTrainer::LoadCheckpoint(const ArchiveReader& a) {
     p.update_counts[k] = r.Get<int64_t>();
   }
   r.ExpectEnd();
+  if (p.pairs) {
+    if (!a.Has("ipl_pairs")) {
+      throw Error(what + ": no 'ipl_pairs' entry (the run was not trained with method 'ipl')");
+    }
+    ByteReader q(a.Get("ipl_pairs"), what + " entry 'ipl_pairs'");
+    p.pair_rng.set_state(q.Get<Rng::State>());
+    q.ExpectEnd();
+  }
   if (p.reward) {
     // mr: the reward model the run trained, the dataset relabelled by it and prepared.
     if (!a.Has("reward_model") || !a.Has("reward_report")) {

@@ -16,8 +16,10 @@
 // (rl/td3bc.h), mr (train/offline_reward.h, then IQL on the relabelled dataset: the reward model
 // is trained once in Start, before the first update, and saved in every checkpoint), seer
 // (paper Algorithm 2: mr's reward model with label smoothing, then rl/offline_seer.h — Q_ξ, V_ξ
-// and the IQL backbone with η·L_reg in its actor loss — on the relabelled dataset).
-// docs/algorithms/offline.md has the details.
+// and the IQL backbone with η·L_reg in its actor loss — on the relabelled dataset), pt and lstm
+// (a sequence reward model, train/offline_reward.h), ipl (rl/ipl.h: no reward model; every
+// update takes labelled pairs from train/preference_pairs.h beside the dataset batch, whose
+// rewards it never reads). docs/algorithms/offline.md, pt.md and ipl.md have the details.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +31,7 @@
 #include "seer/core/config.h"
 #include "seer/core/run_dir.h"
 #include "seer/rl/iql_config.h"
+#include "seer/rl/ipl_config.h"
 #include "seer/rl/offline_seer_config.h"
 #include "seer/rl/td3bc_config.h"
 #include "seer/train/offline_reward.h"
@@ -56,9 +59,10 @@ struct OfflineDataConfig {
 struct OfflineConfig {
   std::string task = "gym-hopper";  // registered continuous task whose env evaluates the policy
   std::string dataset;              // D4RL-layout HDF5 file (required)
-  std::string method = "iql";       // iql | td3bc | mr | pt | lstm | seer (configs/offline/)
-  std::string labels;               // offline label file (docs/formats.md; mr, pt, lstm and seer,
-                                    // required)
+  std::string method = "iql";       // iql | td3bc | mr | pt | lstm | seer | ipl
+                                    // (configs/offline/)
+  std::string labels;               // offline label file (docs/formats.md; mr, pt, lstm, seer
+                                    // and ipl, required)
   int64_t seed = 1;                 // seed of every RNG of the run
   int threads = 1;                  // torch + OpenBLAS threads
   std::string name;                 // run name; empty: <date>-<time>_seed<seed>
@@ -68,7 +72,7 @@ struct OfflineConfig {
   IqlConfig iql;
   Td3BcConfig td3bc;
   OfflineRewardConfig reward;       // mr's and seer's reward model (heldout, queries: every
-                                    // label-using method's)
+                                    // label-using method's, ipl's too)
   SequenceRewardConfig pt;          // pt: the Preference Transformer (docs/algorithms/pt.md)
   SequenceRewardConfig lstm = [] {  // lstm: PT's LSTM baseline
     SequenceRewardConfig c;
@@ -76,6 +80,8 @@ struct OfflineConfig {
     return c;
   }();
   OfflineSeerConfig offline_seer;   // seer: Q_ξ, V_ξ and the regularizer (the backbone is iql.*)
+  IplConfig ipl;                    // ipl: χ², mixing, target clipping, feedback batch (the
+                                    // backbone is iql.*)
 };
 
 // Methods that learn a reward from labels= (the others train on the dataset's true reward).
@@ -143,6 +149,8 @@ class OfflineTrainer {
   void PrepareData();
   // mr: trains the reward model, writes reward_model.csv, relabels and prepares.
   void TrainRewardModel();
+  // ipl: the label file's pairs split as the reward models split them, the samplers, the update.
+  void PrepareIpl(const data::OfflineLabels& labels);
   void Say(const std::string& line);
 
   OfflineConfig config_;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 
 #include "seer/core/csv.h"
 #include "seer/core/error.h"
@@ -18,6 +19,7 @@
 #include "seer/envs/registry.h"
 #include "seer/train/offline_data.h"
 #include "seer/train/offline_reward.h"
+#include "seer/train/preference_pairs.h"
 #include "seer/train/trainer.h"
 
 namespace fs = std::filesystem;
@@ -213,6 +215,75 @@ TEST(OfflineData, SamplerDrawsRowsFromTheRunsRng) {
   EXPECT_TRUE(x.obs.is_contiguous() && x.action.is_contiguous());
   EXPECT_EQ(x.obs.sizes(), (torch::IntArrayRef{64, 1}));
   EXPECT_EQ(x.reward.sizes(), (torch::IntArrayRef{64}));
+}
+
+// IPL's feedback windows: on one trajectory whose observation is its row index, every window is
+// T consecutive rows of its segment at an offset in [0, H − T] shared by the pair's segments;
+// s′ is the next row, actions are the prepared (clipped) ones, labels are P(σ2 ≻ σ1); over many
+// draws every training pair and every offset occurs.
+TEST(OfflineData, PairSamplerDrawsAlignedWindowsOfTheLabelledSegments) {
+  data::D4rlDataset d;
+  d.obs_dim = 1;
+  d.act_dim = 1;
+  d.rows = 31;
+  for (int i = 0; i < d.rows; ++i) {
+    d.observations.push_back(static_cast<float>(i));
+    d.actions.push_back(i % 2 ? 1.0f : -0.5f);
+    d.rewards.push_back(0.0f);
+    d.terminals.push_back(0);
+    d.timeouts.push_back(0);
+  }
+  OfflinePreprocessing prep;
+  prep.action_clip = 1e-5;
+  const OfflineTransitions data(data::QLearningView(d), prep);
+  const int64_t H = 8, T = 3;
+  const std::vector<data::OfflinePair> pairs = {{0, 10, Label::kFirst},
+                                                {5, 20, Label::kSecond},
+                                                {12, 15, Label::kEqual}};
+  const OfflinePairSampler sampler(pairs, H, T);
+  Rng rng(7);
+  std::set<std::pair<int64_t, int64_t>> seen;  // (pair, offset)
+  for (int draw = 0; draw < 200; ++draw) {
+    const PreferenceBatch b = sampler.Sample(data, 4, rng);
+    ASSERT_EQ(b.obs1.sizes(), (std::vector<int64_t>{4, T, 1}));
+    ASSERT_EQ(b.not_done2.sizes(), (std::vector<int64_t>{4, T}));
+    for (int64_t i = 0; i < 4; ++i) {
+      const auto start1 = static_cast<int64_t>(b.obs1[i][0][0].item<float>());
+      const auto start2 = static_cast<int64_t>(b.obs2[i][0][0].item<float>());
+      int64_t k = -1;
+      for (int64_t j = 0; j < 3; ++j) {
+        const int64_t o = start1 - pairs[j].start_1;
+        if (o >= 0 && o <= H - T && start2 - pairs[j].start_2 == o) k = j;
+      }
+      ASSERT_GE(k, 0) << "window (" << start1 << ", " << start2 << ") of no pair";
+      seen.insert({k, start1 - pairs[k].start_1});
+      EXPECT_EQ(b.label[i].item<float>(), IplTarget(pairs[k].label));
+      for (int64_t t = 0; t < T; ++t) {
+        EXPECT_EQ(b.obs1[i][t][0].item<float>(), start1 + t);
+        EXPECT_EQ(b.next_obs2[i][t][0].item<float>(), start2 + t + 1);
+        EXPECT_LE(b.act1[i][t][0].item<float>(), 1.0f - 1e-5f);
+        EXPECT_EQ(b.not_done1[i][t].item<float>(), 1.0f);
+      }
+    }
+  }
+  EXPECT_EQ(seen.size(), 3u * (H - T + 1));
+  EXPECT_EQ(IplTarget(Label::kSecond), 1.0f);
+  EXPECT_EQ(IplTarget(Label::kFirst), 0.0f);
+  EXPECT_EQ(IplTarget(Label::kEqual), 0.5f);
+  // All(): every pair in order, whole segments.
+  const PreferenceBatch all = sampler.All(data);
+  ASSERT_EQ(all.obs2.sizes(), (std::vector<int64_t>{3, H, 1}));
+  EXPECT_EQ(all.obs2[1][H - 1][0].item<float>(), 20 + H - 1);
+  // The same stream draws the same windows.
+  Rng a(3), b(3);
+  EXPECT_TRUE(torch::equal(sampler.Sample(data, 5, a).obs1, sampler.Sample(data, 5, b).obs1));
+  // A window longer than the segment is refused, naming the key.
+  try {
+    OfflinePairSampler(pairs, H, H + 1);
+    FAIL() << "a window longer than the segments";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'ipl.feedback_steps'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OfflineData, ConstantReturnsCannotBeNormalized) {
@@ -411,6 +482,10 @@ const std::vector<std::string> kSmallLstm = {
     "method=lstm",         "train.steps=40", "train.eval_every=10",  "train.eval_episodes=2",
     "train.batch=32",      "iql.hidden=16",  "data.reward_scale=20", "lstm.hidden=16",
     "lstm.head_hidden=16", "lstm.epochs=4",  "lstm.batch=16",        "lstm.seq_len=5"};
+const std::vector<std::string> kSmallIpl = {"method=ipl",           "train.steps=40",
+                                            "train.eval_every=10",  "train.eval_episodes=2",
+                                            "train.batch=32",       "iql.hidden=16",
+                                            "ipl.feedback_pairs=4", "ipl.feedback_steps=6"};
 const std::vector<std::string> kSmallTd3bc = {"method=td3bc", "train.steps=40",
                                               "train.eval_every=10", "train.eval_episodes=2",
                                               "train.batch=32", "td3bc.hidden=16"};
@@ -462,7 +537,7 @@ void ExpectResumeEqualsUninterrupted(const std::string& name, std::vector<std::s
   for (const char* f : {"eval.csv", "train.csv", "updates.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
   }
-  if (OfflineMethodUsesLabels(method)) {
+  if (OfflineMethodUsesLabels(method) && method != "ipl") {
     EXPECT_EQ(Read(base / "full/reward_model.csv"), Read(base / "cut/reward_model.csv"));
     EXPECT_NE(Read(base / "cut/log.txt").find("the run's reward model"), std::string::npos);
   }
@@ -500,6 +575,59 @@ TEST(OfflineTrainer, SeerResumeEqualsUninterrupted) {
 TEST(OfflineTrainer, SeerReverseKlResumeEqualsUninterrupted) {
   ExpectResumeEqualsUninterrupted("seer_reverse_kl",
                                   With(kSmallSeer, {"offline_seer.reg=reverse_kl"}));
+}
+
+// IPL's checkpoints add the pair stream to IQL's networks and optimizers.
+TEST(OfflineTrainer, IplResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("ipl", kSmallIpl);
+}
+
+TEST(OfflineTrainer, IplWritesCompleteRunDirectory) {
+  const auto root = Root("ipl_complete");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 1);
+  const std::string labels = WritePointMassLabels(root, data, 50, 1, false);
+  auto t = NewRun(root, data, "r", With(kSmallIpl, {"labels=" + labels}));
+  ASSERT_EQ(t->Run(), OfflineTrainer::Outcome::kFinished);
+  const fs::path dir = root / "runs/debug-pointmass/ipl/r";
+  for (const char* f : {"config.yaml", "eval.csv", "train.csv", "updates.csv", "log.txt",
+                        "random_baseline.csv", "checkpoints/LATEST"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(dir / "reward_model.csv"));  // no reward model
+  EXPECT_NE(Read(dir / "config.yaml").find("chi2_coeff: 0.5"), std::string::npos);
+  // 50 pairs, 5 held out (reward.heldout 0.1), as mr would split them.
+  EXPECT_NE(Read(dir / "log.txt").find("ipl: 50 labelled pairs"), std::string::npos);
+  EXPECT_NE(Read(dir / "log.txt").find("45 for training, 5 held out"), std::string::npos);
+  const CsvTable updates = ReadCsv((dir / "updates.csv").string());
+  ASSERT_EQ(updates.rows.size(), 4u);
+  for (const char* k : {"pref_loss", "chi2", "critic_loss", "pref_accuracy", "heldout_accuracy",
+                        "r_fb", "r_data", "value_loss", "actor_loss", "actor_lr"}) {
+    ASSERT_GE(updates.Column(k), 0) << k;
+  }
+  for (const auto& row : updates.rows) {
+    const double acc = row[updates.Column("heldout_accuracy")];
+    EXPECT_TRUE(acc >= 0 && acc <= 1) << acc;
+  }
+  const CsvTable eval = ReadCsv((dir / "eval.csv").string());
+  const auto report = EvaluateOfflineRun(dir.string(), 0);
+  EXPECT_EQ(report.step, 40);
+  EXPECT_EQ(report.eval.mean_return, eval.rows.back()[eval.Column("true_episode_reward")]);
+}
+
+TEST(OfflineTrainer, IplBadInputNamesTheKeyAndWritesNothing) {
+  const auto root = Root("ipl_bad");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 1);
+  const std::string labels = WritePointMassLabels(root, data, 20, 1, false);
+  const std::vector<std::string> base = {"task=debug-pointmass", "dataset=" + data,
+                                         "runs_dir=" + (root / "runs").string(), "method=ipl"};
+  // The preset's 64-step windows do not fit the 10-step segments.
+  std::string e = ErrorOf(With(base, {"labels=" + labels}));
+  EXPECT_NE(e.find("config key 'ipl.feedback_steps'"), std::string::npos) << e;
+  EXPECT_NE(e.find("10"), std::string::npos) << e;
+  e = ErrorOf(base);
+  EXPECT_NE(e.find("config key 'labels': required"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(root / "runs"));
+  EXPECT_EQ(ErrorOf(With(base, {"labels=" + labels, "ipl.feedback_steps=10"})), "");
 }
 
 TEST(OfflineTrainer, SeerWritesCompleteRunDirectory) {
@@ -782,6 +910,43 @@ TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
     const double oracle = (g[0] - clone) / (g_expert - clone);
     const double shuffled = (g[1] - clone) / (g_expert - clone);
     std::printf("seer seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
+                "cloning %.3f, expert %.3f\n",
+                seed, g[0], oracle, g[1], shuffled, clone, g_expert);
+    passed += oracle >= 0.5 && oracle - shuffled >= 0.25;
+  }
+  EXPECT_EQ(passed, 3) << "oracle labels beat shuffled ones in " << passed << " of 3 seeds";
+}
+
+// IPL learns from the labels alone (it never reads a reward): with oracle labels it must pick out
+// the expert's actions, with the same pairs' labels shuffled it cannot. The dataset, scores,
+// cloning baseline and criterion are offline SEER's above, fixed before any run; IPL's own
+// settings are its preset's, with windows of the whole 10-step segments.
+TEST(OfflineLearning, IplOracleLabelsBeatShuffledLabels) {
+  int passed = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const auto root = Root("learn_ipl" + std::to_string(seed));
+    const std::string data = WritePointMassDataset(root, 300, 0.3, 100 + seed);
+    const std::string s = "seed=" + std::to_string(seed);
+    const auto settings =
+        With({"method=ipl", s, "iql.hidden=64", "ipl.feedback_steps=10"}, kLearn);
+    double g[2];
+    for (int shuffled = 0; shuffled < 2; ++shuffled) {
+      const std::string name = shuffled ? "shuffled" : "oracle";
+      const std::string labels =
+          WritePointMassLabels(root, data, 1000, 100 + seed, shuffled, name + ".labels");
+      g[shuffled] = FinalReturn(root, data, name, With(settings, {"labels=" + labels}));
+    }
+    const double clone = FinalReturn(root, data, "clone",
+                                     With({"method=iql", s, "iql.temperature=0", "iql.hidden=64",
+                                           "data.reward_scale=20"},
+                                          kLearn));
+    auto env = MakeEnv("debug-pointmass");
+    ExpertAgent expert;
+    Rng rng(0);
+    const double g_expert = Evaluate(*env, expert, 50, rng).mean_return;
+    const double oracle = (g[0] - clone) / (g_expert - clone);
+    const double shuffled = (g[1] - clone) / (g_expert - clone);
+    std::printf("ipl seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
                 "cloning %.3f, expert %.3f\n",
                 seed, g[0], oracle, g[1], shuffled, clone, g_expert);
     passed += oracle >= 0.5 && oracle - shuffled >= 0.25;
