@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# The full-size offline datasets of issue 19 (results/offline/data/README.md): for gym-hopper and
+# gym-walker2d, one 1M-step SAC run on the true reward with an actor save every 10k steps, then
+# D4RL's five kinds from it with `seer dataset make` (docs/data.md, "Making datasets"):
+# random, medium, expert (1M rows each), medium-expert (2M) and medium-replay (every training
+# transition up to the medium step, from a deterministic rerun).
+#
+# The program is pinned: built from the source of commit $COMMIT into build-offline-data/, once,
+# never rebuilt while that folder holds it (scripts/experiments/pin_build.sh).
+#
+# Resumable and idempotent: `seer train --resume` continues a stopped run, `seer dataset make`
+# continues the run or the medium-replay rerun from their checkpoints and skips the saves it has
+# evaluated (actors/returns.csv); a dataset whose file exists with its checksum recorded is
+# skipped. What is committed when a task is done (never the hundreds of MB): the run's
+# config.yaml, eval.csv, actors/returns.csv, the actor saves of step 0, of the medium step and
+# of the last step, the commands, and each dataset's content checksum (CHECKSUMS.txt). The
+# .hdf5 files stay in results/offline/data/ (ignored by git) for the offline experiment.
+# TASKS restricts the set; JOBS sets the tasks side by side (default 1). One driver at a time.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+COMMIT=8a533560eade9a0f0e469e6cad98ec60a6fb69ce
+root=results/offline/data
+pin=build-offline-data
+mkdir -p "$root"
+exec 9> "$root/.driver.lock"
+flock -n 9 || { echo "offline_data.sh: another driver is running" >&2; exit 1; }
+seer=$(bash scripts/experiments/pin_build.sh "$COMMIT" "$pin")
+# The pinned commit's presets, wherever the program was built (a copy of another pinned folder of
+# the same commit keeps its compiled-in path).
+export SEER_CONFIG_DIR=$PWD/$pin/src/configs
+
+run_task() {
+  local task=$1
+  local short=${task#gym-}
+  local run=$root/runs/$task/sac/d4rl
+  local log=$root/driver.log
+  local t0 rc=0
+  t0=$(date +%s)
+  if [ ! -f "$run/checkpoints/LATEST" ]; then
+    rm -rf "$run"
+    # The SAC settings of docs/data.md: 256 × 2, batch 256, lr 3e-4, 1000 seed steps, no
+    # unsupervised phase, 1M steps, threads 1.
+    echo "$(date -u +%FT%TZ) start $task" >> "$log"
+    nice -n 10 "$seer" train task="$task" method=sac seed=1 threads=1 train.steps=1000000 \
+      train.actor_every=10000 train.eval_every=10000 agent.sac_lr=3e-4 train.value_states=0 \
+      train.progress_seconds=600 runs_dir="$root/runs" name=d4rl >> "$log" 2>&1 || rc=$?
+  fi
+  # make resumes the run first when it has not finished (SIGINT: checkpoint and stop).
+  local kind out
+  for kind in random medium expert medium-expert medium-replay; do
+    out=$root/$short-$kind-seer.hdf5
+    if [ -f "$out" ] && grep -q "^$short-$kind-seer.hdf5 " "$root/CHECKSUMS.txt" 2>/dev/null; then
+      continue
+    fi
+    [ "$rc" = 0 ] || break
+    local mlog
+    mlog=$(mktemp)
+    nice -n 10 "$seer" dataset make --run "$run" --task "$task" --kind "$kind" --rows 1000000 \
+      --seed 0 --out "$out" > "$mlog" 2>&1 || rc=$?
+    cat "$mlog" >> "$log"
+    if [ "$rc" = 0 ]; then
+      local sum
+      sum=$(sed -n 's/^content checksum (XXH64, labels.* dataset_xxh64): //p' "$mlog" | tail -n 1)
+      echo "$short-$kind-seer.hdf5 $sum seer dataset make --run $run --task $task --kind $kind --rows 1000000 --seed 0" \
+        >> "$root/CHECKSUMS.txt"
+    fi
+    rm -f "$mlog"
+  done
+  echo "$(date -u +%FT%TZ) exit $rc $task ($(( $(date +%s) - t0 )) s wall this session)" >> "$log"
+  [ "$rc" = 0 ] || return 0
+  # The committed artefacts: enough to rebuild every dataset (docs/data.md).
+  local keep=$root/artefacts/$task
+  mkdir -p "$keep/actors"
+  cp "$run/config.yaml" "$run/eval.csv" "$keep/"
+  cp "$run/actors/returns.csv" "$keep/actors/"
+  local final medium
+  final=$(awk -F, 'NR > 1 { s = $1 } END { print s }' "$run/actors/returns.csv")
+  # The medium step, by make's rule: the first save after step 0 whose return is ≥ ⅓ of the
+  # final save's.
+  medium=$(awk -F, -v f="$final" 'NR > 1 { r[$1] = $2; o[n++] = $1 }
+    END { for (i = 0; i < n; ++i) if (o[i] > 0 && r[o[i]] >= r[f] / 3) { print o[i]; exit } }' \
+    "$run/actors/returns.csv")
+  for s in 0 "$medium" "$final"; do cp "$run/actors/step_$s.ckpt" "$keep/actors/"; done
+  for _ in 1 2 3 4 5 6 7 8 9 10; do
+    if { git add -- "$keep" "$root/CHECKSUMS.txt" &&
+         git commit -q -m "offline data: $task datasets made (medium step $medium of $final)" \
+           -- "$keep" "$root/CHECKSUMS.txt"; } >> "$log" 2>&1; then
+      break
+    fi
+    sleep 5
+  done
+}
+export -f run_task
+export root pin COMMIT seer
+tasks=${TASKS:-"gym-hopper gym-walker2d"}
+printf '%s\n' $tasks | xargs -r -P "${JOBS:-1}" -L 1 bash -c 'run_task $0'
