@@ -3,6 +3,10 @@
 //     1M-transition prepared view, with its multiply-adds counted (×2 = FLOP), the achieved
 //     GFLOP/s and the ratio to a same-run matrix product [256, 256] × [256, 256];
 //   - one TD3+BC update at the same size, for comparison;
+//   - one IPL update (IQL's networks; 8 labelled pairs, windows of 64 of their 100 steps, drawn by
+//     train/preference_pairs.h from the same view, beside the batch of 256) and one offline
+//     SEER update (IQL plus Q_ξ, V_ξ and the AWR regularizer), in time per update only: the
+//     per-update costs of the offline experiment's plan (results/offline/PLAN.md);
 //   - sampling a batch of 256 from that view (indices from the Rng, one index_select, the
 //     columns made contiguous), in batches/s and the bytes gathered per second.
 // Figures measured with this setup are in bench/README.md.
@@ -16,8 +20,11 @@
 #include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/rl/iql.h"
+#include "seer/rl/ipl.h"
+#include "seer/rl/offline_seer.h"
 #include "seer/rl/td3bc.h"
 #include "seer/train/offline_data.h"
+#include "seer/train/preference_pairs.h"
 
 namespace {
 
@@ -125,6 +132,54 @@ void BM_Td3BcUpdate(benchmark::State& state) {
                [&] { benchmark::DoNotOptimize(agent.Update(view.Sample(batch, sample_rng))); });
 }
 BENCHMARK(BM_Td3BcUpdate)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+void BM_IplUpdate(benchmark::State& state) {
+  SetThreads(bench::Threads());
+  const int64_t h = state.range(0), batch = 256;
+  IqlConfig c;
+  c.hidden = h;
+  c.schedule_steps = 1000000;
+  IplConfig ipl;  // 8 pairs, windows of 64
+  Rng rng(3);
+  IplAgent agent(kLayout, c, ipl, rng);
+  const OfflineTransitions& view = View();
+  // 500 pairs of 100-step segments, each inside one of the view's 1000-step trajectories.
+  std::vector<data::OfflinePair> pairs;
+  Rng pick(12);
+  for (int i = 0; i < 500; ++i) {
+    const auto start = [&] {
+      return static_cast<int64_t>(pick.Below(1000)) * 1000 + static_cast<int64_t>(pick.Below(901));
+    };
+    pairs.push_back({start(), start(), i % 2 ? Label::kFirst : Label::kSecond});
+  }
+  const OfflinePairSampler sampler(pairs, 100, ipl.feedback_steps);
+  Rng sample_rng(10), pair_rng(13);
+  const auto update = [&] {
+    return agent.Update(sampler.Sample(view, ipl.feedback_pairs, pair_rng),
+                        view.Sample(batch, sample_rng));
+  };
+  for (int i = 0; i < 3; ++i) update();
+  for (auto _ : state) benchmark::DoNotOptimize(update());
+  state.counters["feedback_rows"] = 2.0 * ipl.feedback_pairs * ipl.feedback_steps;
+}
+BENCHMARK(BM_IplUpdate)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+void BM_OfflineSeerUpdate(benchmark::State& state) {
+  SetThreads(bench::Threads());
+  const int64_t h = state.range(0), batch = 256;
+  IqlConfig c;
+  c.hidden = h;
+  c.schedule_steps = 1000000;
+  OfflineSeerConfig seer;
+  seer.hidden = h;
+  Rng rng(4), q_xi(5);
+  OfflineSeerAgent agent(kLayout, c, seer, rng, q_xi);
+  const OfflineTransitions& view = View();
+  Rng sample_rng(11);
+  for (int i = 0; i < 3; ++i) agent.Update(view.Sample(batch, sample_rng));
+  for (auto _ : state) benchmark::DoNotOptimize(agent.Update(view.Sample(batch, sample_rng)));
+}
+BENCHMARK(BM_OfflineSeerUpdate)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_SampleBatch(benchmark::State& state) {
   SetThreads(bench::Threads());
