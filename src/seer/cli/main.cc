@@ -4,6 +4,7 @@
 // that are not configuration are --flags (--resume RUN_DIR, --task, --seed, --png).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -148,6 +149,7 @@ int OfflineEvalCommand(const std::string& run, int episodes, const std::string& 
               "episodes\n",
               r.checkpoint.c_str(), r.step, r.eval.mean_return, r.eval.d4rl_score,
               r.eval.success_rate, r.episodes);
+  if (!std::isnan(r.eval.own_score)) std::printf("own score %.2f\n", r.eval.own_score);
   return 0;
 }
 

@@ -150,6 +150,10 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("train.progress_seconds", &c.train.progress_seconds,
         "seconds between progress lines when not on a terminal")
       .Range(0.1, 86400);
+  b.Add("score.expert_return", &c.score.expert_return,
+        "seer's own expert's mean return (dataset make's final actor save) for eval.csv's "
+        "own_score = 100 (G - G_random) / (G_expert - G_random); 0: none")
+      .Range(-1e12, 1e12);
   b.Add("data.normalize_reward", &c.data.normalize_reward,
         "r * reward_scale / (max - min trajectory return) + reward_shift");
   b.Add("data.reward_scale", &c.data.reward_scale, "scale of the reward normalisation")
@@ -345,6 +349,8 @@ struct OfflineTrainer::Parts {
   std::unique_ptr<OfflinePairSampler> pairs, heldout_pairs;
   Rng pair_rng;
   std::string ipl_summary;
+  // The uniform random policy's return (Start; recomputed on resume when needed).
+  std::optional<double> random_return;
   CsvWriter eval_csv, train_csv, updates_csv;
   std::map<std::string, double> update_sums;
   std::map<std::string, int64_t> update_counts;
@@ -403,6 +409,27 @@ OfflineEval EvaluatePolicy(Env& env, Agent& agent, const std::string& task, int 
                            Rng& rng) {
   const EvalResult r = Evaluate(env, agent, episodes, rng);
   return OfflineEval{r.mean_return, r.success_rate, D4rlScore(task, r.mean_return)};
+}
+
+// The uniform random policy on the run's held-out episodes (random_baseline.csv's return and
+// the own normalisation's G_random): deterministic in the seed.
+OfflineEval RandomBaseline(const OfflineConfig& config, Env& env) {
+  auto random = MakeAgent("random", env.spec());
+  Rng rng = Rng(static_cast<uint64_t>(config.seed)).Derive("random-baseline");
+  return EvaluatePolicy(env, *random, config.task, config.train.eval_episodes, rng);
+}
+
+// 100 (G − G_random) / (G_expert − G_random); NaN without an expert return.
+double OwnScore(const OfflineConfig& config, double random_return, double episode_return) {
+  const double expert = config.score.expert_return;
+  if (expert == 0 || expert == random_return) return NAN;
+  return 100.0 * (episode_return - random_return) / (expert - random_return);
+}
+
+std::vector<std::string> EvalColumns(const OfflineConfig& config) {
+  std::vector<std::string> c = kEvalColumns;
+  if (config.score.expert_return != 0) c.push_back("own_score");
+  return c;
 }
 
 }  // namespace
@@ -531,10 +558,8 @@ void OfflineTrainer::Start(RunDir run_dir, const std::string& resolved_yaml) {
   OpenMetrics(std::nullopt);
   // The floor a learner must clear: a uniform random policy on the same held-out episodes.
   Parts& p = *parts_;
-  auto random = MakeAgent("random", p.eval_env->spec());
-  Rng rng = Rng(static_cast<uint64_t>(config_.seed)).Derive("random-baseline");
-  const OfflineEval r =
-      EvaluatePolicy(*p.eval_env, *random, config_.task, config_.train.eval_episodes, rng);
+  const OfflineEval r = RandomBaseline(config_, *p.eval_env);
+  p.random_return = r.mean_return;
   WriteFileAtomic(run_dir_->File(kRandomBaselineFile),
                   "episodes,true_episode_reward,d4rl_score,success_rate\n" +
                       std::to_string(config_.train.eval_episodes) + "," +
@@ -550,7 +575,7 @@ void OfflineTrainer::Start(RunDir run_dir, const std::string& resolved_yaml) {
 }
 
 void OfflineTrainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
-  parts_->eval_csv.Open(run_dir_->File("eval.csv"), kEvalColumns, keep_through_step);
+  parts_->eval_csv.Open(run_dir_->File("eval.csv"), EvalColumns(config_), keep_through_step);
   parts_->train_csv.Open(run_dir_->File("train.csv"), kTrainColumns, keep_through_step);
 }
 
@@ -564,17 +589,29 @@ void OfflineTrainer::Say(const std::string& line) {
 void OfflineTrainer::EvaluateNow() {
   Parts& p = *parts_;
   Rng rng = OfflineEvalRng(config_.seed, step_);
-  const OfflineEval e =
+  OfflineEval e =
       EvaluatePolicy(*p.eval_env, *p.agent, config_.task, config_.train.eval_episodes, rng);
+  std::vector<double> row = {static_cast<double>(step_), e.mean_return, e.d4rl_score,
+                             e.success_rate};
+  if (config_.score.expert_return != 0) {
+    if (!p.random_return) p.random_return = RandomBaseline(config_, *p.eval_env).mean_return;
+    e.own_score = OwnScore(config_, *p.random_return, e.mean_return);
+    row.push_back(e.own_score);
+  }
   last_eval_ = e;
-  p.eval_csv.Write({static_cast<double>(step_), e.mean_return, e.d4rl_score, e.success_rate});
+  p.eval_csv.Write(row);
   const double samples = static_cast<double>(step_) * static_cast<double>(config_.train.batch);
   p.train_csv.Write({static_cast<double>(step_), samples, samples / p.data->size()});
-  char buf[200];
+  char buf[240];
   std::snprintf(buf, sizeof(buf),
                 "eval step %ld: return %.3f, D4RL score %.2f, success %.2f (%d held-out episodes)",
                 step_, e.mean_return, e.d4rl_score, e.success_rate, config_.train.eval_episodes);
-  Say(buf);
+  std::string line = buf;
+  if (!std::isnan(e.own_score)) {
+    std::snprintf(buf, sizeof(buf), "; own score %.2f", e.own_score);
+    line += buf;
+  }
+  Say(line);
 }
 
 void OfflineTrainer::WriteUpdateStats() {
@@ -837,6 +874,10 @@ OfflineEvalReport EvaluateOfflineRun(const std::string& run_path, int episodes,
   report.episodes = episodes > 0 ? episodes : config.train.eval_episodes;
   Rng rng = OfflineEvalRng(config.seed, report.step);
   report.eval = EvaluatePolicy(*env, *agent, config.task, report.episodes, rng);
+  if (config.score.expert_return != 0) {
+    report.eval.own_score =
+        OwnScore(config, RandomBaseline(config, *env).mean_return, report.eval.mean_return);
+  }
   return report;
 }
 

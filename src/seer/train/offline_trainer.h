@@ -38,6 +38,15 @@
 
 namespace seer {
 
+// The second normalisation of the scores (beside D4RL's): by seer's own random and expert
+// policies on the task, 100 (G − G_random) / (G_expert − G_random), where G_random is the
+// run's uniform random policy on its held-out episodes (random_baseline.csv) and G_expert the
+// mean return of the expert that made the dataset (seer dataset make's final actor save, its
+// actors/returns.csv). eval.csv gets an `own_score` column only when it is set.
+struct OfflineScoreConfig {
+  double expert_return = 0;  // G_expert; 0: no own normalisation
+};
+
 struct OfflineSchedule {
   int64_t steps = 1000000;      // learner updates of the whole run (IQL, TD3+BC: 1M)
   int64_t batch = 256;          // transitions per update (IQL, TD3+BC: 256)
@@ -68,6 +77,7 @@ struct OfflineConfig {
   std::string name;                 // run name; empty: <date>-<time>_seed<seed>
   std::string runs_dir = "runs";    // root of run directories
   OfflineSchedule train;
+  OfflineScoreConfig score;
   OfflineDataConfig data;
   IqlConfig iql;
   Td3BcConfig td3bc;
@@ -110,6 +120,8 @@ struct OfflineEval {
   double success_rate = 0;
   double d4rl_score = 0;   // 100 (G − random) / (expert − random) with D4RL's references; NaN
                            // when the task has none
+  double own_score = NAN;  // the same with seer's own references (OfflineScoreConfig); NaN
+                           // when score.expert_return is not set
 };
 
 class OfflineTrainer {

@@ -549,6 +549,34 @@ TEST(OfflineTrainer, IqlResumeEqualsUninterrupted) {
 TEST(OfflineTrainer, Td3BcResumeEqualsUninterrupted) {
   ExpectResumeEqualsUninterrupted("td3bc", kSmallTd3bc);
 }
+// The own normalisation: eval.csv's own_score is 100 (G − G_random) / (G_expert − G_random) with
+// the run's random baseline and score.expert_return; without the key the column is absent; a
+// resumed run and `seer offline eval` give the same scores.
+TEST(OfflineTrainer, OwnScoreNormalisesByTheRandomBaselineAndTheGivenExpert) {
+  const auto root = Root("own_score");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 3);
+  NewRun(root, data, "plain", kSmallIql)->Run();
+  NewRun(root, data, "own", With(kSmallIql, {"score.expert_return=-3"}))->Run();
+  const fs::path base = root / "runs/debug-pointmass/iql";
+  EXPECT_LT(ReadCsv((base / "plain/eval.csv").string()).Column("own_score"), 0);
+  const CsvTable eval = ReadCsv((base / "own/eval.csv").string());
+  const CsvTable random = ReadCsv((base / "own/random_baseline.csv").string());
+  const double g_random = random.rows[0][random.Column("true_episode_reward")];
+  ASSERT_GE(eval.Column("own_score"), 0);
+  for (const auto& row : eval.rows) {
+    const double g = row[eval.Column("true_episode_reward")];
+    EXPECT_NEAR(row[eval.Column("own_score")], 100.0 * (g - g_random) / (-3.0 - g_random), 1e-9);
+  }
+  // The other columns are the plain run's.
+  const CsvTable plain = ReadCsv((base / "plain/eval.csv").string());
+  EXPECT_EQ(plain.rows.back()[1], eval.rows.back()[1]);
+  const auto report = EvaluateOfflineRun((base / "own").string(), 0);
+  EXPECT_EQ(report.eval.own_score, eval.rows.back()[eval.Column("own_score")]);
+}
+TEST(OfflineTrainer, OwnScoreResumeEqualsUninterrupted) {
+  ExpectResumeEqualsUninterrupted("iql_own", With(kSmallIql, {"score.expert_return=-3"}));
+}
+
 // The reward model is trained once, saved in every checkpoint, and the resumed run relabels the
 // dataset with the saved one: it never trains again.
 TEST(OfflineTrainer, MrResumeEqualsUninterrupted) {
