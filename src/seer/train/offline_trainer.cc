@@ -80,6 +80,17 @@ void CheckLabelsKey(const OfflineConfig& c) {
   }
 }
 
+// A label budget (reward.queries) larger than the file: the run would train on fewer labels than
+// it says.
+void CheckBudget(const OfflineConfig& c, const data::OfflineLabels& labels) {
+  const auto n = static_cast<int64_t>(labels.pairs.size());
+  if (c.reward.queries > n) {
+    throw Error("config key 'reward.queries': a budget of " + std::to_string(c.reward.queries) +
+                " labels, but " + c.labels + " holds " + std::to_string(n) +
+                " labelled pairs (make more with seer dataset labels --pairs, or lower the budget)");
+  }
+}
+
 }  // namespace
 
 bool OfflineMethodUsesLabels(const std::string& method) {
@@ -134,6 +145,8 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("dataset", &c.dataset, "D4RL-layout HDF5 file");
   b.Add("method", &c.method, "offline method (configs/offline/<method>.yaml)")
       .Choices({"iql", "td3bc", "mr", "pt", "lstm", "seer", "ipl"});
+  b.Add("preset", &c.preset,
+        "dataset preset: task and the paper's label budget (configs/offline/dataset/)");
   b.Add("labels", &c.labels,
         "offline label file (methods mr, pt, lstm, seer, ipl; seer dataset labels)");
   b.Add("seed", &c.seed, "seed of every RNG of the run").Range(0, 9.0e15);
@@ -258,9 +271,9 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
       .Range(1, 1e6);
 }
 
-std::vector<std::string> OfflinePresets(const std::string& config_dir) {
+namespace {
+std::vector<std::string> YamlStems(const fs::path& dir) {
   std::vector<std::string> names;
-  const fs::path dir = fs::path(config_dir) / "offline";
   if (fs::is_directory(dir)) {
     for (const auto& e : fs::directory_iterator(dir)) {
       if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
@@ -269,6 +282,15 @@ std::vector<std::string> OfflinePresets(const std::string& config_dir) {
   std::sort(names.begin(), names.end());
   return names;
 }
+}  // namespace
+
+std::vector<std::string> OfflinePresets(const std::string& config_dir) {
+  return YamlStems(fs::path(config_dir) / "offline");
+}
+
+std::vector<std::string> OfflineDatasetPresets(const std::string& config_dir) {
+  return YamlStems(fs::path(config_dir) / "offline" / "dataset");
+}
 
 OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
                                    const std::vector<std::string>& overrides,
@@ -276,16 +298,30 @@ OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
   OfflineConfig c;
   ConfigBinder b;
   Bind(b, c);
-  // The method chooses the preset that loads before the overrides.
+  // The method and the dataset preset choose the presets that load before the overrides.
   for (const auto& arg : overrides) {
     auto [k, v] = SplitOverride(arg);
-    if (k == "method") b.Set(k, v, "command line");
+    if (k == "method" || k == "preset") b.Set(k, v, "command line");
   }
-  const std::string method = c.method;
+  const std::string method = c.method, dataset_preset = c.preset;
   const fs::path preset = fs::path(config_dir) / "offline" / (method + ".yaml");
   if (fs::exists(preset)) b.ApplyYamlFile(preset.string());
+  if (!dataset_preset.empty()) {
+    const fs::path file = fs::path(config_dir) / "offline" / "dataset" / (dataset_preset + ".yaml");
+    if (!fs::exists(file)) {
+      std::string known;
+      for (const auto& n : OfflineDatasetPresets(config_dir)) known += (known.empty() ? "" : ", ") + n;
+      throw Error("config key 'preset': no dataset preset '" + dataset_preset + "' (" +
+                  (known.empty() ? std::string("none in ") + file.parent_path().string() : known) +
+                  ")");
+    }
+    b.ApplyYamlFile(file.string());
+  }
   for (const auto& arg : overrides) b.ApplyOverride(arg);
   if (c.method != method) throw Error("presets may not change 'method'; choose it on the command line");
+  if (c.preset != dataset_preset) {
+    throw Error("presets may not change 'preset'; choose it on the command line");
+  }
   if (c.dataset.empty()) {
     throw Error("config key 'dataset': required (a D4RL-layout HDF5 file, dataset=FILE)");
   }
@@ -457,12 +493,14 @@ OfflineTrainer::OfflineTrainer(OfflineConfig config)
   if (config_.method == "ipl") {
     // No reward model: the dataset is prepared now, the labels are read per update.
     const data::OfflineLabels labels = read_labels();
+    CheckBudget(config_, labels);
     PrepareData();
     PrepareIpl(labels);
   } else if (OfflineMethodUsesLabels(config_.method)) {
     // The labels: read and checked against this dataset (checksum, size, every segment); the
     // segments are copied out of the view now, the reward model is trained in Start.
     const data::OfflineLabels labels = read_labels();
+    CheckBudget(config_, labels);
     const auto pairs = data::LastPairs(labels, config_.reward.queries);
     if (pairs.empty()) {
       throw Error("config key 'labels': " + config_.labels + " holds no labelled pair");

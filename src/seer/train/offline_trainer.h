@@ -70,6 +70,8 @@ struct OfflineConfig {
   std::string dataset;              // D4RL-layout HDF5 file (required)
   std::string method = "iql";       // iql | td3bc | mr | pt | lstm | seer | ipl
                                     // (configs/offline/)
+  std::string preset;               // dataset preset (configs/offline/dataset/<preset>.yaml: the
+                                    // task and the paper's label budget); empty: none
   std::string labels;               // offline label file (docs/formats.md; mr, pt, lstm, seer
                                     // and ipl, required)
   int64_t seed = 1;                 // seed of every RNG of the run
@@ -101,7 +103,10 @@ bool OfflineMethodUsesLabels(const std::string& method);
 void Bind(ConfigBinder& b, OfflineConfig& c);
 // The offline method presets in `config_dir`/offline (file stems, sorted).
 std::vector<std::string> OfflinePresets(const std::string& config_dir);
-// Defaults → configs/offline/<method>.yaml → `key=value` overrides. `dataset` and `labels`
+// The dataset presets in `config_dir`/offline/dataset (file stems, sorted).
+std::vector<std::string> OfflineDatasetPresets(const std::string& config_dir);
+// Defaults → configs/offline/<method>.yaml → configs/offline/dataset/<preset>.yaml (when
+// preset= is given) → `key=value` overrides. `dataset` and `labels`
 // are made absolute (a resumed run finds them from any folder). Throws seer::Error
 // naming the key on a bad value, when `dataset` is missing, when mr has no `labels` and when
 // another method is given them.

@@ -320,6 +320,27 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_TRUE(td3bc.data.normalize_states);
   EXPECT_FALSE(td3bc.data.normalize_reward);
   EXPECT_DOUBLE_EQ(td3bc.td3bc.alpha, 1.0);
+  // Dataset presets: the task and the paper's label budget, under the command line's overrides.
+  EXPECT_EQ(OfflineDatasetPresets(ConfigDir()),
+            (std::vector<std::string>{"hopper-medium-expert", "hopper-medium-replay",
+                                      "walker2d-medium-expert", "walker2d-medium-replay"}));
+  const auto mr_budget = ComposeOfflineConfig(
+      ConfigDir(), {"dataset=x.hdf5", "method=mr", "labels=l", "preset=walker2d-medium-replay"});
+  EXPECT_EQ(mr_budget.task, "gym-walker2d");
+  EXPECT_EQ(mr_budget.reward.queries, 500);
+  EXPECT_EQ(mr_budget.reward.members, 3);  // the method preset still applies
+  const auto me = ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=ipl", "labels=l",
+                                                     "preset=hopper-medium-expert",
+                                                     "reward.queries=50"});
+  EXPECT_EQ(me.task, "gym-hopper");
+  EXPECT_EQ(me.reward.queries, 50);  // the command line wins
+  try {
+    ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "preset=hopper-medium"});
+    FAIL() << "an unknown dataset preset";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("config key 'preset'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hopper-medium-replay"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(ComposeOfflineConfig(ConfigDir(), {"method=iql"}), Error);  // no dataset
   EXPECT_THROW(ComposeOfflineConfig(ConfigDir(), {"dataset=x", "method=cql"}), Error);
   EXPECT_THROW(ComposeOfflineConfig(ConfigDir(), {"dataset=x", "iql.expectil=0.5"}), Error);
@@ -451,6 +472,13 @@ TEST(OfflineTrainer, MrBadInputNamesTheKeyAndWritesNothing) {
   // State normalisation with a learner that acts on raw states.
   e = ErrorOf(With(base, {"method=iql", "dataset=" + a, "data.normalize_states=true"}));
   EXPECT_NE(e.find("config key 'data.normalize_states'"), std::string::npos) << e;
+  // A label budget above the file's 20 pairs, for a reward model and for ipl.
+  for (const char* m : {"mr", "ipl"}) {
+    e = ErrorOf(With(base, {std::string("method=") + m, "dataset=" + a, "labels=" + labels_a,
+                            "reward.queries=21", "ipl.feedback_steps=10"}));
+    EXPECT_NE(e.find("config key 'reward.queries'"), std::string::npos) << m << ": " << e;
+    EXPECT_NE(e.find("holds 20"), std::string::npos) << m << ": " << e;
+  }
   // The labels fit their own dataset.
   EXPECT_EQ(ErrorOf(With(base, {"method=mr", "dataset=" + a, "labels=" + labels_a})), "");
   EXPECT_FALSE(fs::exists(root / "runs"));
