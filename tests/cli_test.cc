@@ -340,6 +340,22 @@ TEST(Cli, DatasetLabelsWritesAndRefuses) {
   EXPECT_EQ(ta, tb);
   EXPECT_NE(ta.find("format: seer-offline-labels 1"), std::string::npos);
 
+  // Disagreement in 2 rounds: the second trains the reward ensemble on the first's labels and
+  // asks the candidates it disagrees on most; the file says so; the same seed, the same bytes.
+  const std::string dis = "dataset labels --dataset " + data + " --task gym-hopper --pairs 20" +
+                          " --teacher mistake --segment 2 --seed 4 --sampling disagreement" +
+                          " --rounds 2 --multiplier 3 --out ";
+  const std::string c = (root / "c.labels").string(), c2 = (root / "c2.labels").string();
+  r = RunSeer(dis + c);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("disagreement round 2: the reward ensemble trained on"), std::string::npos)
+      << r.out;
+  ASSERT_EQ(RunSeer(dis + c2).code, 0);
+  EXPECT_EQ(seer::ReadTextFile(c), seer::ReadTextFile(c2));
+  EXPECT_NE(seer::ReadTextFile(c).find("sampling: disagreement\nrounds: 2\nmultiplier: 3\n"),
+            std::string::npos);
+  EXPECT_NE(seer::ReadTextFile(c), ta);
+
   // PT's text with a segment across hopper_tiny's timeout (start 3 with H = 2).
   const std::string pt = (root / "pt.txt").string(), out = (root / "bad.labels").string();
   std::FILE* f = std::fopen(pt.c_str(), "w");

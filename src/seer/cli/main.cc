@@ -395,6 +395,15 @@ int Main(int argc, char** argv) {
       ->default_val(1);
   dataset_labels->add_option("--segment", labels_options.segment, "segment length H")
       ->default_val(100);
+  dataset_labels->add_option("--sampling", labels_options.sampling,
+                             "uniform | disagreement (B-Pref's, in rounds; the first uniform)")
+      ->default_val("uniform");
+  dataset_labels->add_option("--rounds", labels_options.rounds,
+                             "disagreement: rounds, each with pairs/rounds queries")
+      ->default_val(1);
+  dataset_labels->add_option("--multiplier", labels_options.multiplier,
+                             "disagreement: candidates per query (B-Pref: 10)")
+      ->default_val(10);
   dataset_labels->add_option("--import-pt", labels_options.import_pt,
                              "PT's labels as text (scripts/pt_labels.py to-text) instead of a "
                              "teacher");

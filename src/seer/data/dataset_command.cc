@@ -2,17 +2,45 @@
 
 #include <csignal>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "seer/core/error.h"
 #include "seer/data/labels.h"
 #include "seer/envs/registry.h"
 #include "seer/replay/episode_store.h"
+#include "seer/train/offline_reward.h"
 #include "seer/train/trainer.h"
 
 namespace seer::data {
 namespace {
 
 void OnSignal(int sig) { StopSignal().store(sig); }
+
+}  // namespace
+
+namespace {
+
+// Disagreement's scorer: mr's reward ensemble (train/offline_reward.h, B-Pref's 3 members of
+// 3 × 256, no held-out pairs) trained on the labels so far, from a stream of the seed per round;
+// the std across members of P(σ1 ≻ σ2) of each candidate.
+CandidateScorer DisagreementScorer(const TransitionStore& view, const LabelsCommandOptions& o) {
+  return [&view, o, round = 0](const std::vector<OfflinePair>& labelled,
+                               const std::vector<OfflinePair>& candidates) mutable {
+    ++round;
+    OfflineRewardConfig config;
+    config.heldout = 0;
+    const StepLayout layout{.obs_size = view.obs_dim, .act_size = view.act_dim};
+    const uint64_t seed = Rng(o.seed).Derive("offline_disagreement@" + std::to_string(round)).Next();
+    OfflineRewardModel model(view, labelled, o.segment, layout, config, seed);
+    const OfflineRewardReport r = model.Train(view, nullptr);
+    std::printf("disagreement round %d: the reward ensemble trained on %zu labels (%d epochs, "
+                "training accuracy %.3f) scores %zu candidates\n",
+                round + 1, labelled.size(), r.epochs, r.train_accuracy, candidates.size());
+    std::fflush(stdout);
+    return model.Disagreement(view, candidates);
+  };
+}
 
 }  // namespace
 
@@ -35,7 +63,10 @@ int DatasetLabelsCommand(const LabelsCommandOptions& o) {
     s.ties = o.ties;
     s.seed = o.seed;
     s.segment = o.segment;
-    labels = MakeScriptedLabels(dataset, view, o.dataset, s);
+    s.sampling = o.sampling;
+    s.rounds = o.rounds;
+    s.multiplier = o.multiplier;
+    labels = MakeScriptedLabels(dataset, view, o.dataset, s, DisagreementScorer(view, o));
   }
   WriteLabels(o.out, labels);
   const auto& st = labels.stats;

@@ -2,6 +2,7 @@
 
 #include <xxhash.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -280,11 +282,33 @@ void RecountStats(const TransitionStore& view, OfflineLabels& labels) {
   }
 }
 
+std::vector<int64_t> RoundSizes(int64_t pairs, int64_t rounds) {
+  std::vector<int64_t> sizes(rounds, pairs / rounds);
+  for (int64_t r = 0; r < pairs % rounds; ++r) ++sizes[r];
+  return sizes;
+}
+
 OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionStore& view,
                                  const std::string& dataset_name,
-                                 const ScriptedLabelOptions& options) {
+                                 const ScriptedLabelOptions& options,
+                                 const CandidateScorer& scorer) {
   CheckTies(options.ties, "--ties: ");
   if (options.pairs <= 0) throw Error("--pairs: " + Str(options.pairs) + " is not positive");
+  const bool disagreement = options.sampling == "disagreement";
+  if (!disagreement && options.sampling != "uniform") {
+    throw Error("--sampling: '" + options.sampling + "' (uniform, disagreement)");
+  }
+  if (options.rounds < 1 || options.rounds > options.pairs) {
+    throw Error("--rounds: " + Str(options.rounds) + " (1.." + Str(options.pairs) +
+                ", at most one round per pair)");
+  }
+  if (disagreement && options.rounds < 2) {
+    throw Error("--rounds: disagreement needs at least 2 rounds (the first is uniform)");
+  }
+  if (options.multiplier < 1) {
+    throw Error("--multiplier: " + Str(options.multiplier) + " is not positive");
+  }
+  if (disagreement && !scorer) throw Error("--sampling disagreement: no reward model to score with");
   const int64_t H = options.segment;
   const std::vector<int64_t> starts = ValidSegmentStarts(view, H);
   if (starts.empty()) {
@@ -300,6 +324,9 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   out.teacher = options.teacher;
   out.ties = options.ties;
   out.seed = options.seed;
+  out.sampling = options.sampling;
+  out.rounds = disagreement ? options.rounds : 1;
+  out.multiplier = options.multiplier;
 
   // The teacher with thresholds from the dataset's returns (see labels.h).
   TeacherConfig tc = TeacherPreset(options.teacher);
@@ -310,21 +337,43 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   out.thres_skip = teacher.thres_skip();
   out.thres_equal = teacher.thres_equal();
 
-  // Uniform pairs: both starts drawn independently from the valid ones; then the labels.
+  // Pairs: both starts drawn independently from the valid ones, then labelled in the order
+  // asked. Uniform draws the same sequence whatever the rounds.
   Rng root(options.seed);
   Rng draw = root.Derive("offline_pairs"), label_rng = root.Derive("offline_teacher");
   const uint64_t n = starts.size();
-  for (int64_t i = 0; i < options.pairs; ++i) {
+  const auto ask = [&](int64_t s1, int64_t s2) {
     SegmentPair pair;
-    const int64_t s1 = starts[draw.Below(n)], s2 = starts[draw.Below(n)];
     pair.first = MakeSegment(view, s1, H);
     pair.second = MakeSegment(view, s2, H);
     const Label l = teacher.LabelOne(pair, label_rng);
     if (l == Label::kSkip) {
       ++out.stats.skipped;
-      continue;
+      return;
     }
     out.pairs.push_back({s1, s2, l});
+  };
+  for (const int64_t q : RoundSizes(options.pairs, out.rounds)) {
+    if (!disagreement || out.pairs.empty()) {
+      for (int64_t i = 0; i < q; ++i) {
+        const int64_t s1 = starts[draw.Below(n)], s2 = starts[draw.Below(n)];
+        ask(s1, s2);
+      }
+      continue;
+    }
+    // Disagreement: multiplier × q candidates, the q with the largest score, best first.
+    std::vector<OfflinePair> candidates(q * options.multiplier);
+    for (auto& c : candidates) {
+      c.start_1 = starts[draw.Below(n)];
+      c.start_2 = starts[draw.Below(n)];
+    }
+    const std::vector<double> score = scorer(out.pairs, candidates);
+    SEER_CHECK(score.size() == candidates.size()) << "one score per candidate";
+    std::vector<int64_t> order(candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int64_t a, int64_t b) { return score[a] > score[b]; });
+    for (int64_t i = 0; i < q; ++i) ask(candidates[order[i]].start_1, candidates[order[i]].start_2);
   }
   out.stats.asked = options.pairs;
   RecountStats(view, out);
@@ -378,6 +427,11 @@ std::string FormatLabels(const OfflineLabels& l) {
   o << "teacher: " << l.teacher << "\n";
   o << "ties: " << l.ties << "\n";
   o << "seed: " << l.seed << "\n";
+  if (l.sampling != "uniform") {
+    o << "sampling: " << l.sampling << "\n";
+    o << "rounds: " << l.rounds << "\n";
+    o << "multiplier: " << l.multiplier << "\n";
+  }
   o << "margin: " << Num(l.margin) << "\n";
   o << "thres_skip: " << Num(l.thres_skip) << "\n";
   o << "thres_equal: " << Num(l.thres_equal) << "\n";
@@ -445,7 +499,7 @@ OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check
     // make one of its values silently win.
     static const std::set<std::string> kKeys = {
         "format", "dataset", "dataset_xxh64", "transitions", "segment", "index", "source",
-        "teacher", "ties", "seed", "margin", "thres_skip", "thres_equal", "asked", "skipped",
+        "teacher", "ties", "seed", "sampling", "rounds", "multiplier", "margin", "thres_skip", "thres_equal", "asked", "skipped",
         "labels", "first", "second", "equal", "equal_share", "oracle_agreement",
         "oracle_agreement_strict", kContentKey};
     if (!kKeys.count(key)) {
@@ -506,6 +560,19 @@ OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check
   } catch (const std::exception&) {
     throw Error(path + " line " + std::to_string(header["seed"].second) + ": key 'seed': '" +
                 seed_text + "' is out of range");
+  }
+  if (!header.count("sampling") && (header.count("rounds") || header.count("multiplier"))) {
+    throw Error(path + ": keys 'rounds' and 'multiplier' belong to 'sampling: disagreement', "
+                "which is missing");
+  }
+  if (header.count("sampling")) {
+    l.sampling = get("sampling");
+    if (l.sampling != "disagreement") {
+      throw Error(path + " line " + std::to_string(header["sampling"].second) +
+                  ": key 'sampling': '" + l.sampling + "' (disagreement; uniform files omit it)");
+    }
+    l.rounds = get_int("rounds");
+    l.multiplier = get_int("multiplier");
   }
   l.margin = get_double("margin");
   l.thres_skip = get_double("thres_skip");

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,9 @@ struct OfflineLabels {
   std::string teacher;           // teacher preset, or PT's label file for pt-human
   std::string ties = "equal";    // equal | first: the label of exactly equal returns
   uint64_t seed = 0;             // seed of the pair draws and the teacher (teacher)
+  std::string sampling = "uniform";  // uniform | disagreement (the file's keys only when not
+  int64_t rounds = 1;                // uniform, so that uniform files read as before)
+  int64_t multiplier = 10;
   double margin = 0;             // H × mean reward per transition
   double thres_skip = 0, thres_equal = 0;
   OfflineLabelStats stats;
@@ -80,14 +84,32 @@ struct ScriptedLabelOptions {
   std::string ties = "equal";              // equal | first (B-Pref)
   uint64_t seed = 1;
   int64_t segment = kOfflineSegmentLength;
+  std::string sampling = "uniform";        // uniform | disagreement (B-Pref's, in rounds)
+  int64_t rounds = 1;                      // disagreement: rounds of pairs / rounds queries each
+  int64_t multiplier = 10;                 // disagreement: candidates per query (B-Pref: 10)
 };
 
-// Draws `pairs` pairs of segments uniformly (each start uniform over the valid starts, drawn
-// independently) and labels them with the scripted teacher on the true reward. Deterministic in
-// the seed. Throws seer::Error when the dataset has no valid segment.
+// The pairs of each round: `pairs` split into `rounds` parts as even as can be, the larger
+// parts first (7 in 3: 3, 2, 2).
+std::vector<int64_t> RoundSizes(int64_t pairs, int64_t rounds);
+
+// Disagreement's score of candidate pairs given the pairs labelled so far (larger: asked
+// first). seer dataset labels builds it on the MLP reward ensemble (torch, train/offline_reward.h):
+// trained on `labelled`, it scores each candidate by the std across members of P(σ1 ≻ σ2).
+using CandidateScorer = std::function<std::vector<double>(
+    const std::vector<OfflinePair>& labelled, const std::vector<OfflinePair>& candidates)>;
+
+// Draws `pairs` pairs of segments and labels them with the scripted teacher on the true reward.
+// uniform: each start uniform over the valid starts, drawn independently. disagreement: in
+// `rounds` rounds (RoundSizes); the first is uniform, each later one draws multiplier × its
+// size candidates as uniform does, scores them with `scorer` on every label so far, and asks the
+// best (ties: the earlier candidate), best first; a round that finds no label yet (all skipped)
+// is uniform. The file lists the pairs in the order asked. Deterministic in the seed (and the
+// scorer). Throws seer::Error when the dataset has no valid segment or an option is bad.
 OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionStore& view,
                                  const std::string& dataset_name,
-                                 const ScriptedLabelOptions& options);
+                                 const ScriptedLabelOptions& options,
+                                 const CandidateScorer& scorer = {});
 
 // Reads the text that scripts/pt_labels.py writes from PT's pickles (`# ...` comments, then one
 // "start_1 start_2 label" line per pair with PT's 0 / 1 / −1) and checks every pair against the

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -170,6 +171,96 @@ std::string WithoutContentLine(std::string text) {
   const size_t begin = text.find("content_xxh64: ");
   if (begin != std::string::npos) text.erase(begin, text.find('\n', begin) + 1 - begin);
   return text;
+}
+
+TEST(OfflineLabels, RoundSizesSplitEvenlyLargerFirst) {
+  EXPECT_EQ(RoundSizes(7, 3), (std::vector<int64_t>{3, 2, 2}));
+  EXPECT_EQ(RoundSizes(500, 5), (std::vector<int64_t>{100, 100, 100, 100, 100}));
+  EXPECT_EQ(RoundSizes(5, 1), (std::vector<int64_t>{5}));
+}
+
+// Uniform sampling draws the same pairs whatever --rounds says; its file has no sampling keys.
+TEST(OfflineLabels, UniformIgnoresRounds) {
+  const D4rlDataset d = HandMade();
+  const TransitionStore view = QLearningView(d);
+  ScriptedLabelOptions o;
+  o.pairs = 30;
+  o.segment = 10;
+  const std::string one = FormatLabels(MakeScriptedLabels(d, view, "hand.hdf5", o));
+  o.rounds = 3;
+  EXPECT_EQ(FormatLabels(MakeScriptedLabels(d, view, "hand.hdf5", o)), one);
+  EXPECT_EQ(one.find("sampling:"), std::string::npos);
+}
+
+// Disagreement, with a rigged scorer that prefers larger σ1 starts: the first round is uniform;
+// each later round sees every label so far and multiplier × its size candidates, and asks its
+// best ones, best first; the file records the sampling and reads back.
+TEST(OfflineLabels, DisagreementAsksTheBestScoredCandidatesPerRound) {
+  const D4rlDataset d = HandMade();
+  const TransitionStore view = QLearningView(d);
+  ScriptedLabelOptions o;
+  o.pairs = 12;
+  o.segment = 10;
+  o.sampling = "disagreement";
+  o.rounds = 3;
+  o.multiplier = 5;
+  std::vector<size_t> seen_labels;
+  std::vector<std::vector<OfflinePair>> seen_candidates;
+  const CandidateScorer scorer = [&](const std::vector<OfflinePair>& labelled,
+                                     const std::vector<OfflinePair>& candidates) {
+    seen_labels.push_back(labelled.size());
+    seen_candidates.push_back(candidates);
+    std::vector<double> score;
+    for (const auto& c : candidates) score.push_back(static_cast<double>(c.start_1));
+    return score;
+  };
+  const OfflineLabels l = MakeScriptedLabels(d, view, "hand.hdf5", o, scorer);
+  ASSERT_EQ(l.pairs.size(), 12u);  // the oracle never skips
+  EXPECT_EQ(seen_labels, (std::vector<size_t>{4, 8}));
+  ASSERT_EQ(seen_candidates.size(), 2u);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_EQ(seen_candidates[r].size(), 20u);
+    std::vector<int64_t> starts;
+    for (const auto& c : seen_candidates[r]) starts.push_back(c.start_1);
+    std::sort(starts.rbegin(), starts.rend());
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(l.pairs[4 + 4 * r + i].start_1, starts[i]) << "round " << r + 2 << " query " << i;
+    }
+  }
+  const std::string path = TempPath("disagreement.labels");
+  WriteLabels(path, l);
+  const std::string text = ReadTextFile(path);
+  EXPECT_NE(text.find("sampling: disagreement\nrounds: 3\nmultiplier: 5\n"), std::string::npos);
+  const OfflineLabels r = ReadLabels(path, d, view);
+  EXPECT_EQ(r.sampling, "disagreement");
+  EXPECT_EQ(r.rounds, 3);
+  EXPECT_EQ(r.multiplier, 5);
+  const auto header = [](const std::string& t) { return t.substr(0, t.find("asked:")); };
+  EXPECT_EQ(WithoutContentLine(header(FormatLabels(r))), WithoutContentLine(header(text)));
+  // Bad options name the flag.
+  ScriptedLabelOptions bad = o;
+  bad.rounds = 1;
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "h", bad, scorer); }).find("--rounds"),
+            std::string::npos);
+  bad = o;
+  bad.rounds = 13;
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "h", bad, scorer); }).find("--rounds"),
+            std::string::npos);
+  bad = o;
+  bad.sampling = "entropy";
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "h", bad, scorer); }).find("--sampling"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "h", o); }).find("--sampling"),
+            std::string::npos);
+  // A uniform file that names rounds without the sampling is damaged.
+  ScriptedLabelOptions uniform;
+  uniform.segment = 10;
+  std::string damaged =
+      WithoutContentLine(FormatLabels(MakeScriptedLabels(d, view, "h", uniform)));
+  damaged.insert(damaged.find("margin:"), "rounds: 2\n");
+  WriteText(TempPath("damaged.labels"), damaged);
+  const std::string e = ErrorOf([&] { ParseLabels(TempPath("damaged.labels")); });
+  EXPECT_NE(e.find("'sampling: disagreement'"), std::string::npos) << e;
 }
 
 TEST(OfflineLabels, FileRoundTrip) {

@@ -36,7 +36,7 @@ std::vector<int64_t> TopK(const std::vector<double>& score, int64_t k) {
 }
 }  // namespace
 
-std::vector<int64_t> TopDisagreement(const PairProbabilities& probs, int64_t k) {
+std::vector<double> PairDisagreement(const PairProbabilities& probs) {
   std::vector<double> score(probs.pairs);
   for (int64_t i = 0; i < probs.pairs; ++i) {
     double mean = 0;
@@ -46,7 +46,11 @@ std::vector<int64_t> TopDisagreement(const PairProbabilities& probs, int64_t k) 
     for (int m = 0; m < probs.members; ++m) var += (probs.at(m, i) - mean) * (probs.at(m, i) - mean);
     score[i] = std::sqrt(var / probs.members);  // numpy's std (ddof 0), as B-Pref
   }
-  return TopK(score, k);
+  return score;
+}
+
+std::vector<int64_t> TopDisagreement(const PairProbabilities& probs, int64_t k) {
+  return TopK(PairDisagreement(probs), k);
 }
 
 std::vector<int64_t> TopEntropy(const PairProbabilities& probs, int64_t k) {

@@ -41,6 +41,8 @@ struct PairProbabilities {
 
 using PairScorer = std::function<PairProbabilities(const std::vector<SegmentPair>&)>;
 
+// The std across members of P(σ1 ≻ σ2) of each pair (numpy's, ddof 0, as B-Pref).
+std::vector<double> PairDisagreement(const PairProbabilities& probs);
 // Indices of the k pairs with the largest std across members (ties: lower index first).
 std::vector<int64_t> TopDisagreement(const PairProbabilities& probs, int64_t k);
 // Indices of the k pairs with the largest mean binary entropy across members.

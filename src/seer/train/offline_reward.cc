@@ -9,6 +9,7 @@
 #include "seer/core/bytes.h"
 #include "seer/core/csv.h"
 #include "seer/core/error.h"
+#include "seer/pref/query.h"
 
 namespace seer {
 
@@ -293,6 +294,17 @@ OfflineRewardReport OfflineRewardModel::Train(const data::TransitionStore& view,
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (rhat_out) *rhat_out = std::move(rhat);
   return o;
+}
+
+std::vector<double> OfflineRewardModel::Disagreement(
+    const data::TransitionStore& view, const std::vector<data::OfflinePair>& pairs) const {
+  SEER_CHECK(ensemble_ != nullptr) << "disagreement needs the MLP reward ensemble";
+  std::vector<SegmentPair> segments;
+  segments.reserve(pairs.size());
+  for (const auto& p : pairs) {
+    segments.push_back({ViewSegment(view, p.start_1, H_), ViewSegment(view, p.start_2, H_)});
+  }
+  return PairDisagreement(ensemble_->Probabilities(segments));
 }
 
 std::vector<float> OfflineRewardModel::Predict(const data::TransitionStore& view) const {

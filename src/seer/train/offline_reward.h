@@ -95,6 +95,10 @@ class OfflineRewardModel {
   OfflineRewardReport Train(const data::TransitionStore& view, std::vector<float>* rhat);
   // Ensemble-mean r̂ of every transition of the view (a sequence model: windowed r̂).
   std::vector<float> Predict(const data::TransitionStore& view) const;
+  // The ensemble's disagreement on segment pairs of the view (windows of H): the std across
+  // members of P(σ1 ≻ σ2), B-Pref's disagreement score (pref/query.h). The MLP ensemble only.
+  std::vector<double> Disagreement(const data::TransitionStore& view,
+                                   const std::vector<data::OfflinePair>& pairs) const;
 
   bool is_sequence() const { return sequence_ != nullptr; }
   const RewardEnsemble& ensemble() const { return *ensemble_; }  // mr, seer only
