@@ -48,12 +48,13 @@ run = sys.argv[1]
 db = sqlite3.connect(f"file:{run}/labels.sqlite?mode=ro", uri=True)
 rows = db.execute(
     "SELECT l.id, p.id, s.step, p.position, p.swapped, p.gold_of IS NOT NULL, l.labeller, "
-    "l.choice, l.preference, l.shown_at, l.answered_at, l.retracted FROM labels l "
+    "l.choice, l.preference, l.shown_at, l.answered_at, l.retracted, p.gold_of FROM labels l "
     "JOIN pairs p ON p.id = l.pair_id JOIN sessions s ON s.id = p.session_id ORDER BY l.id")
 with open(f"{run}/labels.csv", "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["label_id", "pair_id", "session_step", "position", "swapped", "gold",
-                "labeller", "choice", "preference", "shown_at", "answered_at", "retracted"])
+                "labeller", "choice", "preference", "shown_at", "answered_at", "retracted",
+                "gold_of"])
     w.writerows(rows)
 PY
   return "$rc"
