@@ -108,48 +108,52 @@ void BM_CraftSteady(benchmark::State& state) {
 }
 BENCHMARK(BM_CraftSteady)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
-void BM_SokobanFeedback(benchmark::State& state, const std::string& method) {
+// The methods of a window run interleaved repetition by repetition (rep r starts with method
+// r mod n), so that a change of the machine's load falls on all of them alike.
+void BM_SokobanFeedback(benchmark::State& state) {
+  const std::vector<std::string> methods = {"pebble", "pebble-dqn", "seer", "surf", "mrn"};
   for (auto _ : state) {
     double total = 0;
     for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-      const auto s = Segments(
-          {"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
-           "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=200",
-           "pref.sessions=10", "pref.feedback_every=1000"},
-          {3000, 11000}, "sokoban_feedback");
-      g_seconds["sokoban-push-7x7-2 feedback phase (steps 3000-11000, 8 sessions)"][method]
-          .push_back(s[0] / 8.0);
-      total += s[0];
+      for (size_t k = 0; k < methods.size(); ++k) {
+        const std::string& method = methods[(k + rep) % methods.size()];
+        const auto s = Segments(
+            {"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
+             "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=200",
+             "pref.sessions=10", "pref.feedback_every=1000"},
+            {3000, 11000}, "sokoban_feedback");
+        g_seconds["sokoban-push-7x7-2 feedback phase (steps 3000-11000, 8 sessions)"][method]
+            .push_back(s[0] / 8.0);
+        total += s[0];
+      }
     }
     state.SetIterationTime(total);
   }
 }
-BENCHMARK_CAPTURE(BM_SokobanFeedback, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SokobanFeedback, pebble_dqn, std::string("pebble-dqn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SokobanFeedback, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SokobanFeedback, surf, std::string("surf"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SokobanFeedback, mrn, std::string("mrn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_SokobanFeedback)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
-void BM_ContinuousWindows(benchmark::State& state, const std::string& method) {
+void BM_ContinuousWindows(benchmark::State& state) {
+  const std::vector<std::string> methods = {"pebble", "seer", "surf", "mrn"};
   for (auto _ : state) {
     double total = 0;
     for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-      const auto s = Segments(
-          {"task=dmc-cheetah-run", "method=" + method, "train.steps=100000",
-           "train.unsup_steps=4000", "train.eval_every=1000000", "pref.feedback_every=100000"},
-          {1000, 4999, 5001, 7001}, "cheetah");
-      g_seconds["dmc-cheetah-run unsupervised (steps 1000-4999)"][method].push_back(s[0] / 3.999);
-      g_seconds["dmc-cheetah-run first session (4999-5001), s per session"][method].push_back(s[1]);
-      g_seconds["dmc-cheetah-run steady (5001-7001)"][method].push_back(s[2] / 2.0);
-      total += s[0] + s[1] + s[2];
+      for (size_t k = 0; k < methods.size(); ++k) {
+        const std::string& method = methods[(k + rep) % methods.size()];
+        const auto s = Segments(
+            {"task=dmc-cheetah-run", "method=" + method, "train.steps=100000",
+             "train.unsup_steps=4000", "train.eval_every=1000000", "pref.feedback_every=100000"},
+            {1000, 4999, 5001, 7001}, "cheetah");
+        g_seconds["dmc-cheetah-run unsupervised (steps 1000-4999)"][method].push_back(s[0] / 3.999);
+        g_seconds["dmc-cheetah-run first session (4999-5001), s per session"][method].push_back(
+            s[1]);
+        g_seconds["dmc-cheetah-run steady (5001-7001)"][method].push_back(s[2] / 2.0);
+        total += s[0] + s[1] + s[2];
+      }
     }
     state.SetIterationTime(total);
   }
 }
-BENCHMARK_CAPTURE(BM_ContinuousWindows, pebble, std::string("pebble"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_ContinuousWindows, seer, std::string("seer"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_ContinuousWindows, surf, std::string("surf"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_ContinuousWindows, mrn, std::string("mrn"))->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_ContinuousWindows)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
