@@ -404,6 +404,10 @@ int Main(int argc, char** argv) {
   dataset_labels->add_option("--multiplier", labels_options.multiplier,
                              "disagreement: candidates per query (B-Pref: 10)")
       ->default_val(10);
+  dataset_labels->add_option("--equal-share", labels_options.equal_share,
+                             "label this share of the pairs equal: the equal threshold set from "
+                             "the drawn pairs' return gaps (uniform sampling; 0: the teacher's)")
+      ->default_val(0);
   dataset_labels->add_option("--import-pt", labels_options.import_pt,
                              "PT's labels as text (scripts/pt_labels.py to-text) instead of a "
                              "teacher");

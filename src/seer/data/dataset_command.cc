@@ -66,6 +66,7 @@ int DatasetLabelsCommand(const LabelsCommandOptions& o) {
     s.sampling = o.sampling;
     s.rounds = o.rounds;
     s.multiplier = o.multiplier;
+    s.equal_share = o.equal_share;
     labels = MakeScriptedLabels(dataset, view, o.dataset, s, DisagreementScorer(view, o));
   }
   WriteLabels(o.out, labels);

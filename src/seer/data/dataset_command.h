@@ -21,6 +21,7 @@ struct LabelsCommandOptions {
   std::string sampling = "uniform";  // uniform | disagreement
   int64_t rounds = 1;                // disagreement: rounds (the first uniform)
   int64_t multiplier = 10;           // disagreement: candidates per query
+  double equal_share = 0;            // > 0: the equal threshold calibrated to this share
 };
 
 // Writes the label file atomically and prints its statistics; returns the exit status.

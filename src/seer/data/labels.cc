@@ -282,6 +282,15 @@ void RecountStats(const TransitionStore& view, OfflineLabels& labels) {
   }
 }
 
+double EqualShareThreshold(std::vector<double> gaps, double share) {
+  const auto n = static_cast<int64_t>(gaps.size());
+  const int64_t k = std::clamp<int64_t>(std::llround(share * static_cast<double>(n)), 0, n);
+  if (k == 0 || n == 0) return 0.0;
+  std::sort(gaps.begin(), gaps.end());
+  if (k == n) return gaps.back() + 1.0;
+  return 0.5 * (gaps[k - 1] + gaps[k]);
+}
+
 std::vector<int64_t> RoundSizes(int64_t pairs, int64_t rounds) {
   std::vector<int64_t> sizes(rounds, pairs / rounds);
   for (int64_t r = 0; r < pairs % rounds; ++r) ++sizes[r];
@@ -309,6 +318,12 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
     throw Error("--multiplier: " + Str(options.multiplier) + " is not positive");
   }
   if (disagreement && !scorer) throw Error("--sampling disagreement: no reward model to score with");
+  if (!(options.equal_share >= 0 && options.equal_share < 1)) {
+    throw Error("--equal-share: " + Num(options.equal_share) + " (a share in [0, 1); 0: off)");
+  }
+  if (options.equal_share > 0 && disagreement) {
+    throw Error("--equal-share: needs --sampling uniform (every pair is drawn before labelling)");
+  }
   const int64_t H = options.segment;
   const std::vector<int64_t> starts = ValidSegmentStarts(view, H);
   if (starts.empty()) {
@@ -327,6 +342,7 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   out.sampling = options.sampling;
   out.rounds = disagreement ? options.rounds : 1;
   out.multiplier = options.multiplier;
+  out.equal_share_target = options.equal_share;
 
   // The teacher with thresholds from the dataset's returns (see labels.h).
   TeacherConfig tc = TeacherPreset(options.teacher);
@@ -353,6 +369,23 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
     }
     out.pairs.push_back({s1, s2, l});
   };
+  if (options.equal_share > 0) {
+    // Calibrated equal share: every pair drawn first (the same draws: the teacher has its own
+    // stream), the threshold from their return gaps, then the labels in order.
+    std::vector<std::pair<int64_t, int64_t>> drawn(options.pairs);
+    std::vector<double> gaps(options.pairs);
+    for (int64_t i = 0; i < options.pairs; ++i) {
+      drawn[i] = {starts[draw.Below(n)], starts[draw.Below(n)]};
+      gaps[i] = std::fabs(MakeSegment(view, drawn[i].first, H).TrueReturn() -
+                          MakeSegment(view, drawn[i].second, H).TrueReturn());
+    }
+    teacher.set_thres_equal(EqualShareThreshold(gaps, options.equal_share));
+    out.thres_equal = teacher.thres_equal();
+    for (const auto& [s1, s2] : drawn) ask(s1, s2);
+    out.stats.asked = options.pairs;
+    RecountStats(view, out);
+    return out;
+  }
   for (const int64_t q : RoundSizes(options.pairs, out.rounds)) {
     if (!disagreement || out.pairs.empty()) {
       for (int64_t i = 0; i < q; ++i) {
@@ -432,6 +465,7 @@ std::string FormatLabels(const OfflineLabels& l) {
     o << "rounds: " << l.rounds << "\n";
     o << "multiplier: " << l.multiplier << "\n";
   }
+  if (l.equal_share_target > 0) o << "equal_share_target: " << Num(l.equal_share_target) << "\n";
   o << "margin: " << Num(l.margin) << "\n";
   o << "thres_skip: " << Num(l.thres_skip) << "\n";
   o << "thres_equal: " << Num(l.thres_equal) << "\n";
@@ -499,7 +533,7 @@ OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check
     // make one of its values silently win.
     static const std::set<std::string> kKeys = {
         "format", "dataset", "dataset_xxh64", "transitions", "segment", "index", "source",
-        "teacher", "ties", "seed", "sampling", "rounds", "multiplier", "margin", "thres_skip", "thres_equal", "asked", "skipped",
+        "teacher", "ties", "seed", "sampling", "rounds", "multiplier", "equal_share_target", "margin", "thres_skip", "thres_equal", "asked", "skipped",
         "labels", "first", "second", "equal", "equal_share", "oracle_agreement",
         "oracle_agreement_strict", kContentKey};
     if (!kKeys.count(key)) {
@@ -574,6 +608,7 @@ OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check
     l.rounds = get_int("rounds");
     l.multiplier = get_int("multiplier");
   }
+  if (header.count("equal_share_target")) l.equal_share_target = get_double("equal_share_target");
   l.margin = get_double("margin");
   l.thres_skip = get_double("thres_skip");
   l.thres_equal = get_double("thres_equal");

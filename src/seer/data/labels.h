@@ -72,6 +72,8 @@ struct OfflineLabels {
   std::string sampling = "uniform";  // uniform | disagreement (the file's keys only when not
   int64_t rounds = 1;                // uniform, so that uniform files read as before)
   int64_t multiplier = 10;
+  double equal_share_target = 0;  // > 0: thres_equal was calibrated to this share (the file's
+                                  // key only then)
   double margin = 0;             // H × mean reward per transition
   double thres_skip = 0, thres_equal = 0;
   OfflineLabelStats stats;
@@ -87,7 +89,16 @@ struct ScriptedLabelOptions {
   std::string sampling = "uniform";        // uniform | disagreement (B-Pref's, in rounds)
   int64_t rounds = 1;                      // disagreement: rounds of pairs / rounds queries each
   int64_t multiplier = 10;                 // disagreement: candidates per query (B-Pref: 10)
+  double equal_share = 0;                  // > 0: the equal threshold is set so that this share
+                                           // of the drawn pairs is labelled equal (uniform
+                                           // sampling; 0: the teacher's own threshold)
 };
+
+// The equal threshold that labels `share` of pairs with these return gaps |R1 − R2| equal under
+// the teacher's strict rule |R1 − R2| < thres: with k = round(share · n) and d sorted, the
+// midpoint of d[k − 1] and d[k] (0 for k = 0; past the largest gap for k = n). Ties at the cut
+// move the share by the tied count (the file's equal_share says what it became).
+double EqualShareThreshold(std::vector<double> gaps, double share);
 
 // The pairs of each round: `pairs` split into `rounds` parts as even as can be, the larger
 // parts first (7 in 3: 3, 2, 2).

@@ -179,6 +179,51 @@ TEST(OfflineLabels, RoundSizesSplitEvenlyLargerFirst) {
   EXPECT_EQ(RoundSizes(5, 1), (std::vector<int64_t>{5}));
 }
 
+TEST(OfflineLabels, EqualShareThresholdOnHandComputedGaps) {
+  // Gaps 0.5, 1, 2, 4 (given unsorted): a share of 0.5 cuts between 1 and 2.
+  EXPECT_DOUBLE_EQ(EqualShareThreshold({4, 1, 0.5, 2}, 0.5), 1.5);
+  EXPECT_DOUBLE_EQ(EqualShareThreshold({4, 1, 0.5, 2}, 0.25), 0.75);
+  EXPECT_DOUBLE_EQ(EqualShareThreshold({4, 1, 0.5, 2}, 0.1), 0.0);  // round(0.4) = 0 pairs
+  EXPECT_DOUBLE_EQ(EqualShareThreshold({4, 1, 0.5, 2}, 0.99), 5.0);  // every pair
+}
+
+// A teacher calibrated to PT's human share of equal labels (hopper-mr: 191 of 500): the oracle's
+// labels with exactly that share equal, the pairs the same as without calibration, the target
+// in the file.
+TEST(OfflineLabels, EqualShareCalibratesTheEqualThreshold) {
+  const D4rlDataset d = HandMade();
+  const TransitionStore view = QLearningView(d);
+  ScriptedLabelOptions o;
+  o.pairs = 500;
+  o.segment = 10;
+  const OfflineLabels plain = MakeScriptedLabels(d, view, "hand.hdf5", o);
+  o.equal_share = 191.0 / 500.0;
+  const OfflineLabels l = MakeScriptedLabels(d, view, "hand.hdf5", o);
+  ASSERT_EQ(l.pairs.size(), 500u);
+  EXPECT_EQ(l.stats.equal, 191);
+  EXPECT_GT(l.thres_equal, 0);
+  for (size_t i = 0; i < l.pairs.size(); ++i) {
+    EXPECT_EQ(l.pairs[i].start_1, plain.pairs[i].start_1);
+    EXPECT_EQ(l.pairs[i].start_2, plain.pairs[i].start_2);
+    // The decisive labels are the oracle's.
+    if (l.pairs[i].label != Label::kEqual) EXPECT_EQ(l.pairs[i].label, plain.pairs[i].label);
+  }
+  const std::string path = TempPath("equal_share.labels");
+  WriteLabels(path, l);
+  EXPECT_NE(ReadTextFile(path).find("equal_share_target: 0.382\n"), std::string::npos);
+  EXPECT_DOUBLE_EQ(ReadLabels(path, d, view).equal_share_target, 0.382);
+  o.equal_share = 1.0;
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "h", o); }).find("--equal-share"),
+            std::string::npos);
+  o.equal_share = 0.2;
+  o.sampling = "disagreement";
+  o.rounds = 2;
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "h", o, [](auto&, auto& c) {
+              return std::vector<double>(c.size(), 0.0);
+            }); }).find("--equal-share"),
+            std::string::npos);
+}
+
 // Uniform sampling draws the same pairs whatever --rounds says; its file has no sampling keys.
 TEST(OfflineLabels, UniformIgnoresRounds) {
   const D4rlDataset d = HandMade();

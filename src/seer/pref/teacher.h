@@ -60,6 +60,8 @@ class ScriptedTeacher {
   double thres_equal() const { return thres_equal_; }
   int sessions() const { return sessions_; }
   void set_sessions(int n) { sessions_ = n; }  // resume
+  // Replaces the equal threshold (offline labels calibrated to an equal share, data/labels.h).
+  void set_thres_equal(double t) { thres_equal_ = t; }
 
  private:
   TeacherConfig config_;
