@@ -4,7 +4,9 @@
 //   - one training epoch as SequenceRewardModel::Train runs it (no validation pairs, then its
 //     training-accuracy pass) over 450 pairs (hopper-medium-replay's 500 labels less 10 % held
 //     out: two minibatches of PT's 256), at segments of 25 and of PT's 100 steps;
-//   - PT's windowed relabelling (seq_len 25) of a 1000-step trajectory, in µs per step.
+//   - PT's windowed relabelling (seq_len 25) of a 1000-step trajectory, in µs per step: PT by
+//     its banded pass (WindowedRewards at one layer) and window by window, the same values;
+//     the LSTM window by window.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -64,24 +66,29 @@ BENCHMARK_CAPTURE(BM_TrainEpoch, lstm, SequenceNet::kLstm)
     ->UseRealTime()
     ->Iterations(1);
 
-void BM_Relabel(benchmark::State& state, SequenceNet net) {
+void BM_Relabel(benchmark::State& state, SequenceNet net, bool by_windows) {
   SetThreads(bench::Threads());
   constexpr int64_t T = 1000;
   Rng rng(4), init(5);
   const SequenceBatch traj = Noise(1, T, rng);
   SequenceRewardModel model(kS, kA, ReadmeConfig(net), init);
   for (auto _ : state) {
-    const auto r = model.WindowedRewards(traj.obs.data(), traj.act.data(), T);
+    const auto r = by_windows ? model.WindowByWindowRewards(traj.obs.data(), traj.act.data(), T)
+                              : model.WindowedRewards(traj.obs.data(), traj.act.data(), T);
     benchmark::DoNotOptimize(r.data());
   }
   state.counters["time_per_step"] = benchmark::Counter(
       1e6 / T * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(BM_Relabel, pt, SequenceNet::kTransformer)
+BENCHMARK_CAPTURE(BM_Relabel, pt_banded, SequenceNet::kTransformer, false)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
-BENCHMARK_CAPTURE(BM_Relabel, lstm, SequenceNet::kLstm)
+BENCHMARK_CAPTURE(BM_Relabel, pt_window_by_window, SequenceNet::kTransformer, true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_Relabel, lstm, SequenceNet::kLstm, true)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);

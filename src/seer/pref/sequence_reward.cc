@@ -62,6 +62,12 @@ torch::Tensor AttentionMask(const torch::Tensor& valid) {
   return allowed | (self & valid.logical_not().unsqueeze(2));
 }
 
+torch::Tensor BandMask(int64_t L, int64_t band) {
+  // Query step i may see key step j when i − band < j ≤ i (steps, not tokens).
+  const auto i = torch::arange(L).unsqueeze(1), j = torch::arange(L).unsqueeze(0);
+  return (j <= i) & (j > i - band);
+}
+
 torch::Tensor MaskedSoftmax(const torch::Tensor& scores, const torch::Tensor& allowed) {
   // exp(−inf) = 0: disallowed keys get exactly zero weight; every row has an allowed key.
   return scores.masked_fill(allowed.logical_not(), -std::numeric_limits<float>::infinity())
@@ -168,8 +174,12 @@ struct PtNetImpl : torch::nn::Module {
     }
   }
 
+  // `band` > 0 (evaluation of one layer only, BandedRewards): every query sees only the keys of
+  // its own step and the band − 1 steps before it, in the token attention and the preference
+  // attention alike.
   Forward forward(const torch::Tensor& obs, const torch::Tensor& act, const torch::Tensor& ts,
-                  const torch::Tensor& valid, bool training, at::Generator& gen, bool diag) {
+                  const torch::Tensor& valid, bool training, at::Generator& gen, bool diag,
+                  int64_t band = 0) {
     const int64_t B = obs.size(0), L = obs.size(1), E = c.embd;
     const auto time = embed_timestep->forward(ts.clamp(0, c.n_positions - 1));
     const auto a_tok = embed_action->forward(act) + time;
@@ -178,7 +188,13 @@ struct PtNetImpl : torch::nn::Module {
     auto x = torch::stack({a_tok, s_tok}, 2).reshape({B, 2 * L, E});
     x = Dropout(embed_ln->forward(x), c.dropout, training, gen);
     const auto tok_valid = valid.unsqueeze(2).expand({B, L, 2}).reshape({B, 2 * L});
-    const auto allowed = AttentionMask(tok_valid);
+    auto allowed = AttentionMask(tok_valid);
+    torch::Tensor step_band;
+    if (band > 0) {
+      step_band = BandMask(L, band);  // [L, L] → tokens: both tokens of a step share its row
+      const auto tok_band = step_band.repeat_interleave(2, 0).repeat_interleave(2, 1);
+      allowed = allowed & tok_band.unsqueeze(0);
+    }
     Forward f;
     for (size_t l = 0; l < blocks.size(); ++l) {
       const bool last = l + 1 == blocks.size();
@@ -192,9 +208,11 @@ struct PtNetImpl : torch::nn::Module {
       const int64_t D = c.pref_attn_embd;
       const auto p = pref->forward(xs);
       const auto q = p.narrow(2, 0, D), k = p.narrow(2, D, D), r = p.narrow(2, 2 * D, 1);
+      auto pref_allowed = AttentionMask(valid);
+      if (band > 0) pref_allowed = pref_allowed & step_band.unsqueeze(0);
       const auto alpha =
           MaskedSoftmax(torch::matmul(q, k.transpose(1, 2)) / std::sqrt(static_cast<double>(D)),
-                        AttentionMask(valid));
+                        pref_allowed);
       const auto z = torch::matmul(alpha, r).squeeze(2);  // z_i = Σ_t α_{i,t} r̂_t
       f.step = z * v;
       f.score = f.step.sum(1) / n;  // (1/H) Σ_i z_i over the real steps
@@ -283,8 +301,8 @@ struct SequenceRewardModel::Impl {
   at::Generator gen;  // dropout
 
   Forward Run(const torch::Tensor& obs, const torch::Tensor& act, const torch::Tensor& ts,
-              const torch::Tensor& valid, bool training, bool diag) {
-    if (pt) return pt->forward(obs, act, ts, valid, training, gen, diag);
+              const torch::Tensor& valid, bool training, bool diag, int64_t band = 0) {
+    if (pt) return pt->forward(obs, act, ts, valid, training, gen, diag, band);
     return lstm->forward(obs, act, valid, diag);
   }
 
@@ -501,6 +519,43 @@ SequenceBatch SequenceRewardModel::Window(const float* obs, const float* act, in
 
 std::vector<float> SequenceRewardModel::WindowedRewards(const float* obs, const float* act,
                                                         int64_t T, int64_t first_timestep) const {
+  if (impl_->pt && config_.layers == 1 && !config_.weighted_sum) {
+    return BandedRewards(obs, act, T, first_timestep);
+  }
+  return WindowByWindowRewards(obs, act, T, first_timestep);
+}
+
+std::vector<float> SequenceRewardModel::BandedRewards(const float* obs, const float* act,
+                                                      int64_t T, int64_t first_timestep) const {
+  // One layer: a token's keys and values are functions of the token alone, so the last output of
+  // the window ending at t is the output at t of a pass over the trajectory whose attention is
+  // cut to the seq_len steps ending at each query. (Not so with the preference attention: its
+  // values are other tokens' outputs, whose own windows the band would not truncate.) The pass
+  // runs over chunks of kBandChunk steps, each with the seq_len − 1 steps before it as context.
+  SEER_CHECK(impl_->pt && config_.layers == 1 && !config_.weighted_sum)
+      << "the banded relabelling needs a 1-layer PT without the preference attention";
+  constexpr int64_t kBandChunk = 256;
+  const int64_t W = config_.seq_len;
+  std::vector<float> out(T);
+  for (int64_t c = 0; c < T; c += kBandChunk) {
+    const int64_t len = std::min(kBandChunk, T - c), ctx = std::min(W - 1, c);
+    const int64_t L = ctx + len, k0 = c - ctx;
+    SequenceBatch b(1, L, obs_dim_, act_dim_);
+    std::copy_n(obs + k0 * obs_dim_, L * obs_dim_, b.obs.begin());
+    std::copy_n(act + k0 * act_dim_, L * act_dim_, b.act.begin());
+    for (int64_t j = 0; j < L; ++j) b.timestep[j] = first_timestep + k0 + j;
+    torch::InferenceMode guard;
+    const Impl::Rows r = Impl::View(b);
+    const auto step = impl_->Run(r.obs, r.act, r.ts, r.valid, false, false, W).step;
+    const auto mine = step.select(0, 0).narrow(0, ctx, len).contiguous();
+    std::copy_n(mine.data_ptr<float>(), len, out.begin() + c);
+  }
+  return out;
+}
+
+std::vector<float> SequenceRewardModel::WindowByWindowRewards(const float* obs, const float* act,
+                                                              int64_t T,
+                                                              int64_t first_timestep) const {
   const int64_t W = config_.seq_len;
   std::vector<float> out(T);
   for (int64_t t0 = 0; t0 < T; t0 += kEvalBlock) {

@@ -134,6 +134,8 @@ double WarmupCosineLr(int64_t k, int64_t total, double lr, double peak_factor, d
 // Allowed attention [B, T, T] (bool) for queries i and keys j: j ≤ i (causal) and key j real;
 // a padded query may attend only to itself (so that no row is empty).
 at::Tensor AttentionMask(const at::Tensor& valid);  // valid: [B, T] bool
+// [L, L] bool: query step i may see key step j when i − band < j ≤ i (the banded relabelling).
+at::Tensor BandMask(int64_t L, int64_t band);
 
 // Softmax attention weights [B, (h,) T, T] from scores, with exactly zero weight where not allowed
 // (allowed broadcast over heads); every row sums to 1.
@@ -172,8 +174,20 @@ class SequenceRewardModel {
   // PT's windowed relabelling of one trajectory of T steps (obs [T, obs_dim], act [T, act_dim],
   // step k's timestep first_timestep + k): r̂_t = the last step output of the window of seq_len
   // steps ending at t, zero-padded and masked before the trajectory's start. Returns T values.
+  // A 1-layer PT without the preference attention (PT's README run) computes it as
+  // BandedRewards, any other model as WindowByWindowRewards.
   std::vector<float> WindowedRewards(const float* obs, const float* act, int64_t T,
                                      int64_t first_timestep = 0) const;
+  // The same values, one window per step (every model): seq_len steps through the network per
+  // relabelled step.
+  std::vector<float> WindowByWindowRewards(const float* obs, const float* act, int64_t T,
+                                           int64_t first_timestep = 0) const;
+  // The same values for a 1-layer PT without the preference attention, in one pass per
+  // trajectory: the attention cut to the seq_len steps ending at each query (equal to the
+  // windows up to float rounding, since a token's keys and values depend on that token alone;
+  // test and docs/algorithms/pt.md).
+  std::vector<float> BandedRewards(const float* obs, const float* act, int64_t T,
+                                   int64_t first_timestep = 0) const;
   // The window WindowedRewards evaluates for step t (one sequence of seq_len steps).
   SequenceBatch Window(const float* obs, const float* act, int64_t T, int64_t t,
                        int64_t first_timestep = 0) const;

@@ -271,6 +271,51 @@ TEST(SequenceRewardModel, WindowedRewardsAreTheLastOutputsOfPaddedWindows) {
   }
 }
 
+TEST(BandMask, StepsWithinTheBand) {
+  const auto m = BandMask(5, 2);  // query i sees i − 1 and i
+  for (int64_t i = 0; i < 5; ++i) {
+    for (int64_t j = 0; j < 5; ++j) {
+      EXPECT_EQ(m[i][j].item<bool>(), j <= i && j >= i - 1) << i << " " << j;
+    }
+  }
+}
+
+// A 1-layer PT without the preference attention relabels a trajectory in one banded pass per
+// chunk: equal to one window per step up to float rounding, across chunk boundaries (256
+// steps); WindowedRewards takes that path. With the preference attention the two differ (its
+// values are outputs of tokens whose windows the band does not cut), so it keeps the windows.
+TEST(SequenceRewardModel, BandedRewardsEqualTheWindowByWindowRewards) {
+  {
+    SequenceRewardConfig config = SmallPt(true);
+    config.layers = 1;
+    Rng init(5);
+    const SequenceRewardModel model(kObs, kAct, config, init);
+    const SequenceBatch traj = RandomBatch(1, 40, 11);
+    EXPECT_EQ(model.WindowedRewards(traj.obs.data(), traj.act.data(), 40, 7),
+              model.WindowByWindowRewards(traj.obs.data(), traj.act.data(), 40, 7));
+    EXPECT_ANY_THROW(model.BandedRewards(traj.obs.data(), traj.act.data(), 40, 7));
+  }
+  {
+    SequenceRewardConfig config = SmallPt(false);
+    config.layers = 1;
+    config.seq_len = 25;
+    Rng init(5);
+    const SequenceRewardModel model(kObs, kAct, config, init);
+    const int64_t T = 600, first = 7;
+    const SequenceBatch traj = RandomBatch(1, T, 11);
+    const auto banded = model.BandedRewards(traj.obs.data(), traj.act.data(), T, first);
+    const auto windows = model.WindowByWindowRewards(traj.obs.data(), traj.act.data(), T, first);
+    EXPECT_EQ(model.WindowedRewards(traj.obs.data(), traj.act.data(), T, first), banded);
+    ASSERT_EQ(banded.size(), windows.size());
+    double scale = 0;
+    for (float x : windows) scale = std::max(scale, std::fabs(static_cast<double>(x)));
+    ASSERT_GT(scale, 0);
+    for (int64_t t = 0; t < T; ++t) {
+      EXPECT_NEAR(banded[t], windows[t], 1e-5 * scale) << "t " << t;
+    }
+  }
+}
+
 // ---- A synthetic non-Markovian preference -----------------------------------------------------
 //
 // Every segment of H steps holds exactly one "event" step (feature 0 = 1) and one "pulse" step
