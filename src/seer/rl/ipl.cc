@@ -143,7 +143,8 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   s["pref_loss"] = pref_loss.item<double>();
   s["chi2"] = chi2.item<double>();
   s["critic_loss"] = critic_loss.item<double>();
-  s["pref_accuracy"] = accuracy;
+  // A batch of equal labels only has no accuracy: the statistic is left out of that update.
+  if (!std::isnan(accuracy)) s["pref_accuracy"] = accuracy;
   s["r_fb"] = torch::min(r_fb1, r_fb2).mean().item<double>();
   s["r_data"] = torch::min(r_d1, r_d2).mean().item<double>();
   s["value_loss"] = value_loss.item<double>();

@@ -60,8 +60,8 @@ class IplAgent : public IqlAgent {
 
   // One update on labelled pairs and a batch of dataset transitions (whose rewards are never
   // read). Stats: pref_loss, chi2, critic_loss (their sum), pref_accuracy (the members' mean
-  // logit against the decisive labels; NaN without one), r_fb, r_data (mean implied reward),
-  // value_loss, actor_loss, q, v, adv, weight, log_std, actor_lr.
+  // logit against the decisive labels; absent from an update whose pairs are all equal), r_fb,
+  // r_data (mean implied reward), value_loss, actor_loss, q, v, adv, weight, log_std, actor_lr.
   UpdateStats Update(const PreferenceBatch& pref, const ReplayBatch& data);
   // The implied reward min_j r_j(s, a) of transitions (the value-accuracy report's reward).
   torch::Tensor ImpliedReward(const torch::Tensor& obs, const torch::Tensor& act,

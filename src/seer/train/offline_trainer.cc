@@ -660,8 +660,11 @@ void OfflineTrainer::WriteUpdateStats() {
     // ipl: the preference accuracy of the implied reward on the held-out pairs' whole segments.
     auto* agent = static_cast<IplAgent*>(p.agent.get());
     const PreferenceBatch all = p.heldout_pairs->All(*p.data);
-    p.update_sums["heldout_accuracy"] = IplAccuracy(agent->PairLogits(all), all.label);
-    p.update_counts["heldout_accuracy"] = 1;
+    const double accuracy = IplAccuracy(agent->PairLogits(all), all.label);
+    if (!std::isnan(accuracy)) {  // NaN: every held-out label is equal
+      p.update_sums["heldout_accuracy"] = accuracy;
+      p.update_counts["heldout_accuracy"] = 1;
+    }
   }
   if (p.update_columns.empty()) {
     std::set<std::string> keys;

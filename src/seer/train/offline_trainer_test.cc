@@ -670,6 +670,29 @@ TEST(OfflineTrainer, IplWritesCompleteRunDirectory) {
   EXPECT_EQ(report.eval.mean_return, eval.rows.back()[eval.Column("true_episode_reward")]);
 }
 
+// Labels that are all equal (a calibrated equal share can leave an update without a decisive
+// pair): the update has no accuracy to report, and the run goes on.
+TEST(OfflineTrainer, IplTrainsOnEqualLabelsWithoutAnAccuracy) {
+  const auto root = Root("ipl_equal");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 1);
+  const data::D4rlDataset d = data::ReadD4rl(data);
+  const data::TransitionStore view = data::QLearningView(d);
+  data::ScriptedLabelOptions o;
+  o.pairs = 30;
+  o.segment = 10;
+  o.equal_share = 0.999;  // round(29.97) = 30: every pair
+  const data::OfflineLabels l = data::MakeScriptedLabels(d, view, data, o);
+  ASSERT_EQ(l.stats.equal, 30);
+  const std::string labels = (root / "equal.labels").string();
+  data::WriteLabels(labels, l);
+  auto t = NewRun(root, data, "r", With(kSmallIpl, {"labels=" + labels}));
+  ASSERT_EQ(t->Run(), OfflineTrainer::Outcome::kFinished);
+  const CsvTable updates = ReadCsv((root / "runs/debug-pointmass/ipl/r/updates.csv").string());
+  EXPECT_LT(updates.Column("pref_accuracy"), 0);
+  EXPECT_LT(updates.Column("heldout_accuracy"), 0);
+  EXPECT_GE(updates.Column("pref_loss"), 0);
+}
+
 TEST(OfflineTrainer, IplBadInputNamesTheKeyAndWritesNothing) {
   const auto root = Root("ipl_bad");
   const std::string data = WritePointMassDataset(root, 20, 0.5, 1);
