@@ -962,15 +962,14 @@ TEST(OfflineLearning, Td3BcBeatsCloningOnMixedQualityData) {
 // 10-transition segments as the reward model's accuracy test. The criterion, fixed before any
 // run: in 3 of 3 seeds oracle labels close ≥ 0.5 of the gap from cloning to the expert and at
 // least 0.25 more of it than shuffled labels.
-TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
+void ExpectOracleLabelsBeatShuffled(const std::string& method,
+                                    const std::vector<std::string>& method_settings) {
   int passed = 0;
   for (int seed = 1; seed <= 3; ++seed) {
-    const auto root = Root("learn_seer" + std::to_string(seed));
+    const auto root = Root("learn_" + method + std::to_string(seed));
     const std::string data = WritePointMassDataset(root, 300, 0.3, 100 + seed);
     const std::string s = "seed=" + std::to_string(seed);
-    const auto settings = With({"method=seer", s, "iql.hidden=64", "offline_seer.hidden=64",
-                                "data.reward_scale=20", "reward.hidden=32", "reward.epochs=50"},
-                               kLearn);
+    const auto settings = With(With({"method=" + method, s}, method_settings), kLearn);
     double g[2];
     for (int shuffled = 0; shuffled < 2; ++shuffled) {
       const std::string name = shuffled ? "shuffled" : "oracle";
@@ -988,12 +987,19 @@ TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
     const double g_expert = Evaluate(*env, expert, 50, rng).mean_return;
     const double oracle = (g[0] - clone) / (g_expert - clone);
     const double shuffled = (g[1] - clone) / (g_expert - clone);
-    std::printf("seer seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
+    std::printf("%s seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
                 "cloning %.3f, expert %.3f\n",
-                seed, g[0], oracle, g[1], shuffled, clone, g_expert);
+                method.c_str(), seed, g[0], oracle, g[1], shuffled, clone, g_expert);
     passed += oracle >= 0.5 && oracle - shuffled >= 0.25;
   }
-  EXPECT_EQ(passed, 3) << "oracle labels beat shuffled ones in " << passed << " of 3 seeds";
+  EXPECT_EQ(passed, 3) << method << ": oracle labels beat shuffled ones in " << passed
+                       << " of 3 seeds";
+}
+
+TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
+  ExpectOracleLabelsBeatShuffled("seer", {"iql.hidden=64", "offline_seer.hidden=64",
+                                          "data.reward_scale=20", "reward.hidden=32",
+                                          "reward.epochs=50"});
 }
 
 // IPL learns from the labels alone (it never reads a reward): with oracle labels it must pick out
@@ -1001,36 +1007,7 @@ TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
 // cloning baseline and criterion are offline SEER's above, fixed before any run; IPL's own
 // settings are its preset's, with windows of the whole 10-step segments.
 TEST(OfflineLearning, IplOracleLabelsBeatShuffledLabels) {
-  int passed = 0;
-  for (int seed = 1; seed <= 3; ++seed) {
-    const auto root = Root("learn_ipl" + std::to_string(seed));
-    const std::string data = WritePointMassDataset(root, 300, 0.3, 100 + seed);
-    const std::string s = "seed=" + std::to_string(seed);
-    const auto settings =
-        With({"method=ipl", s, "iql.hidden=64", "ipl.feedback_steps=10"}, kLearn);
-    double g[2];
-    for (int shuffled = 0; shuffled < 2; ++shuffled) {
-      const std::string name = shuffled ? "shuffled" : "oracle";
-      const std::string labels =
-          WritePointMassLabels(root, data, 1000, 100 + seed, shuffled, name + ".labels");
-      g[shuffled] = FinalReturn(root, data, name, With(settings, {"labels=" + labels}));
-    }
-    const double clone = FinalReturn(root, data, "clone",
-                                     With({"method=iql", s, "iql.temperature=0", "iql.hidden=64",
-                                           "data.reward_scale=20"},
-                                          kLearn));
-    auto env = MakeEnv("debug-pointmass");
-    ExpertAgent expert;
-    Rng rng(0);
-    const double g_expert = Evaluate(*env, expert, 50, rng).mean_return;
-    const double oracle = (g[0] - clone) / (g_expert - clone);
-    const double shuffled = (g[1] - clone) / (g_expert - clone);
-    std::printf("ipl seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
-                "cloning %.3f, expert %.3f\n",
-                seed, g[0], oracle, g[1], shuffled, clone, g_expert);
-    passed += oracle >= 0.5 && oracle - shuffled >= 0.25;
-  }
-  EXPECT_EQ(passed, 3) << "oracle labels beat shuffled ones in " << passed << " of 3 seeds";
+  ExpectOracleLabelsBeatShuffled("ipl", {"iql.hidden=64", "ipl.feedback_steps=10"});
 }
 
 }  // namespace
