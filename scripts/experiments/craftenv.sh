@@ -6,6 +6,9 @@
 # (see lib_runs.sh). Restart it at the start of every session. Only one driver runs at a time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
+# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
+export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 export PIN_COMMIT=ba6da47322632a078472251bdad9423c96272e20
 export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"

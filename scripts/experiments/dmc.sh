@@ -8,6 +8,9 @@
 # Do not start a second driver while one runs: two processes would share a run directory.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
+# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
+export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 steps=100000
 common="threads=1 train.steps=$steps train.checkpoint_keep=2 pref.feedback_every=8000 train.progress_seconds=600"
 phase=${PHASE:-all}

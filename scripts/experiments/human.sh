@@ -8,6 +8,9 @@
 # resumes from its checkpoint and its store). Restart it at the start of every session.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
+# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
+export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 export PIN_COMMIT=8a533560eade9a0f0e469e6cad98ec60a6fb69ce
 export ROOT=results/human/runs TAG=human STEPS=100000
 mkdir -p "$ROOT"

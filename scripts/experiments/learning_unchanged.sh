@@ -5,6 +5,9 @@
 # CPU-h) or PART=cheetah (≈ 6–7 CPU-h) or PART=all. Restart it at the start of every session.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
+# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
+export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 export PIN_COMMIT=ba6da47322632a078472251bdad9423c96272e20
 export ROOT=results/learning-unchanged/runs TAG=learning-unchanged
 mkdir -p "$ROOT"

@@ -18,6 +18,9 @@
 # TASKS restricts the set; JOBS sets the tasks side by side (default 1). One driver at a time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
+# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
+export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 COMMIT=8a533560eade9a0f0e469e6cad98ec60a6fb69ce
 root=results/offline/data
 pin=build-offline-data
