@@ -3,13 +3,18 @@
 # 300k steps, 300 labels, exactly as `bash scripts/train.sh` runs it but for the seed, one run at
 # a time at normal priority (so that its wall time is the one a user sees beside niced
 # experiments). Appends wall and CPU seconds per run to results/main-job/times.csv.
-# Resumable: finished runs are skipped, a stopped one resumes from its checkpoint.
+# Resumable: finished runs are skipped, a stopped one resumes from its checkpoint. ROOT (default
+# results/main-job/runs) chooses where the runs go, so that a later commit's runs sit beside the
+# earlier ones; times go to ROOT/../times<suffix of ROOT>.csv.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-root=results/main-job/runs
+# One BLAS kernel on every machine (docs/architecture.md, "Reproducibility").
+export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
+root=${ROOT:-results/main-job/runs}
+times=$(dirname "$root")/times$(basename "$root" | sed 's/^runs//').csv
 steps=300000
 mkdir -p "$root"
-[ -f results/main-job/times.csv ] || echo "seed,wall_s,cpu_s,exit" > results/main-job/times.csv
+[ -f "$times" ] || echo "seed,wall_s,cpu_s,exit" > "$times"
 for seed in ${SEEDS:-1 2 3 4 5}; do
   dir=$root/sokoban-push-5x5-1/seer/seed$seed
   if [ -f "$dir/eval.csv" ] && tail -n 1 "$dir/eval.csv" | grep -q "^$steps,"; then continue; fi
@@ -29,5 +34,5 @@ for seed in ${SEEDS:-1 2 3 4 5}; do
   cpu=$(tail -n 1 /tmp/seer_main_job_times |
         awk '{ split($1,u,"m"); split($2,s,"m"); printf "%.1f", u[1]*60 + u[2] + s[1]*60 + s[2] }')
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
-  echo "$seed,$wall,$cpu,$rc" >> results/main-job/times.csv
+  echo "$seed,$wall,$cpu,$rc" >> "$times"
 done
