@@ -13,6 +13,9 @@ export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 root=${ROOT:-results/main-job/runs}
 times=$(dirname "$root")/times$(basename "$root" | sed 's/^runs//').csv
 steps=300000
+# SEER_BIN: the program (default ./build/seer); a copy outside build/ keeps a long series on one
+# binary while build/ is rebuilt.
+export SEER_BIN=${SEER_BIN:-./build/seer}
 mkdir -p "$root"
 [ -f "$times" ] || echo "seed,wall_s,cpu_s,exit" > "$times"
 for seed in ${SEEDS:-1 2 3 4 5}; do
@@ -29,7 +32,7 @@ for seed in ${SEEDS:-1 2 3 4 5}; do
   t0=$(date +%s.%N)
   # `times` in that shell itself (a pipeline's subshell has no children): its second line is the
   # seer process's user and system CPU time (getrusage).
-  bash -c './build/seer train "$@" > /dev/null; r=$?; times > /tmp/seer_main_job_times; exit $r' \
+  bash -c '"$SEER_BIN" train "$@" > /dev/null; r=$?; times > /tmp/seer_main_job_times; exit $r' \
     _ "${args[@]}" || rc=$?
   cpu=$(tail -n 1 /tmp/seer_main_job_times |
         awk '{ split($1,u,"m"); split($2,s,"m"); printf "%.1f", u[1]*60 + u[2] + s[1]*60 + s[2] }')
