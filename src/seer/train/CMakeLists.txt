@@ -23,6 +23,15 @@ if(SEER_BUILD_TESTS)
                        PROPERTIES ENVIRONMENT "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                                   RUN_SERIAL TRUE)
 endif()
+# Committed experiment runs reproduced by today's code, on the runs' BLAS kernel.
+if(SEER_BUILD_TESTS)
+  add_executable(reproduce_test reproduce_test.cc)
+  target_link_libraries(reproduce_test PRIVATE seer_train seer_test_main GTest::gtest)
+  target_precompile_headers(reproduce_test REUSE_FROM seer_torch_pch)
+  gtest_discover_tests(reproduce_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT
+                                  "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_CORETYPE=Haswell")
+endif()
 include(entropy.cmake)
 
 # The offline trainer (IQL, TD3+BC on D4RL-layout datasets): sampler, resume, bad input, learning.

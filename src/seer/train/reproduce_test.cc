@@ -1,0 +1,62 @@
+// Committed experiment runs reproduced by today's code, bit for bit, on their own BLAS kernel:
+// each run's own config.yaml (train.steps kept, so every schedule is the run's), stopped at a
+// step; every column the committed eval.csv has must equal today's at each evaluation up to it.
+// The committed runs used OpenBLAS's Haswell kernel (their log.txt); ctest sets
+// OPENBLAS_CORETYPE=Haswell so that the GEMMs match on any AVX2 machine (docs/architecture.md,
+// "Reproducibility"). A failure means today's code computes other numbers than the commit that
+// made the run: say why in the commit that changes them, and rerun what compares against it.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "seer/core/csv.h"
+#include "seer/core/fs.h"
+#include "seer/core/run_dir.h"
+#include "seer/train/run_config.h"
+#include "seer/train/trainer.h"
+
+namespace fs = std::filesystem;
+
+namespace seer {
+namespace {
+
+void ExpectReproduces(const std::string& run, int64_t stop) {
+  const fs::path committed = fs::path(std::getenv("SEER_SOURCE_DIR")) / run;
+  RunConfig c = LoadResolvedConfig((committed / "config.yaml").string());
+  const fs::path root = fs::temp_directory_path() / "seer_reproduce_test";
+  fs::remove_all(root);
+  c.runs_dir = root.string();
+  c.name = "seed1";
+  c.train.progress_seconds = 86400;
+  std::string yaml = ReadTextFile((committed / "config.yaml").string());
+  {
+    Trainer t(c, RunDir::Create(c.runs_dir, c.task, c.method, c.name), yaml);
+    t.set_stop_at_step(stop);
+    ASSERT_EQ(t.Run(), Trainer::Outcome::kInterrupted);
+  }
+  const CsvTable want = ReadCsv((committed / "eval.csv").string());
+  const CsvTable got = ReadCsv((root / c.task / c.method / c.name / "eval.csv").string());
+  size_t n = 0;
+  while (n < want.rows.size() && want.rows[n][0] <= stop) ++n;
+  ASSERT_GE(n, 1u);
+  ASSERT_GE(got.rows.size(), n);
+  for (size_t r = 0; r < n; ++r) {
+    for (size_t k = 0; k < want.columns.size(); ++k) {
+      const int g = got.Column(want.columns[k]);
+      ASSERT_GE(g, 0) << want.columns[k];
+      EXPECT_EQ(got.rows[r][g], want.rows[r][k]) << want.columns[k] << " at step "
+                                                 << want.rows[r][0];
+    }
+  }
+}
+
+// The README's main job as rerun at commit 1d170a2 (results/main-job/runs-1d170a2): SEER on
+// Push-5x5-1, seed 1, to 30k steps: three evaluations, ten feedback sessions with their reward
+// training, relabelling and graph sweeps, and the KL-regularised DQN updates.
+TEST(Reproduce, MainJobSeerRunToThirtyThousandSteps) {
+  ExpectReproduces("results/main-job/runs-1d170a2/sokoban-push-5x5-1/seer/seed1", 30000);
+}
+
+}  // namespace
+}  // namespace seer
