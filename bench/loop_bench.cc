@@ -75,25 +75,32 @@ std::vector<double> Segments(const std::vector<std::string>& overrides,
   return seconds;
 }
 
-// The methods of one window run interleaved, repetition by repetition (in a rotating order), so
-// that a change in the machine's load between repetitions falls on every method alike.
+// Runs `segment(method)` (which returns its timed seconds) for every method in every repetition,
+// interleaved: repetition r starts with method r mod n, so that a change of the machine's load
+// falls on all of them alike. Returns the total seconds.
+template <class Segment>
+double Interleaved(const std::vector<std::string>& methods, Segment segment) {
+  double total = 0;
+  for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
+    for (size_t k = 0; k < methods.size(); ++k) {
+      total += segment(methods[(k + rep) % methods.size()]);
+    }
+  }
+  return total;
+}
+
 void BM_DiscreteSteady(benchmark::State& state, const std::string& task,
                        const std::vector<std::string>& methods) {
   for (auto _ : state) {
-    double total = 0;
-    for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-      for (size_t k = 0; k < methods.size(); ++k) {
-        const std::string& method = methods[(k + rep) % methods.size()];
-        const auto s = Segments(
-            {"task=" + task, "method=" + method, "train.steps=100000",
-             "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=40",
-             "pref.sessions=2", "pref.feedback_every=1000", "pref.reward_epochs=20"},
-            {4000, 12000}, "discrete");
-        g_seconds[task + " steady (8000 steps, no reward training)"][method].push_back(s[0] / 8.0);
-        total += s[0];
-      }
-    }
-    state.SetIterationTime(total);
+    state.SetIterationTime(Interleaved(methods, [&](const std::string& method) {
+      const auto s =
+          Segments({"task=" + task, "method=" + method, "train.steps=100000",
+                    "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=40",
+                    "pref.sessions=2", "pref.feedback_every=1000", "pref.reward_epochs=20"},
+                   {4000, 12000}, "discrete");
+      g_seconds[task + " steady (8000 steps, no reward training)"][method].push_back(s[0] / 8.0);
+      return s[0];
+    }));
   }
 }
 void BM_SokobanSteady(benchmark::State& state) {
@@ -108,26 +115,18 @@ void BM_CraftSteady(benchmark::State& state) {
 }
 BENCHMARK(BM_CraftSteady)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
-// The methods of a window run interleaved repetition by repetition (rep r starts with method
-// r mod n), so that a change of the machine's load falls on all of them alike.
 void BM_SokobanFeedback(benchmark::State& state) {
   const std::vector<std::string> methods = {"pebble", "pebble-dqn", "seer", "surf", "mrn"};
   for (auto _ : state) {
-    double total = 0;
-    for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-      for (size_t k = 0; k < methods.size(); ++k) {
-        const std::string& method = methods[(k + rep) % methods.size()];
-        const auto s = Segments(
-            {"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
-             "train.eval_every=1000000", "train.replay_capacity=100000", "pref.budget=200",
-             "pref.sessions=10", "pref.feedback_every=1000"},
-            {3000, 11000}, "sokoban_feedback");
-        g_seconds["sokoban-push-7x7-2 feedback phase (steps 3000-11000, 8 sessions)"][method]
-            .push_back(s[0] / 8.0);
-        total += s[0];
-      }
-    }
-    state.SetIterationTime(total);
+    state.SetIterationTime(Interleaved(methods, [&](const std::string& method) {
+      const auto s = Segments({"task=sokoban-push-7x7-2", "method=" + method, "train.steps=100000",
+                               "train.eval_every=1000000", "train.replay_capacity=100000",
+                               "pref.budget=200", "pref.sessions=10", "pref.feedback_every=1000"},
+                              {3000, 11000}, "sokoban_feedback");
+      g_seconds["sokoban-push-7x7-2 feedback phase (steps 3000-11000, 8 sessions)"][method]
+          .push_back(s[0] / 8.0);
+      return s[0];
+    }));
   }
 }
 BENCHMARK(BM_SokobanFeedback)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
@@ -135,22 +134,16 @@ BENCHMARK(BM_SokobanFeedback)->UseManualTime()->Iterations(1)->Unit(benchmark::k
 void BM_ContinuousWindows(benchmark::State& state) {
   const std::vector<std::string> methods = {"pebble", "seer", "surf", "mrn"};
   for (auto _ : state) {
-    double total = 0;
-    for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-      for (size_t k = 0; k < methods.size(); ++k) {
-        const std::string& method = methods[(k + rep) % methods.size()];
-        const auto s = Segments(
-            {"task=dmc-cheetah-run", "method=" + method, "train.steps=100000",
-             "train.unsup_steps=4000", "train.eval_every=1000000", "pref.feedback_every=100000"},
-            {1000, 4999, 5001, 7001}, "cheetah");
-        g_seconds["dmc-cheetah-run unsupervised (steps 1000-4999)"][method].push_back(s[0] / 3.999);
-        g_seconds["dmc-cheetah-run first session (4999-5001), s per session"][method].push_back(
-            s[1]);
-        g_seconds["dmc-cheetah-run steady (5001-7001)"][method].push_back(s[2] / 2.0);
-        total += s[0] + s[1] + s[2];
-      }
-    }
-    state.SetIterationTime(total);
+    state.SetIterationTime(Interleaved(methods, [&](const std::string& method) {
+      const auto s = Segments(
+          {"task=dmc-cheetah-run", "method=" + method, "train.steps=100000",
+           "train.unsup_steps=4000", "train.eval_every=1000000", "pref.feedback_every=100000"},
+          {1000, 4999, 5001, 7001}, "cheetah");
+      g_seconds["dmc-cheetah-run unsupervised (steps 1000-4999)"][method].push_back(s[0] / 3.999);
+      g_seconds["dmc-cheetah-run first session (4999-5001), s per session"][method].push_back(s[1]);
+      g_seconds["dmc-cheetah-run steady (5001-7001)"][method].push_back(s[2] / 2.0);
+      return s[0] + s[1] + s[2];
+    }));
   }
 }
 BENCHMARK(BM_ContinuousWindows)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
@@ -184,8 +177,9 @@ int main(int argc, char** argv) {
   const double q_xi = 2.0 * seer::bench::CriticUpdateMacsPerRow(h) * batch;
   const double kl = 2.0 * seer::bench::KlTermMacsPerRow(h) * batch;
   const double sac = 2.0 * seer::bench::SacUpdateMacsPerRow(h) * batch;
-  std::printf("\nSEER's added arithmetic per continuous step (256x2, batch 256): Q_xi/V_xi update "
-              "%.3f GFLOP + KL term %.3f GFLOP = %+.1f%% of SAC's update (%.3f GFLOP)\n",
-              q_xi / 1e9, kl / 1e9, 100 * (q_xi + kl) / sac, sac / 1e9);
+  std::printf(
+      "\nSEER's added arithmetic per continuous step (256x2, batch 256): Q_xi/V_xi update "
+      "%.3f GFLOP + KL term %.3f GFLOP = %+.1f%% of SAC's update (%.3f GFLOP)\n",
+      q_xi / 1e9, kl / 1e9, 100 * (q_xi + kl) / sac, sac / 1e9);
   return 0;
 }

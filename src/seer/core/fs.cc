@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -68,6 +69,17 @@ std::vector<uint8_t> ReadFile(const std::string& path) {
 std::string ReadTextFile(const std::string& path) {
   const auto d = ReadFile(path);
   return std::string(d.begin(), d.end());
+}
+
+std::vector<std::string> YamlStems(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 }  // namespace seer

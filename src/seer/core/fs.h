@@ -17,4 +17,8 @@ void WriteFileAtomic(const std::string& path, const std::string& text);
 std::vector<uint8_t> ReadFile(const std::string& path);
 std::string ReadTextFile(const std::string& path);
 
+// The stems of the *.yaml files directly in `dir`, sorted (empty when it is not a folder): the
+// preset names of a configs/ folder.
+std::vector<std::string> YamlStems(const std::string& dir);
+
 }  // namespace seer

@@ -33,7 +33,7 @@ CandidateScorer DisagreementScorer(const TransitionStore& view, const LabelsComm
     const StepLayout layout{.obs_size = view.obs_dim, .act_size = view.act_dim};
     const uint64_t seed = Rng(o.seed).Derive("offline_disagreement@" + std::to_string(round)).Next();
     OfflineRewardModel model(view, labelled, o.segment, layout, config, seed);
-    const OfflineRewardReport r = model.Train(view, nullptr);
+    const OfflineRewardReport r = model.Fit();
     std::printf("disagreement round %d: the reward ensemble trained on %zu labels (%d epochs, "
                 "training accuracy %.3f) scores %zu candidates\n",
                 round + 1, labelled.size(), r.epochs, r.train_accuracy, candidates.size());

@@ -358,55 +358,53 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   Rng root(options.seed);
   Rng draw = root.Derive("offline_pairs"), label_rng = root.Derive("offline_teacher");
   const uint64_t n = starts.size();
-  const auto ask = [&](int64_t s1, int64_t s2) {
+  const auto ask = [&](const OfflinePair& c) {
     SegmentPair pair;
-    pair.first = MakeSegment(view, s1, H);
-    pair.second = MakeSegment(view, s2, H);
+    pair.first = MakeSegment(view, c.start_1, H);
+    pair.second = MakeSegment(view, c.start_2, H);
     const Label l = teacher.LabelOne(pair, label_rng);
     if (l == Label::kSkip) {
       ++out.stats.skipped;
       return;
     }
-    out.pairs.push_back({s1, s2, l});
+    out.pairs.push_back({c.start_1, c.start_2, l});
   };
-  if (options.equal_share > 0) {
-    // Calibrated equal share: every pair drawn first (the same draws: the teacher has its own
-    // stream), the threshold from their return gaps, then the labels in order.
-    std::vector<std::pair<int64_t, int64_t>> drawn(options.pairs);
-    std::vector<double> gaps(options.pairs);
-    for (int64_t i = 0; i < options.pairs; ++i) {
-      drawn[i] = {starts[draw.Below(n)], starts[draw.Below(n)]};
-      gaps[i] = std::fabs(MakeSegment(view, drawn[i].first, H).TrueReturn() -
-                          MakeSegment(view, drawn[i].second, H).TrueReturn());
+  // A round's candidates (the teacher draws from its own stream, so drawing a round's pairs
+  // before labelling them draws what drawing them one by one would).
+  const auto draw_pairs = [&](int64_t count) {
+    std::vector<OfflinePair> c(count);
+    for (auto& p : c) {
+      p.start_1 = starts[draw.Below(n)];
+      p.start_2 = starts[draw.Below(n)];
     }
-    teacher.set_thres_equal(EqualShareThreshold(gaps, options.equal_share));
-    out.thres_equal = teacher.thres_equal();
-    for (const auto& [s1, s2] : drawn) ask(s1, s2);
-    out.stats.asked = options.pairs;
-    RecountStats(view, out);
-    return out;
-  }
+    return c;
+  };
   for (const int64_t q : RoundSizes(options.pairs, out.rounds)) {
     if (!disagreement || out.pairs.empty()) {
-      for (int64_t i = 0; i < q; ++i) {
-        const int64_t s1 = starts[draw.Below(n)], s2 = starts[draw.Below(n)];
-        ask(s1, s2);
+      const std::vector<OfflinePair> round = draw_pairs(q);
+      if (options.equal_share > 0) {
+        // Calibrated equal share (uniform: one round of every pair): the equal threshold from
+        // the drawn pairs' return gaps.
+        std::vector<double> gaps;
+        for (const auto& c : round) {
+          gaps.push_back(std::fabs(MakeSegment(view, c.start_1, H).TrueReturn() -
+                                   MakeSegment(view, c.start_2, H).TrueReturn()));
+        }
+        teacher.set_thres_equal(EqualShareThreshold(gaps, options.equal_share));
+        out.thres_equal = teacher.thres_equal();
       }
+      for (const auto& c : round) ask(c);
       continue;
     }
     // Disagreement: multiplier × q candidates, the q with the largest score, best first.
-    std::vector<OfflinePair> candidates(q * options.multiplier);
-    for (auto& c : candidates) {
-      c.start_1 = starts[draw.Below(n)];
-      c.start_2 = starts[draw.Below(n)];
-    }
+    const std::vector<OfflinePair> candidates = draw_pairs(q * options.multiplier);
     const std::vector<double> score = scorer(out.pairs, candidates);
     SEER_CHECK(score.size() == candidates.size()) << "one score per candidate";
     std::vector<int64_t> order(candidates.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](int64_t a, int64_t b) { return score[a] > score[b]; });
-    for (int64_t i = 0; i < q; ++i) ask(candidates[order[i]].start_1, candidates[order[i]].start_2);
+    for (int64_t i = 0; i < q; ++i) ask(candidates[order[i]]);
   }
   out.stats.asked = options.pairs;
   RecountStats(view, out);

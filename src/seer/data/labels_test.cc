@@ -206,7 +206,9 @@ TEST(OfflineLabels, EqualShareCalibratesTheEqualThreshold) {
     EXPECT_EQ(l.pairs[i].start_1, plain.pairs[i].start_1);
     EXPECT_EQ(l.pairs[i].start_2, plain.pairs[i].start_2);
     // The decisive labels are the oracle's.
-    if (l.pairs[i].label != Label::kEqual) EXPECT_EQ(l.pairs[i].label, plain.pairs[i].label);
+    if (l.pairs[i].label != Label::kEqual) {
+      EXPECT_EQ(l.pairs[i].label, plain.pairs[i].label);
+    }
   }
   const std::string path = TempPath("equal_share.labels");
   WriteLabels(path, l);

@@ -39,6 +39,20 @@ double IplAccuracy(const torch::Tensor& logit, const torch::Tensor& label) {
 
 double IplValueBound(double c, double gamma) { return 1.0 / (c * (1.0 - gamma)); }
 
+namespace {
+// A pair batch's labelled steps as one batch of rows: σ1's P·T rows, then σ2's.
+struct FeedbackRows {
+  torch::Tensor obs, act, next_obs, not_done;
+};
+FeedbackRows Flatten(const PreferenceBatch& pref) {
+  const auto flat = [](const torch::Tensor& x) { return x.reshape({-1, x.size(-1)}); };
+  return {torch::cat({flat(pref.obs1), flat(pref.obs2)}),
+          torch::cat({flat(pref.act1), flat(pref.act2)}),
+          torch::cat({flat(pref.next_obs1), flat(pref.next_obs2)}),
+          torch::cat({pref.not_done1.reshape({-1}), pref.not_done2.reshape({-1})})};
+}
+}  // namespace
+
 IplAgent::IplAgent(const StepLayout& layout, IqlConfig iql, IplConfig ipl, Rng& rng)
     : IqlAgent(layout, iql, rng), ipl_(ipl) {
   SEER_CHECK(ipl_.chi2_coeff > 0) << "IPL: the χ² coefficient must be positive";
@@ -70,12 +84,7 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   const int64_t P = pref.obs1.size(0), T = pref.obs1.size(1);
   const double w = ipl_.replay_weight;
   UpdateStats s;
-  // The labelled steps as one batch: σ1's P·T rows, then σ2's.
-  const auto flat = [](const torch::Tensor& x) { return x.reshape({-1, x.size(-1)}); };
-  const auto fb_obs = torch::cat({flat(pref.obs1), flat(pref.obs2)});
-  const auto fb_act = torch::cat({flat(pref.act1), flat(pref.act2)});
-  const auto fb_next = torch::cat({flat(pref.next_obs1), flat(pref.next_obs2)});
-  const auto fb_not_done = torch::cat({pref.not_done1.reshape({-1}), pref.not_done2.reshape({-1})});
+  const auto [fb_obs, fb_act, fb_next, fb_not_done] = Flatten(pref);
 
   // min_j Q̄_j at the labelled and the dataset actions: V's target and the advantage.
   torch::Tensor q_fb, q_data;
@@ -169,12 +178,8 @@ torch::Tensor IplAgent::ImpliedReward(const torch::Tensor& obs, const torch::Ten
 torch::Tensor IplAgent::PairLogits(const PreferenceBatch& pref) {
   torch::NoGradGuard ng;
   const int64_t P = pref.obs1.size(0), T = pref.obs1.size(1);
-  const auto flat = [](const torch::Tensor& x) { return x.reshape({-1, x.size(-1)}); };
-  const auto [r1, r2] = Rewards(torch::cat({flat(pref.obs1), flat(pref.obs2)}),
-                                torch::cat({flat(pref.act1), flat(pref.act2)}),
-                                torch::cat({flat(pref.next_obs1), flat(pref.next_obs2)}),
-                                torch::cat({pref.not_done1.reshape({-1}),
-                                            pref.not_done2.reshape({-1})}));
+  const FeedbackRows fb = Flatten(pref);
+  const auto [r1, r2] = Rewards(fb.obs, fb.act, fb.next_obs, fb.not_done);
   const auto r = (0.5 * (r1 + r2)).reshape({2, P, T});
   return r[1].sum(1) - r[0].sum(1);
 }

@@ -256,9 +256,7 @@ OfflineRewardModel::OfflineRewardModel(const data::TransitionStore& view,
 
 OfflineRewardModel::~OfflineRewardModel() = default;
 
-OfflineRewardReport OfflineRewardModel::Train(const data::TransitionStore& view,
-                                              std::vector<float>* rhat_out) {
-  const auto t0 = std::chrono::steady_clock::now();
+OfflineRewardReport OfflineRewardModel::Fit() {
   Rng rng = Rng(seed_).Derive("reward-train");
   OfflineRewardReport o;
   if (sequence_) {
@@ -281,6 +279,13 @@ OfflineRewardReport OfflineRewardModel::Train(const data::TransitionStore& view,
   o.heldout_pairs = static_cast<int64_t>(heldout_pairs_.size());
   for (Label l : heldout_labels_) o.heldout_decisive += l != Label::kEqual;
   o.equal_labels = equal_labels_;
+  return o;
+}
+
+OfflineRewardReport OfflineRewardModel::Train(const data::TransitionStore& view,
+                                              std::vector<float>* rhat_out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  OfflineRewardReport o = Fit();
   std::vector<float> rhat = Predict(view);
   std::vector<float> truth(view.size);
   for (int64_t i = 0; i < view.size; ++i) truth[i] = view.reward(i);

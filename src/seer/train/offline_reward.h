@@ -93,6 +93,9 @@ class OfflineRewardModel {
   // the accuracies and, over the view's transitions, r̂'s correlation with the true reward; the
   // ensemble-mean r̂ of every transition goes to `rhat` (Predict's values).
   OfflineRewardReport Train(const data::TransitionStore& view, std::vector<float>* rhat);
+  // The training and the accuracies alone (Train without the pass over the view: the report's
+  // correlation and r̂ statistics stay unset). Disagreement sampling needs only the model.
+  OfflineRewardReport Fit();
   // Ensemble-mean r̂ of every transition of the view (a sequence model: windowed r̂).
   std::vector<float> Predict(const data::TransitionStore& view) const;
   // The ensemble's disagreement on segment pairs of the view (windows of H): the std across

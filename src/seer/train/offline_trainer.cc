@@ -271,25 +271,12 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
       .Range(1, 1e6);
 }
 
-namespace {
-std::vector<std::string> YamlStems(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (fs::is_directory(dir)) {
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
-    }
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-}  // namespace
-
 std::vector<std::string> OfflinePresets(const std::string& config_dir) {
-  return YamlStems(fs::path(config_dir) / "offline");
+  return YamlStems((fs::path(config_dir) / "offline").string());
 }
 
 std::vector<std::string> OfflineDatasetPresets(const std::string& config_dir) {
-  return YamlStems(fs::path(config_dir) / "offline" / "dataset");
+  return YamlStems((fs::path(config_dir) / "offline" / "dataset").string());
 }
 
 OfflineConfig ComposeOfflineConfig(const std::string& config_dir,

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "seer/core/error.h"
+#include "seer/core/fs.h"
 #include "seer/core/strings.h"
 #include "seer/envs/registry.h"
 #include "seer/pref/teacher.h"
@@ -137,10 +138,8 @@ std::vector<std::string> MethodPresets(const std::string& config_dir) {
   std::vector<std::string> names;
   for (const fs::path& dir : {fs::path(config_dir) / "method",
                              fs::path(config_dir) / "method" / "continuous"}) {
-    if (!fs::is_directory(dir)) continue;
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
-    }
+    const auto stems = YamlStems(dir.string());
+    names.insert(names.end(), stems.begin(), stems.end());
   }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
