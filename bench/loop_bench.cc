@@ -24,8 +24,12 @@
 // of one run (checkpoint loading is outside the timers). For seer, the output also counts the
 // arithmetic SEER adds per step (the Q_ξ/V_ξ update and the KL term's Q_ξ passes) in FLOP, so its
 // measured overhead can be set against what it must cost.
+//
+// Threads (BM_Threads): whole windows at threads=1 and threads=2 on cheetah at both widths and
+// on Sokoban, the guard that a second thread is never slower (issue 17).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -46,16 +50,18 @@ std::map<std::string, std::map<std::string, std::vector<double>>> g_seconds;
 // Runs a new run to `stops[0]` untimed, then resumes it through each later stop, timing each
 // segment; returns the segments' seconds.
 std::vector<double> Segments(const std::vector<std::string>& overrides,
-                             const std::vector<int64_t>& stops, const std::string& tag) {
+                             const std::vector<int64_t>& stops, const std::string& tag,
+                             int threads = 0) {
   const fs::path root = fs::temp_directory_path() / ("seer_loop_bench_" + tag);
   fs::remove_all(root);
   std::vector<std::string> o = overrides;
   const std::string common[] = {"runs_dir=" + root.string(), "name=r",
                                 "train.progress_seconds=86400",
-                                "threads=" + std::to_string(seer::bench::Threads())};
+                                "threads=" + std::to_string(threads > 0 ? threads : seer::bench::Threads())};
   o.insert(o.end(), std::begin(common), std::end(common));
   std::string yaml;
   const seer::RunConfig c = seer::ComposeRunConfig(std::string(SEER_CONFIG_DIR), o, &yaml);
+  seer::SetThreads(c.threads);  // as `seer train` does
   seer::RunDir dir = seer::RunDir::Create(c.runs_dir, c.task, c.method, c.name);
   const std::string path = dir.path();
   {
@@ -148,6 +154,51 @@ void BM_ContinuousWindows(benchmark::State& state) {
 }
 BENCHMARK(BM_ContinuousWindows)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
+// Whole `seer train` windows at threads=1 and threads=2, interleaved, $SEER_BENCH_REPS
+// repetitions (5 or more for a reliable median): cheetah run with SAC at the cpu preset (256×2,
+// batch 256; 1000 updated steps) and the paper's (1024×2, batch 1024 as B_Pref's; 100 updated steps), and
+// seer on Push-7x7-2 (the paper's network; 4000 steps with DQN updates, graph and KL, no reward
+// training). The guard: 2 threads never slower than 1 (the 2-thread median within the 1-thread
+// repetitions' range).
+std::map<std::string, std::map<int, std::vector<double>>> g_thread_seconds;
+
+void BM_Threads(benchmark::State& state) {
+  struct Case {
+    std::string name;
+    std::vector<std::string> overrides;
+    std::vector<int64_t> stops;
+  };
+  const std::vector<Case> cases = {
+      {"dmc-cheetah-run sac, cpu preset (256x2), 1000 updated steps",
+       {"task=dmc-cheetah-run", "method=sac", "train.steps=100000", "train.eval_every=1000000"},
+       {1000, 2000}},
+      {"dmc-cheetah-run sac, paper preset (1024x2), 100 updated steps",
+       {"task=dmc-cheetah-run", "method=sac", "agent.preset=paper", "agent.batch=1024", "train.steps=100000",
+        "train.eval_every=1000000"},
+       {1000, 1100}},
+      {"sokoban-push-7x7-2 seer, 4000 steps after its labels",
+       {"task=sokoban-push-7x7-2", "method=seer", "train.steps=100000", "train.eval_every=1000000",
+        "train.replay_capacity=100000", "pref.budget=40", "pref.sessions=2",
+        "pref.feedback_every=1000", "pref.reward_epochs=20"},
+       {4000, 8000}},
+  };
+  for (auto _ : state) {
+    double total = 0;
+    for (const auto& c : cases) {
+      for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
+        for (int k = 0; k < 2; ++k) {
+          const int threads = 1 + (k + rep) % 2;
+          const double s = Segments(c.overrides, c.stops, "threads", threads)[0];
+          g_thread_seconds[c.name][threads].push_back(s);
+          total += s;
+        }
+      }
+    }
+    state.SetIterationTime(total);
+  }
+}
+BENCHMARK(BM_Threads)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -170,6 +221,19 @@ int main(int argc, char** argv) {
       if (pebble > 0 && m != "pebble") std::printf("   %+6.1f%% vs pebble", 100 * (s / pebble - 1));
       if (dqn > 0 && m == "seer") std::printf("   %+6.1f%% vs pebble-dqn", 100 * (s / dqn - 1));
       std::printf("\n");
+    }
+  }
+  if (!g_thread_seconds.empty()) {
+    std::printf("\nthreads=2 against threads=1, whole windows, medians of %d interleaved repetitions:\n",
+                seer::bench::Reps());
+    for (const auto& [name, by] : g_thread_seconds) {
+      // Slower means: the 2-thread median above every 1-thread repetition (equal work differs by
+      // the machine's noise alone, which the 1-thread repetitions' range shows).
+      const double t1 = seer::bench::Median(by.at(1)), t2 = seer::bench::Median(by.at(2));
+      const double t1_max = *std::max_element(by.at(1).begin(), by.at(1).end());
+      std::printf("  %-64s 1 thread %8.2f s (max %.2f), 2 threads %8.2f s, ratio %.3f (%s)\n",
+                  name.c_str(), t1, t1_max, t2, t2 / t1,
+                  t2 <= t1_max ? "2 threads not slower" : "SLOWER with 2 threads");
     }
   }
   // The arithmetic SEER adds per continuous step at the cpu preset (an update per step).

@@ -1,6 +1,7 @@
 #include "seer/nn/mlp.h"
 
 #include "seer/core/error.h"
+#include "seer/nn/runtime.h"
 
 namespace seer {
 
@@ -26,6 +27,12 @@ MlpImpl::MlpImpl(const MlpOptions& o) : options_(o) {
 }
 
 namespace {
+
+// One layer's addmm(b, h, Wᵀ), on the run's threads when it is large enough (ProductThreads).
+torch::Tensor LayerProduct(const torch::Tensor& b, const torch::Tensor& h, const torch::Tensor& w) {
+  const ProductThreads threads(h.size(0), w.size(1), w.size(0));
+  return at::addmm(b, h, w.t());
+}
 
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
@@ -55,7 +62,7 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
     torch::Tensor h = x;
     for (size_t i = 0; i < layers; ++i) {
       const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
-      const auto pre = at::addmm(params[2 * i + 1], h, params[2 * i].t());
+      const auto pre = LayerProduct(params[2 * i + 1], h, params[2 * i]);
       h = Activate(pre, a);
       saved.push_back(a == Activation::kLeakyReLU ? pre : torch::Tensor());
       saved.push_back(h);
@@ -88,7 +95,7 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
         if (ctx->needs_input_grad(1 + 2 * i)) wrt.push_back(w), slot.push_back(1 + 2 * i);
         if (ctx->needs_input_grad(2 + 2 * i)) wrt.push_back(b), slot.push_back(2 + 2 * i);
         const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
-        h = Activate(at::addmm(b, h, w.t()), a);
+        h = Activate(LayerProduct(b, h, w), a);
       }
       const auto g = torch::autograd::grad({h}, wrt, {grad_output[0]}, true, true, true);
       for (size_t k = 0; k < slot.size(); ++k) grads[slot[k]] = g[k];
@@ -102,9 +109,15 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
       const auto& input = i == 0 ? saved[0] : saved[2 + 2 * (i - 1)];
       const auto& w = saved[1 + 2 * layers + 2 * i];
       g = ActivationBackward(g, pre, post, a);
-      if (ctx->needs_input_grad(1 + 2 * i)) grads[1 + 2 * i] = g.t().mm(input);
+      if (ctx->needs_input_grad(1 + 2 * i)) {  // dW: [out, rows] × [rows, in]
+        const ProductThreads threads(w.size(0), g.size(0), w.size(1));
+        grads[1 + 2 * i] = g.t().mm(input);
+      }
       if (ctx->needs_input_grad(2 + 2 * i)) grads[2 + 2 * i] = g.sum(0);
-      if (i > 0 || ctx->needs_input_grad(0)) g = g.mm(w);
+      if (i > 0 || ctx->needs_input_grad(0)) {  // dh: [rows, out] × [out, in]
+        const ProductThreads threads(g.size(0), w.size(0), w.size(1));
+        g = g.mm(w);
+      }
     }
     if (ctx->needs_input_grad(0)) grads[0] = g;
     return grads;
@@ -114,8 +127,16 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
 }  // namespace
 
 torch::Tensor MlpImpl::forward_reference(torch::Tensor x) {
-  for (size_t i = 0; i + 1 < layers_.size(); ++i) x = Activate(layers_[i]->forward(x), options_.activation);
-  return Activate(layers_.back()->forward(x), options_.output_activation);
+  for (size_t i = 0; i < layers_.size(); ++i) {
+    const auto& w = layers_[i]->weight;
+    torch::Tensor pre;
+    {
+      const ProductThreads threads(x.numel() / std::max<int64_t>(1, w.size(1)), w.size(1), w.size(0));
+      pre = layers_[i]->forward(x);
+    }
+    x = Activate(pre, i + 1 < layers_.size() ? options_.activation : options_.output_activation);
+  }
+  return x;
 }
 
 torch::Tensor MlpImpl::forward(torch::Tensor x) {

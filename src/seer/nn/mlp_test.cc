@@ -94,14 +94,52 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
   EXPECT_TRUE(torch::allclose(g2[0], g2[1], 1e-5, 1e-6));
 }
 
-TEST(Runtime, ThreadsSettingApplies) {
+TEST(Runtime, ThreadsGoToLargeProductsOnly) {
   SetThreads(2);
-  EXPECT_EQ(torch::get_num_threads(), 2);
-  SetThreads(1);
+  EXPECT_EQ(RunThreads(), 2);
+  EXPECT_EQ(torch::get_num_threads(), 1);  // element-wise work and small products: one thread
+  EXPECT_TRUE(ProductGainsFromThreads(256, 256, 256));
+  EXPECT_FALSE(ProductGainsFromThreads(256, 23, 256));  // a first layer's thin k
+  EXPECT_FALSE(ProductGainsFromThreads(256, 256, 1));   // an output layer
+  EXPECT_FALSE(ProductGainsFromThreads(1, 256, 256));   // too small
+  {
+    const ProductThreads thin(1024, 23, 1024);
+    EXPECT_EQ(torch::get_num_threads(), 1);
+  }
+  {
+    const ProductThreads large(256, 256, 256);
+    EXPECT_EQ(torch::get_num_threads(), 2);
+  }
   EXPECT_EQ(torch::get_num_threads(), 1);
+  EXPECT_NE(RuntimeBanner().find("threads: 2 for the layers' large matrix products"),
+            std::string::npos);
+  SetThreads(1);
+  {
+    const ProductThreads large(256, 256, 256);
+    EXPECT_EQ(torch::get_num_threads(), 1);
+  }
   const std::string banner = RuntimeBanner();
   EXPECT_NE(banner.find("BLAS:"), std::string::npos);
-  EXPECT_NE(banner.find("threads: torch 1"), std::string::npos);
+  EXPECT_NE(banner.find("threads: 1 (torch 1"), std::string::npos);
+}
+
+// The MLP's hidden layers (512 wide, batch 512) on two threads
+// give the same values and gradients as on one, to rounding (not bit for bit: OpenBLAS splits
+// the work).
+TEST(Runtime, LargeProductsOnTwoThreadsAgree) {
+  torch::manual_seed(3);
+  Mlp net(MlpOptions{.input = 64, .output = 4, .hidden = 512, .depth = 2});
+  const auto x = torch::randn({512, 64});
+  torch::Tensor y[2], g[2];
+  for (int k = 0; k < 2; ++k) {
+    SetThreads(k + 1);
+    auto xi = x.clone().requires_grad_(true);
+    y[k] = net->forward(xi);
+    g[k] = torch::autograd::grad({y[k].pow(2).sum()}, {xi})[0];
+  }
+  SetThreads(1);
+  EXPECT_TRUE(torch::allclose(y[0], y[1], 1e-4, 1e-5));
+  EXPECT_TRUE(torch::allclose(g[0], g[1], 1e-4, 1e-5));
 }
 
 TEST(Runtime, UsesOpenBlas) {

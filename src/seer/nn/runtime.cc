@@ -45,21 +45,59 @@ BlasInfo QueryBlas() {
   return info;
 }
 
-void SetThreads(int n) {
-  SEER_CHECK(n >= 1) << "threads must be >= 1";
+namespace {
+int g_run_threads = 1;
+
+// OpenMP's per-thread count, which torch's get_num_threads and OpenBLAS (OpenMP build: it
+// follows omp_get_max_threads at every call) both read.
+void SetPoolThreads(int n) {
   omp_set_num_threads(n);
   torch::set_num_threads(n);
-  if (auto set = Lookup<void (*)(int)>("openblas_set_num_threads")) set(n);
+  static const auto set = Lookup<void (*)(int)>("openblas_set_num_threads");
+  if (set) set(n);
+}
+}  // namespace
+
+void SetThreads(int n) {
+  SEER_CHECK(n >= 1) << "threads must be >= 1";
+  g_run_threads = n;
+  SetPoolThreads(1);
+}
+
+void SetThreadsForAll(int n) {
+  SEER_CHECK(n >= 1) << "threads must be >= 1";
+  g_run_threads = n;
+  SetPoolThreads(n);
+}
+
+int RunThreads() { return g_run_threads; }
+
+bool ProductGainsFromThreads(int64_t m, int64_t k, int64_t n) {
+  return k >= 64 && n >= 64 &&
+         static_cast<double>(m) * static_cast<double>(k) * static_cast<double>(n) >= 1e6;
+}
+
+ProductThreads::ProductThreads(int64_t m, int64_t k, int64_t n) {
+  if (g_run_threads > 1 && ProductGainsFromThreads(m, k, n)) {
+    previous_ = omp_get_max_threads();
+    omp_set_num_threads(g_run_threads);
+  }
+}
+
+ProductThreads::~ProductThreads() {
+  if (previous_ > 0) omp_set_num_threads(previous_);
 }
 
 std::string RuntimeBanner() {
   const BlasInfo b = QueryBlas();
   auto get_threads = Lookup<int (*)()>("openblas_get_num_threads");
   std::string s = std::string("seer ") + kSeerVersion + " | BLAS: " + b.name + " [" +
-                  b.parallel + "] " + b.library + " | threads: torch " +
-                  std::to_string(torch::get_num_threads()) + ", OpenMP " +
+                  b.parallel + "] " + b.library + " | threads: " + std::to_string(g_run_threads) +
+                  (g_run_threads > 1 ? " for the layers' large matrix products, 1 otherwise" : "") +
+                  " (torch " + std::to_string(torch::get_num_threads()) + ", OpenMP " +
                   std::to_string(omp_get_max_threads());
   if (get_threads) s += ", OpenBLAS " + std::to_string(get_threads());
+  s += ")";
   if (b.is_openblas && b.parallel == "pthreads") {
     s += " | warning: pthread OpenBLAS spins against torch's OpenMP pool with threads > 1; "
          "scripts/setup.sh selects the OpenMP build";
