@@ -137,7 +137,7 @@ TEST(Cli, TrainWritesRunDirectoryAndResumes) {
   Result r = RunSeer("train " + common + " train.steps=1000");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("BLAS: "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("threads: torch 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("threads: 1 (torch 1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("final evaluation return"), std::string::npos) << r.out;
   const fs::path dir = root / "sokoban-push-5x5-1" / "seer" / "smoke";
   for (const char* f : {"config.yaml", "train.csv", "eval.csv", "log.txt", "checkpoints/LATEST"}) {

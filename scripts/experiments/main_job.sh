@@ -5,7 +5,8 @@
 # experiments). Appends wall and CPU seconds per run to results/main-job/times.csv.
 # Resumable: finished runs are skipped, a stopped one resumes from its checkpoint. ROOT (default
 # results/main-job/runs) chooses where the runs go, so that a later commit's runs sit beside the
-# earlier ones; times go to ROOT/../times<suffix of ROOT>.csv.
+# earlier ones; times go to ROOT/../times<suffix of ROOT>.csv. EXTRA: more key=value overrides
+# for a candidate main job (for example train.eval_episodes=50), space-separated.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 # One BLAS kernel on every machine (docs/architecture.md, "Reproducibility").
@@ -25,8 +26,9 @@ for seed in ${SEEDS:-1 2 3 4 5}; do
     args=(--resume "$dir")
   else
     rm -rf "$dir"
+    # shellcheck disable=SC2206
     args=(task=sokoban-push-5x5-1 method=seer train.steps=$steps seed="$seed" runs_dir=$root
-          name="seed$seed")
+          name="seed$seed" ${EXTRA:-})
   fi
   rc=0
   t0=$(date +%s.%N)
