@@ -15,7 +15,10 @@ if [ ! -x "$dir/build/seer" ] || [ ! -f "$dir/COMMIT" ]; then
   rm -rf "$dir"
   mkdir -p "$dir/src"
   git archive "$commit" | tar -x -C "$dir/src"
-  cmake -S "$dir/src" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+  # git archive leaves no .git: the program learns its commit from SEER_SOURCE_COMMIT, so that
+  # every run's log.txt and config.yaml name it.
+  cmake -S "$dir/src" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DSEER_SOURCE_COMMIT="$commit" > /dev/null
   # shellcheck disable=SC2086
   nice -n 5 cmake --build "$dir/build" -j "$(nproc)" --target ${PIN_TARGETS:-seer} >&2
   echo "$commit" > "$dir/COMMIT"
