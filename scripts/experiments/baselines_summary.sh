@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Tables and plots of results/baselines/ (results/baselines/PLAN.md) from the raw outputs; runs
+# not yet at 100k steps are left out (and named on stderr), so it can run while the experiment
+# goes on. Arm 1 (DMC): the new pebble, surf and mrn runs beside sac (results/dmc/runs, true
+# reward) and seer at η = 0.1 (results/dmc/eta/eta0.1). Arm 2 (quadruped walk): its own runs.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out=results/baselines
+runs=$out/runs
+bin=${SEER_BIN:-./build/seer}
+dmc=()
+for task in dmc-cheetah-run dmc-walker-walk; do
+  for m in pebble surf mrn; do [ -d "$runs/$task/$m" ] && dmc+=("$runs/$task/$m"); done
+  [ -d "results/dmc/runs/$task/sac" ] && dmc+=("results/dmc/runs/$task/sac")
+  [ -d "results/dmc/eta/eta0.1/$task/seer" ] && dmc+=("results/dmc/eta/eta0.1/$task/seer")
+done
+if [ ${#dmc[@]} -gt 0 ]; then
+  "$bin" report "${dmc[@]}" --finished-at 100000 --values-from 20000 --normalize-by sac \
+    --out $out/summary_dmc.md > /dev/null
+  "$bin" report "${dmc[@]}" --finished-at 100000 --last 3 --normalize-by sac \
+    --out $out/summary_dmc_last3.md > /dev/null
+  "$bin" plot "${dmc[@]}" --finished-at 100000 --out $out/curves_dmc.png > /dev/null
+  "$bin" plot "${dmc[@]}" --finished-at 100000 --table values.csv \
+    --metric q_min_relative_bias --out $out/value_bias_dmc.png > /dev/null
+fi
+if [ -d "$runs/dmc-quadruped-walk" ]; then
+  "$bin" report "$runs/dmc-quadruped-walk" --finished-at 100000 --values-from 20000 \
+    --normalize-by sac --out $out/summary_quadruped.md > /dev/null
+  "$bin" plot "$runs/dmc-quadruped-walk" --finished-at 100000 --out $out/curves_quadruped.png > /dev/null
+fi
+echo "wrote the tables and plots under $out/"
