@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# results/learning-unchanged/PLAN.md's readings from the raw outputs: per (task, method), the
+# bootstrap CI of mean(after) − mean(before) with "before" its seeds 1–3 and, second, all
+# committed seeds (`seer report --by runs_dir`), and the share of evaluation steps at which the
+# after runs' mean lies within the before seeds' range. Runs not finished are left out.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out=${OUT:-results/learning-unchanged}
+after=${AFTER:-$out/runs}
+bin=${SEER_BIN:-./build/seer}
+declare -A before=(
+  [sokoban-push-5x5-2/seer]=results/sokoban/runs/sokoban-push-5x5-2/seer
+  [sokoban-push-5x5-2/pebble]=results/sokoban/runs/sokoban-push-5x5-2/pebble
+  [dmc-cheetah-run/seer]=results/dmc/eta/eta0.1/dmc-cheetah-run/seer
+  [dmc-cheetah-run/pebble]=results/dmc/runs/dmc-cheetah-run/pebble
+)
+same=() all=() present=()
+for key in "${!before[@]}"; do
+  [ -d "$after/$key" ] || continue
+  task=${key%/*}
+  steps=300000
+  [[ $task == dmc-* ]] && steps=100000
+  done_runs=()
+  for d in "$after/$key"/seed*; do
+    if tail -n 1 "$d/eval.csv" 2>/dev/null | grep -q "^$steps,"; then done_runs+=("$d"); fi
+  done
+  [ ${#done_runs[@]} -gt 0 ] || continue
+  present+=("$key")
+  for d in "${done_runs[@]}"; do same+=("$d"); all+=("$d"); done
+  for s in 1 2 3; do same+=("${before[$key]}/seed$s"); done
+  all+=("${before[$key]}")
+done
+if [ ${#present[@]} -eq 0 ]; then echo "no finished after-runs yet"; exit 0; fi
+for part in sokoban dmc; do
+  s=() a=()
+  for d in "${same[@]}"; do [[ $d == *"$part"* ]] && s+=("$d"); done
+  for d in "${all[@]}"; do [[ $d == *"$part"* ]] && a+=("$d"); done
+  [ ${#s[@]} -gt 0 ] || continue
+  steps=300000
+  [ "$part" = dmc ] && steps=100000
+  "$bin" report "${s[@]}" --by runs_dir --finished-at $steps --out $out/summary_${part}_seeds123.md > /dev/null
+  "$bin" report "${a[@]}" --by runs_dir --finished-at $steps --out $out/summary_${part}_all_seeds.md > /dev/null
+  "$bin" plot "${s[@]}" --by runs_dir --finished-at $steps --out $out/curves_${part}.png > /dev/null
+done
+# The share of evaluation steps at which the after runs' mean lies within the before seeds'
+# range (the same seeds 1-3, and all committed seeds).
+/usr/bin/python3 - "$out" "$after" "${present[@]}" <<'PY' > $out/within_range.md
+import csv, glob, os, sys
+out, after, keys = sys.argv[1], sys.argv[2], sys.argv[3:]
+before = {
+    "sokoban-push-5x5-2/seer": "results/sokoban/runs/sokoban-push-5x5-2/seer",
+    "sokoban-push-5x5-2/pebble": "results/sokoban/runs/sokoban-push-5x5-2/pebble",
+    "dmc-cheetah-run/seer": "results/dmc/eta/eta0.1/dmc-cheetah-run/seer",
+    "dmc-cheetah-run/pebble": "results/dmc/runs/dmc-cheetah-run/pebble",
+}
+def curve(d):
+    with open(os.path.join(d, "eval.csv")) as f:
+        return {int(r["step"]): float(r["true_episode_reward"]) for r in csv.DictReader(f)}
+print("# After-runs' mean within the before seeds' range, per evaluation step\n")
+print("| task / method | after seeds | before seeds | steps | within range (seeds 1-3) | within range (all before seeds) |")
+print("|---|---:|---:|---:|---:|---:|")
+for key in sorted(keys):
+    a = [c for c in (curve(d) for d in sorted(glob.glob(os.path.join(after, key, "seed*"))))
+         if c and max(c) >= (300000 if key.startswith("sokoban") else 100000)]
+    b_all = {os.path.basename(d): curve(d) for d in sorted(glob.glob(os.path.join(before[key], "seed*")))}
+    b_same = [b_all[s] for s in ("seed1", "seed2", "seed3") if s in b_all]
+    steps = sorted(set.intersection(*[set(c) for c in a + list(b_all.values())]))
+    def share(bs):
+        n = 0
+        for t in steps:
+            m = sum(c[t] for c in a) / len(a)
+            n += min(c[t] for c in bs) <= m <= max(c[t] for c in bs)
+        return n / len(steps) if steps else float("nan")
+    print(f"| {key} | {len(a)} | {len(b_all)} | {len(steps)} | {share(b_same):.2f} | {share(list(b_all.values())):.2f} |")
+PY
+echo "wrote $out/summary_*.md, curves_*.png, within_range.md"
