@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/nn/mlp.h"
 #include "seer/pref/preference_loss.h"
@@ -139,7 +140,7 @@ RewardEnsemble::RewardEnsemble(const StepLayout& layout, std::vector<int64_t> ob
     for (const auto& p : member->parameters()) params.push_back(p);
     impl_->members.push_back(member);
   }
-  impl_->opt = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(config.lr));
+  impl_->opt = std::make_unique<FusedAdam>(params, torch::optim::AdamOptions(config.lr));
 }
 
 RewardEnsemble::~RewardEnsemble() = default;

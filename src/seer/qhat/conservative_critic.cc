@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 
 namespace seer {
@@ -32,8 +33,8 @@ ConservativeCritic::ConservativeCritic(int64_t obs_size, int64_t act_size,
   draw(*v_, rng);
   HardUpdate(*v_target_, *v_);
   for (auto& p : v_target_->parameters()) p.requires_grad_(false);
-  q_opt_ = std::make_unique<torch::optim::Adam>(q_->parameters(), torch::optim::AdamOptions(config_.q_lr));
-  v_opt_ = std::make_unique<torch::optim::Adam>(v_->parameters(), torch::optim::AdamOptions(config_.v_lr));
+  q_opt_ = std::make_unique<FusedAdam>(q_->parameters(), torch::optim::AdamOptions(config_.q_lr));
+  v_opt_ = std::make_unique<FusedAdam>(v_->parameters(), torch::optim::AdamOptions(config_.v_lr));
   SetTrainable(false);
 }
 

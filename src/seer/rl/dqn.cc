@@ -2,6 +2,7 @@
 
 #include "seer/core/bytes.h"
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/rl/discrete_kl.h"
 
@@ -46,7 +47,7 @@ void DqnAgent::Build(Rng& rng) {
   q_target_ = QNetwork(o);
   InitFanInUniform(*q_, rng);
   HardUpdate(*q_target_, *q_);
-  opt_ = std::make_unique<torch::optim::Adam>(q_->parameters(), torch::optim::AdamOptions(config_.lr));
+  opt_ = std::make_unique<FusedAdam>(q_->parameters(), torch::optim::AdamOptions(config_.lr));
 }
 
 Action DqnAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {

@@ -6,6 +6,7 @@
 
 #include "seer/core/bytes.h"
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/rl/dqn.h"
 #include "seer/rl/mrn.h"
@@ -125,7 +126,7 @@ std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(std::vector<torch::Tensor
     return std::make_unique<torch::optim::AdamW>(
         params, torch::optim::AdamWOptions(lr).betas({beta1, beta2}).weight_decay(weight_decay));
   }
-  return std::make_unique<torch::optim::Adam>(params,
+  return std::make_unique<FusedAdam>(params,
                                               torch::optim::AdamOptions(lr).betas({beta1, beta2}));
 }
 

@@ -4,6 +4,7 @@
 
 #include "seer/core/bytes.h"
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/rl/discrete_kl.h"
 #include "seer/rl/dqn.h"
@@ -23,10 +24,10 @@ SacDiscreteAgent::SacDiscreteAgent(const StepLayout& layout, std::vector<int64_t
   const QNetworkOptions o{shape_, layout_.num_actions, config_.conv_channels, config_.hidden};
   actor_ = QNetwork(o);
   InitFanInUniform(*actor_, rng);
-  actor_opt_ = std::make_unique<torch::optim::Adam>(actor_->parameters(),
+  actor_opt_ = std::make_unique<FusedAdam>(actor_->parameters(),
                                                     torch::optim::AdamOptions(config_.lr));
   log_alpha_ = torch::full({1}, std::log(config_.init_temperature)).requires_grad_(true);
-  alpha_opt_ = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha_},
+  alpha_opt_ = std::make_unique<FusedAdam>(std::vector<torch::Tensor>{log_alpha_},
                                                     torch::optim::AdamOptions(config_.lr));
   target_entropy_ = config_.target_entropy_scale * std::log(static_cast<double>(layout_.num_actions));
   BuildCritics(rng);
@@ -66,7 +67,7 @@ void SacDiscreteAgent::BuildCritics(Rng& rng) {
   HardUpdate(*q2_target_, *q2_);
   auto params = q1_->parameters();
   for (const auto& p : q2_->parameters()) params.push_back(p);
-  critic_opt_ = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(config_.lr));
+  critic_opt_ = std::make_unique<FusedAdam>(params, torch::optim::AdamOptions(config_.lr));
 }
 
 Action SacDiscreteAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
