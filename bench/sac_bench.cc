@@ -2,7 +2,8 @@
 // --threads=N:
 //   - one SAC update at 256×2 / batch 256 (the cpu preset) and 1024×2 / batch 1024 (paper);
 //   - SAC act, batch 1, explore mode (what every environment step pays);
-//   - one Q_ξ/V_ξ update (SEER's conservative critic) at the same two sizes.
+//   - one Q_ξ/V_ξ update (SEER's conservative critic) at the same two sizes;
+//   - one Adam step over the twin critic's parameters, libtorch's against FusedAdam.
 // As in training, every update gets a fresh batch sampled from a replay buffer (100k random
 // transitions; the sampling and gather are part of the timed update). Each update figure is
 // printed with its multiply-adds counted (×2 = FLOP), the achieved GFLOP/s and the ratio to a
@@ -16,6 +17,7 @@
 
 #include "bench_common.h"
 #include "seer/core/process.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/runtime.h"
 #include "seer/qhat/conservative_critic.h"
 #include "seer/replay/replay_buffer.h"
@@ -116,6 +118,25 @@ void BM_ConservativeCriticUpdate(benchmark::State& state) {
                [&] { benchmark::DoNotOptimize(critic.Update(replay.Sample(h, sample_rng))); });
 }
 BENCHMARK(BM_ConservativeCriticUpdate)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// One Adam step over the twin critic's parameters at 256 wide (144k floats in 12 tensors):
+// libtorch's torch::optim::Adam (arg 0) against FusedAdam (arg 1), bit-identical.
+void BM_AdamStep(benchmark::State& state) {
+  SetThreads(bench::Threads());
+  Rng rng(6);
+  auto critic = DoubleQCritic(kObs, kAct, 256, 2);
+  auto params = critic->parameters();
+  for (auto& p : params) p.mutable_grad() = torch::randn_like(p);
+  std::unique_ptr<torch::optim::Optimizer> opt;
+  if (state.range(0) == 0) {
+    opt = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(5e-4));
+  } else {
+    opt = std::make_unique<FusedAdam>(params, torch::optim::AdamOptions(5e-4));
+  }
+  for (auto _ : state) opt->step();
+  state.SetLabel(state.range(0) == 0 ? "torch::optim::Adam" : "FusedAdam");
+}
+BENCHMARK(BM_AdamStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 
