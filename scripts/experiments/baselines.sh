@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 # One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
 # run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
 export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-export PIN_COMMIT=0daba36db7e3290b7ba8149fa8389ddbfbf926f6
+export PIN_COMMIT=cfdd2f8d2d0c5adeb8497002286ffa74797b9c3d
 export ROOT=results/baselines/runs TAG=baselines STEPS=100000
 mkdir -p "$ROOT"
 exec 9> results/baselines/.driver.lock
