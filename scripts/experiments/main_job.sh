@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The README's main job, measured over seeds (results/main-job/README.md): SEER on Push-5x5-1,
-# 300k steps, 300 labels, exactly as `bash scripts/train.sh` runs it but for the seed, one run at
+# 300k steps, 300 labels, 50 held-out rooms, exactly as `bash scripts/train.sh` runs it but for
+# the seed, one run at
 # a time at normal priority (so that its wall time is the one a user sees beside niced
 # experiments). Appends wall and CPU seconds per run to results/main-job/times.csv.
 # Resumable: finished runs are skipped, a stopped one resumes from its checkpoint. ROOT (default
 # results/main-job/runs) chooses where the runs go, so that a later commit's runs sit beside the
 # earlier ones; times go to ROOT/../times<suffix of ROOT>.csv. EXTRA: more key=value overrides
-# for a candidate main job (for example train.eval_episodes=50), space-separated.
+# for a candidate main job, space-separated. EVAL=train.eval_episodes=10 reruns the earlier
+# main job's 10-room evaluation (runs/ and runs-1d170a2/).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 # One BLAS kernel on every machine (docs/architecture.md, "Reproducibility").
@@ -27,8 +29,8 @@ for seed in ${SEEDS:-1 2 3 4 5}; do
   else
     rm -rf "$dir"
     # shellcheck disable=SC2206
-    args=(task=sokoban-push-5x5-1 method=seer train.steps=$steps seed="$seed" runs_dir=$root
-          name="seed$seed" ${EXTRA:-})
+    args=(task=sokoban-push-5x5-1 method=seer train.steps=$steps ${EVAL:-train.eval_episodes=50}
+          seed="$seed" runs_dir=$root name="seed$seed" ${EXTRA:-})
   fi
   rc=0
   t0=$(date +%s.%N)
