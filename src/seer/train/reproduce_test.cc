@@ -9,6 +9,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <string>
 
 #include "seer/core/csv.h"
 #include "seer/core/fs.h"
@@ -24,7 +26,9 @@ namespace {
 void ExpectReproduces(const std::string& run, int64_t stop) {
   const fs::path committed = fs::path(std::getenv("SEER_SOURCE_DIR")) / run;
   RunConfig c = LoadResolvedConfig((committed / "config.yaml").string());
-  const fs::path root = fs::temp_directory_path() / "seer_reproduce_test";
+  // One folder per replayed run: ctest runs the tests side by side.
+  const fs::path root = fs::temp_directory_path() /
+                        ("seer_reproduce_test_" + std::to_string(std::hash<std::string>{}(run)));
   fs::remove_all(root);
   c.runs_dir = root.string();
   c.name = "seed1";
@@ -51,11 +55,17 @@ void ExpectReproduces(const std::string& run, int64_t stop) {
   }
 }
 
-// The README's main job as rerun at commit 1d170a2 (results/main-job/runs-1d170a2): SEER on
-// Push-5x5-1, seed 1, to 30k steps: three evaluations, ten feedback sessions with their reward
-// training, relabelling and graph sweeps, and the KL-regularised DQN updates.
+// The README's main job as it was until session 14 (10 held-out rooms), rerun at commit 1d170a2
+// (results/main-job/runs-1d170a2): SEER on Push-5x5-1, seed 1, to 30k steps: three evaluations,
+// ten feedback sessions with their reward training, relabelling and graph sweeps, and the
+// KL-regularised DQN updates.
 TEST(Reproduce, MainJobSeerRunToThirtyThousandSteps) {
   ExpectReproduces("results/main-job/runs-1d170a2/sokoban-push-5x5-1/seer/seed1", 30000);
+}
+
+// The README's main job today (50 held-out rooms; results/main-job/runs-eval50), seed 1, to 30k.
+TEST(Reproduce, MainJobWithFiftyRoomsToThirtyThousandSteps) {
+  ExpectReproduces("results/main-job/runs-eval50/sokoban-push-5x5-1/seer/seed1", 30000);
 }
 
 }  // namespace
