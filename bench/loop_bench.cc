@@ -185,14 +185,12 @@ void BM_Threads(benchmark::State& state) {
   for (auto _ : state) {
     double total = 0;
     for (const auto& c : cases) {
-      for (int rep = 0; rep < seer::bench::Reps(); ++rep) {
-        for (int k = 0; k < 2; ++k) {
-          const int threads = 1 + (k + rep) % 2;
-          const double s = Segments(c.overrides, c.stops, "threads", threads)[0];
-          g_thread_seconds[c.name][threads].push_back(s);
-          total += s;
-        }
-      }
+      total += Interleaved({"1", "2"}, [&](const std::string& t) {
+        const int threads = std::stoi(t);
+        const double s = Segments(c.overrides, c.stops, "threads", threads)[0];
+        g_thread_seconds[c.name][threads].push_back(s);
+        return s;
+      });
     }
     state.SetIterationTime(total);
   }
