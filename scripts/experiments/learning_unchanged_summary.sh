@@ -44,15 +44,13 @@ for part in sokoban dmc; do
 done
 # The share of evaluation steps at which the after runs' mean lies within the before seeds'
 # range (the same seeds 1-3, and all committed seeds).
-/usr/bin/python3 - "$out" "$after" "${present[@]}" <<'PY' > $out/within_range.md
+pairs=()
+for key in "${present[@]}"; do pairs+=("$key=${before[$key]}"); done
+/usr/bin/python3 - "$after" "${pairs[@]}" <<'PY' > $out/within_range.md
 import csv, glob, os, sys
-out, after, keys = sys.argv[1], sys.argv[2], sys.argv[3:]
-before = {
-    "sokoban-push-5x5-2/seer": "results/sokoban/runs/sokoban-push-5x5-2/seer",
-    "sokoban-push-5x5-2/pebble": "results/sokoban/runs/sokoban-push-5x5-2/pebble",
-    "dmc-cheetah-run/seer": "results/dmc/eta/eta0.1/dmc-cheetah-run/seer",
-    "dmc-cheetah-run/pebble": "results/dmc/runs/dmc-cheetah-run/pebble",
-}
+after = sys.argv[1]
+before = dict(a.split("=", 1) for a in sys.argv[2:])  # key -> committed runs, from the script's map
+keys = list(before)
 def curve(d):
     with open(os.path.join(d, "eval.csv")) as f:
         return {int(r["step"]): float(r["true_episode_reward"]) for r in csv.DictReader(f)}
