@@ -13,6 +13,16 @@ if ! declare -F run_train > /dev/null; then
     nice -n 10 "$BIN" train "$@" >> "$ROOT/driver.log" 2>&1
   }
 fi
+# commit_paths LOG MESSAGE PATH...: git add and commit PATHs, retried while another driver holds
+# git's index lock; git's output goes to LOG.
+commit_paths() {
+  local log=$1 msg=$2
+  shift 2
+  for _ in 1 2 3 4 5 6 7 8 9 10; do
+    if { git add -- "$@" && git commit -q -m "$msg" -- "$@"; } >> "$log" 2>&1; then return 0; fi
+    sleep 5
+  done
+}
 run_one() {
   local task=$1 method=$2 seed=$3
   shift 3
@@ -44,12 +54,6 @@ run_one() {
     'BEGIN { printf "%.1f", b - a }'),$cpu,$rc,$PIN_COMMIT" >> "$dir/cputime.csv"
   echo "$(date -u +%FT%TZ) exit $rc $task $method $seed" >> "$ROOT/driver.log"
   if [ "$rc" = 0 ] && tail -n 1 "$dir/eval.csv" | grep -q "^$STEPS,"; then
-    for _ in 1 2 3 4 5 6 7 8 9 10; do
-      if { git add -- "$dir" && git commit -q -m "$TAG: finished $task $method seed$seed" -- "$dir"; } \
-           >> "$ROOT/driver.log" 2>&1; then
-        break
-      fi
-      sleep 5
-    done
+    commit_paths "$ROOT/driver.log" "$TAG: finished $task $method seed$seed" "$dir"
   fi
 }

@@ -25,19 +25,12 @@ fi
 bin=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-offline-sweep)
 export SEER_CONFIG_DIR=$PWD/build-offline-sweep/src/configs
 log=$out/driver.log
-commit_paths() {  # message, paths...
-  local msg=$1
-  shift
-  for _ in 1 2 3 4 5 6 7 8 9 10; do
-    if { git add -- "$@" && git commit -q -m "$msg" -- "$@"; } >> "$log" 2>&1; then return 0; fi
-    sleep 5
-  done
-}
+source scripts/experiments/lib_runs.sh  # commit_paths
 if [ ! -f "$labels" ]; then
   nice -n 10 "$bin" dataset labels --dataset "$data" --task gym-hopper --pairs 500 --segment 100 \
     --seed 1 --teacher oracle --equal-share 0.382 --out "$labels.tmp" >> "$log" 2>&1
   mv "$labels.tmp" "$labels"
-  commit_paths "offline sweep: the labels" "$labels"
+  commit_paths "$log" "offline sweep: the labels" "$labels"
 fi
 # A run's score: the mean true return of its last 5 evaluations; empty while unfinished.
 score() {
@@ -61,7 +54,7 @@ run() {  # name eta beta_awr beta
   fi
   echo "$(date -u +%FT%TZ) start $name" >> "$log"
   nice -n 10 "$bin" offline "${args[@]}" >> "$log" 2>&1
-  if [ -n "$(score "$name")" ]; then commit_paths "offline sweep: finished $name" "$root/$name"; fi
+  if [ -n "$(score "$name")" ]; then commit_paths "$log" "offline sweep: finished $name" "$root/$name"; fi
 }
 # The plan's rule: the incumbent stays unless another value's score is above 1.05 × its own.
 choose() {  # stage incumbent-name incumbent-value name=value...
@@ -90,5 +83,5 @@ base="eta$eta"
 [ "$awr" = 3 ] || base="eta$eta-awr$awr"
 for b in 2 20; do run "eta$eta-awr$awr-beta$b" "$eta" "$awr" "$b"; done
 beta=$(choose beta "$base" 6 "eta$eta-awr$awr-beta2=2" "eta$eta-awr$awr-beta20=20")
-commit_paths "offline sweep: choices (η $eta, β_awr $awr, β $beta)" "$out/choice.csv"
+commit_paths "$log" "offline sweep: choices (η $eta, β_awr $awr, β $beta)" "$out/choice.csv"
 echo "offline sweep: η = $eta, β_awr = $awr, β = $beta (results/offline/sweep/choice.csv)"
