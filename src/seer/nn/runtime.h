@@ -5,9 +5,10 @@
 // each other (performance.md: the pthread build with torch's spinning OpenMP workers made two
 // threads 3x slower than one).
 //
-// A second thread gains only on large matrix products: at the cpu preset's sizes (256 wide,
-// batch 256) its fork and join cost more than it saves, for the products and for torch's
-// element-wise ops alike (bench/README.md, "Threads"). So `threads=N` gives N threads to the
+// A second thread gains only on matrix products without a thin side: on torch's element-wise
+// ops at the cpu preset's sizes (tensors of ≤ 65k floats) and on thin products (a first layer's
+// 23 inputs, an output layer) its fork and join cost more than it saves (bench/README.md,
+// "Threads"). So `threads=N` gives N threads to the
 // matrix products of the networks' layers that gain from them (ProductGainsFromThreads;
 // ProductThreads, used by Mlp) and runs everything else on one thread. The thread count changes
 // a product's last bits (OpenBLAS splits the work), so the same seed gives the same bits only at
