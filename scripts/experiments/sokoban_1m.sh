@@ -25,16 +25,7 @@ exec 9> results/sokoban-1m/.driver.lock
 flock -n 9 || { echo "sokoban_1m.sh: another driver is running" >&2; exit 1; }
 
 # The pinned program, built once from the recorded commit.
-if [ ! -x "$pin/build/seer" ]; then
-  bash scripts/setup.sh
-  rm -rf "$pin"
-  mkdir -p "$pin/src"
-  git archive "$COMMIT" | tar -x -C "$pin/src"
-  cmake -S "$pin/src" -B "$pin/build" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-  nice -n 5 cmake --build "$pin/build" -j "$(nproc)" --target seer
-  echo "$COMMIT" > "$pin/COMMIT"
-fi
-[ "$(cat "$pin/COMMIT")" = "$COMMIT" ] || { echo "sokoban_1m.sh: $pin holds another commit" >&2; exit 1; }
+bash scripts/experiments/pin_build.sh "$COMMIT" "$pin" > /dev/null
 
 # Order: seed by seed, so that every (task, method) has its first seeds early.
 tasks=${TASKS:-"sokoban-push-7x7-2 sokoban-push-6x6-2 sokoban-push-7x7-1"}

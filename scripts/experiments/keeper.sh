@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Keeps unfinished runs' checkpoints across sessions. Each session lays the work tree anew, and
+# checkpoints are ignored by git, so without this a run that spans sessions starts again from
+# step 0 even when the machine itself is kept for the next session.
+#
+# keeper.sh restore  — for each run kept in $SEER_KEEP (default /var/lib/seer-keep) whose
+#                      work-tree folder has no checkpoints/LATEST and is not committed as
+#                      finished, put the kept folder back (the drivers then --resume it).
+# keeper.sh watch    — restore once, then every KEEP_EVERY seconds (default 300) mirror every
+#                      run folder under results/ that has checkpoints/LATEST into $SEER_KEEP.
+#
+# The mirror is made of hard links (same file system), so it costs no space and no copying, and
+# every file in it is whole: the trainer writes checkpoints to a temp file and renames it, so a
+# link names either the old complete file or the new one, and its CSVs grow in place (a resume
+# rolls them back to the checkpoint's step). A snapshot can still catch LATEST a moment before
+# or after its checkpoint appears: restore rewrites LATEST to name the newest checkpoint kept.
+# A machine that is not kept loses the mirror too; nothing here helps then.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+keep=${SEER_KEEP:-/var/lib/seer-keep}/$(basename "$PWD")
+mkdir -p "$keep"
+
+restore() {
+  local latest run kept newest
+  while IFS= read -r latest; do
+    kept=${latest%/checkpoints/LATEST}
+    run=${kept#"$keep"/}
+    [ -f "$run/checkpoints/LATEST" ] && continue
+    # Committed as finished (its eval.csv is tracked): the kept copy is stale.
+    if git ls-files --error-unmatch "$run/eval.csv" > /dev/null 2>&1; then
+      rm -rf "$kept"
+      continue
+    fi
+    newest=$(find "$kept/checkpoints" -maxdepth 1 -name 'step_*.ckpt' -printf '%f\n' |
+             sort -t_ -k2 -n | tail -n 1)
+    [ -n "$newest" ] || continue
+    rm -rf "$run"
+    mkdir -p "$(dirname "$run")"
+    cp -al "$kept" "$run"
+    # The link to the kept LATEST is replaced, never written through.
+    rm -f "$run/checkpoints/LATEST"
+    echo "$newest" > "$run/checkpoints/LATEST"
+    echo "$(date -u +%FT%TZ) keeper: restored $run at $newest"
+  done < <(find "$keep" -path '*/checkpoints/LATEST' 2> /dev/null)
+}
+
+mirror() {
+  local latest run
+  while IFS= read -r latest; do
+    run=${latest%/checkpoints/LATEST}
+    rm -rf "$keep/$run.new"
+    mkdir -p "$(dirname "$keep/$run")"
+    if cp -al "$run" "$keep/$run.new" 2> /dev/null; then
+      rm -rf "${keep:?}/$run" && mv "$keep/$run.new" "$keep/$run"
+    fi
+  done < <(find results -path '*/checkpoints/LATEST' 2> /dev/null)
+}
+
+case ${1:-watch} in
+  restore) restore ;;
+  watch)
+    restore
+    while true; do
+      mirror
+      sleep "${KEEP_EVERY:-300}"
+    done
+    ;;
+  *) echo "usage: keeper.sh restore|watch" >&2; exit 2 ;;
+esac
