@@ -7,7 +7,8 @@
 #                      work-tree folder has no checkpoints/LATEST and is not committed as
 #                      finished, put the kept folder back (the drivers then --resume it).
 # keeper.sh watch    — restore once, then every KEEP_EVERY seconds (default 300) mirror every
-#                      run folder under results/ that has checkpoints/LATEST into $SEER_KEEP.
+#                      run folder under results/ that has checkpoints/LATEST into $SEER_KEEP,
+#                      and every dataset (results/**/*.hdf5, ignored by git: hundreds of MB).
 #
 # The mirror is made of hard links (same file system), so it costs no space and no copying, and
 # every file in it is whole: the trainer writes checkpoints to a temp file and renames it, so a
@@ -42,6 +43,13 @@ restore() {
     echo "$newest" > "$run/checkpoints/LATEST"
     echo "$(date -u +%FT%TZ) keeper: restored $run at $newest"
   done < <(find "$keep" -path '*/checkpoints/LATEST' 2> /dev/null)
+  local file
+  while IFS= read -r file; do
+    [ -e "${file#"$keep"/}" ] && continue
+    mkdir -p "$(dirname "${file#"$keep"/}")"
+    ln "$file" "${file#"$keep"/}"
+    echo "$(date -u +%FT%TZ) keeper: restored ${file#"$keep"/}"
+  done < <(find "$keep/results" -name '*.hdf5' 2> /dev/null)
 }
 
 mirror() {
@@ -54,6 +62,13 @@ mirror() {
       rm -rf "${keep:?}/$run" && mv "$keep/$run.new" "$keep/$run"
     fi
   done < <(find results -path '*/checkpoints/LATEST' 2> /dev/null)
+  # A dataset is written once (temp file, rename), so one link keeps it.
+  local file
+  while IFS= read -r file; do
+    [ "$file" -ef "$keep/$file" ] && continue
+    mkdir -p "$(dirname "$keep/$file")"
+    ln -f "$file" "$keep/$file"
+  done < <(find results -name '*.hdf5' 2> /dev/null)
 }
 
 case ${1:-watch} in
