@@ -37,17 +37,43 @@ torch::Tensor LayerProduct(const torch::Tensor& b, const torch::Tensor& h, const
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
-// d(activation)/d(pre-activation) applied to `grad`, with the op autograd's own backward uses:
-// ReLU and tanh from the layer's output, LeakyReLU from its input.
-torch::Tensor ActivationBackward(const torch::Tensor& grad, const torch::Tensor& pre,
-                                 const torch::Tensor& post, Activation a) {
+// The activation applied to a layer's fresh pre-activation. ReLU and tanh overwrite it (the same
+// kernel as the out-of-place op, so the same values, without a second [rows, out] tensor);
+// LeakyReLU keeps it, since its backward reads the input.
+torch::Tensor ActivateFresh(torch::Tensor pre, Activation a) {
   switch (a) {
-    case Activation::kReLU: return at::threshold_backward(grad, post, 0);
+    case Activation::kReLU: return pre.relu_();
+    case Activation::kTanh: return pre.tanh_();
+    case Activation::kLeakyReLU: return torch::leaky_relu(pre, 0.01);
+    case Activation::kNone: return pre;
+  }
+  return pre;
+}
+
+// d(activation)/d(pre-activation) applied to `grad`, with the op autograd's own backward uses:
+// ReLU and tanh from the layer's output, LeakyReLU from its input. `owned`: grad is this
+// backward's own temporary, so the result may overwrite it (the same kernel, written in place).
+torch::Tensor ActivationBackward(torch::Tensor grad, const torch::Tensor& pre,
+                                 const torch::Tensor& post, Activation a, bool owned) {
+  switch (a) {
+    case Activation::kReLU:
+      return owned ? at::threshold_backward_out(grad, grad, post, 0)
+                   : at::threshold_backward(grad, post, 0);
     case Activation::kLeakyReLU: return at::leaky_relu_backward(grad, pre, 0.01, false);
-    case Activation::kTanh: return at::tanh_backward(grad, post);
+    case Activation::kTanh:
+      return owned ? at::tanh_backward_out(grad, grad, post) : at::tanh_backward(grad, post);
     case Activation::kNone: return grad;
   }
   return grad;
+}
+
+// dh = g · W for a layer with one output (g [rows, 1], W [1, in]): every element is the single
+// product g_r · W_j, which is what the matrix product computes for an inner size of 1, without
+// its packing.
+torch::Tensor InputGradient(const torch::Tensor& g, const torch::Tensor& w) {
+  if (w.size(0) == 1) return g * w;
+  const ProductThreads threads(g.size(0), w.size(0), w.size(1));
+  return g.mm(w);
 }
 
 // The whole MLP as one autograd node. Inputs: x, then (W_i, b_i) per layer. Forward: for each
@@ -63,7 +89,7 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
     for (size_t i = 0; i < layers; ++i) {
       const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
       const auto pre = LayerProduct(params[2 * i + 1], h, params[2 * i]);
-      h = Activate(pre, a);
+      h = ActivateFresh(pre, a);
       saved.push_back(a == Activation::kLeakyReLU ? pre : torch::Tensor());
       saved.push_back(h);
     }
@@ -102,21 +128,22 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
       return grads;
     }
     torch::Tensor g = grad_output[0];
+    bool owned = false;  // g is grad_output until the first product makes a new one
     for (size_t i = layers; i-- > 0;) {
       const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
       const auto& pre = saved[1 + 2 * i];
       const auto& post = saved[2 + 2 * i];
       const auto& input = i == 0 ? saved[0] : saved[2 + 2 * (i - 1)];
       const auto& w = saved[1 + 2 * layers + 2 * i];
-      g = ActivationBackward(g, pre, post, a);
+      g = ActivationBackward(g, pre, post, a, owned);
       if (ctx->needs_input_grad(1 + 2 * i)) {  // dW: [out, rows] × [rows, in]
         const ProductThreads threads(w.size(0), g.size(0), w.size(1));
         grads[1 + 2 * i] = g.t().mm(input);
       }
       if (ctx->needs_input_grad(2 + 2 * i)) grads[2 + 2 * i] = g.sum(0);
       if (i > 0 || ctx->needs_input_grad(0)) {  // dh: [rows, out] × [out, in]
-        const ProductThreads threads(g.size(0), w.size(0), w.size(1));
-        g = g.mm(w);
+        g = InputGradient(g, w);
+        owned = true;
       }
     }
     if (ctx->needs_input_grad(0)) grads[0] = g;
@@ -134,7 +161,9 @@ torch::Tensor MlpImpl::forward_reference(torch::Tensor x) {
       const ProductThreads threads(x.numel() / std::max<int64_t>(1, w.size(1)), w.size(1), w.size(0));
       pre = layers_[i]->forward(x);
     }
-    x = Activate(pre, i + 1 < layers_.size() ? options_.activation : options_.output_activation);
+    const Activation a = i + 1 < layers_.size() ? options_.activation : options_.output_activation;
+    // Without gradients nothing else reads the layer's output: activate it in place.
+    x = torch::GradMode::is_enabled() ? Activate(pre, a) : ActivateFresh(pre, a);
   }
   return x;
 }

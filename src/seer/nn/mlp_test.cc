@@ -26,22 +26,26 @@ TEST(Mlp, TanhOutputIsBounded) {
 }
 
 // The fused forward/backward (one autograd node) against the layer-by-layer reference: equal
-// outputs and gradients bit for bit, over activations, depths, frozen weights, inputs that need a
-// gradient, accumulation over two backward passes, and a second-order gradient.
+// outputs and gradients bit for bit, over activations, depths, one output (a critic's) and
+// several, frozen weights, inputs that need a gradient, accumulation over two backward passes,
+// and a second-order gradient.
 TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
   struct Case {
     Activation act, out;
     int depth;
+    int64_t output = 3;
   };
   int cases = 0;
   for (const Case c : {Case{Activation::kReLU, Activation::kNone, 2},
+                       Case{Activation::kReLU, Activation::kNone, 2, 1},
                        Case{Activation::kReLU, Activation::kNone, 0},
                        Case{Activation::kLeakyReLU, Activation::kTanh, 3},
-                       Case{Activation::kTanh, Activation::kNone, 1}}) {
+                       Case{Activation::kTanh, Activation::kNone, 1},
+                       Case{Activation::kTanh, Activation::kTanh, 2, 1}}) {
     for (bool frozen : {false, true}) {
       for (bool x_grad : {false, true}) {
         if (frozen && !x_grad) continue;  // nothing needs a gradient: the plain path runs
-        const MlpOptions o{.input = 23, .output = 3, .hidden = 64, .depth = c.depth,
+        const MlpOptions o{.input = 23, .output = c.output, .hidden = 64, .depth = c.depth,
                            .activation = c.act, .output_activation = c.out};
         torch::manual_seed(7);
         Mlp fused(o);
@@ -52,11 +56,15 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
           for (auto& p : ref->parameters()) p.requires_grad_(false);
         }
         auto x = torch::randn({37, 23}) * 2;
-        const auto w = torch::randn({37, 3});
+        const auto w = torch::randn({37, c.output});
         auto xf = x.clone().requires_grad_(x_grad), xr = x.clone().requires_grad_(x_grad);
         for (int pass = 0; pass < 2; ++pass) {  // the second pass accumulates into .grad
           const auto yf = fused->forward(xf), yr = ref->forward_reference(xr);
           ASSERT_TRUE(torch::equal(yf, yr));
+          {  // Without gradients the layers activate in place: the same values.
+            torch::NoGradGuard no_grad;
+            ASSERT_TRUE(torch::equal(fused->forward(x), yr));
+          }
           (yf * w).sum().backward();
           (yr * w).sum().backward();
         }
@@ -75,7 +83,7 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
       }
     }
   }
-  EXPECT_EQ(cases, 12);
+  EXPECT_EQ(cases, 18);
   // Second order (as MRN's meta step needs): d/dx of |∂y/∂x|² through both paths.
   torch::manual_seed(3);
   Mlp fused(MlpOptions{.input = 5, .output = 1, .hidden = 16, .depth = 2,
