@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 # One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
 # run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
 export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-export PIN_COMMIT=cfdd2f8d2d0c5adeb8497002286ffa74797b9c3d
+export PIN_COMMIT=5ef807910972a41b3eaa6378c9cb95002f693806
 export ROOT=results/baselines/runs TAG=baselines STEPS=100000
 mkdir -p "$ROOT"
 exec 9> results/baselines/.driver.lock

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 # One BLAS kernel on every machine these sessions run on (docs/architecture.md, "Reproducibility").
 export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-PIN_COMMIT=cfdd2f8d2d0c5adeb8497002286ffa74797b9c3d
+PIN_COMMIT=5ef807910972a41b3eaa6378c9cb95002f693806
 out=results/offline/sweep
 root=$out/runs
 data=results/offline/data/hopper-medium-replay-seer.hdf5
