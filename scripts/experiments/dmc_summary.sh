@@ -25,5 +25,13 @@ if [ -d results/dmc/eta ]; then
   ./build/seer report results/dmc/eta/eta0 results/dmc/eta/eta0.1 \
     $runs/dmc-cheetah-run/pebble/seed{1,2,3} --finished-at 100000 --by seer.eta \
     --out $out/eta_pebble.md > /dev/null
+  # Issue 18: η = 0.1 (the continuous presets' default) against PEBBLE and against η = 0, both
+  # tasks, 5 seeds each (PLAN.md's protocol; results/dmc/eta/eta0 and eta0.1).
+  ./build/seer report results/dmc/eta/eta0 results/dmc/eta/eta0.1 \
+    $runs/dmc-cheetah-run/pebble $runs/dmc-walker-walk/pebble --finished-at 100000 --by seer.eta \
+    --out $out/eta01.md > /dev/null
+  ./build/seer plot results/dmc/eta/eta0 results/dmc/eta/eta0.1 \
+    $runs/dmc-cheetah-run/pebble $runs/dmc-walker-walk/pebble --finished-at 100000 --by seer.eta \
+    --out $out/eta01.png > /dev/null
 fi
 echo "wrote the tables and plots under $out/"
