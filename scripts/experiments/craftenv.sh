@@ -14,6 +14,8 @@ export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"
 exec 9> results/craftenv/.driver.lock
 flock -n 9 || { echo "craftenv.sh: another driver is running" >&2; exit 1; }
+# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
+bash scripts/experiments/keeper.sh restore
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-craftenv)
 export BIN
 

@@ -17,6 +17,8 @@ phase=${PHASE:-all}
 mkdir -p results/dmc
 exec 9> results/dmc/.driver.lock
 flock -n 9 || { echo "dmc.sh: another driver is running (results/dmc/.driver.lock)" >&2; exit 1; }
+# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
+bash scripts/experiments/keeper.sh restore
 jobs=()
 main_seed() {
   for task in dmc-cheetah-run dmc-walker-walk; do

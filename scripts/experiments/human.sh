@@ -16,6 +16,8 @@ export ROOT=results/human/runs TAG=human STEPS=100000
 mkdir -p "$ROOT"
 exec 9> results/human/.driver.lock
 flock -n 9 || { echo "human.sh: another driver is running" >&2; exit 1; }
+# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
+bash scripts/experiments/keeper.sh restore
 BIN=$(PIN_TARGETS="seer seer_standin_labeller" bash scripts/experiments/pin_build.sh \
       "$PIN_COMMIT" build-human)
 export BIN

@@ -3,7 +3,7 @@
 # checkpoints are ignored by git, so without this a run that spans sessions starts again from
 # step 0 even when the machine itself is kept for the next session.
 #
-# keeper.sh restore  — for each run kept in $SEER_KEEP (default /var/lib/seer-keep) whose
+# keeper.sh restore  — (each driver runs this at its start) for each run kept in $SEER_KEEP (default /var/lib/seer-keep) whose
 #                      work-tree folder has no checkpoints/LATEST and is not committed as
 #                      finished, put the kept folder back (the drivers then --resume it).
 # keeper.sh watch    — restore once, then every KEEP_EVERY seconds (default 300) mirror every
@@ -71,12 +71,17 @@ mirror() {
   done < <(find results -name '*.hdf5' 2> /dev/null)
 }
 
+# One restore or mirror pass at a time: every driver runs `keeper.sh restore` at its start,
+# before it decides which runs to resume, and the watcher mirrors beside them.
+locked() { flock "$keep/.lock" "$@"; }
+export -f restore mirror
+export keep
 case ${1:-watch} in
-  restore) restore ;;
+  restore) locked bash -c restore ;;
   watch)
-    restore
+    locked bash -c restore
     while true; do
-      mirror
+      locked bash -c mirror
       sleep "${KEEP_EVERY:-300}"
     done
     ;;

@@ -13,6 +13,8 @@ export ROOT=results/learning-unchanged/runs TAG=learning-unchanged
 mkdir -p "$ROOT"
 exec 9> results/learning-unchanged/.driver.lock
 flock -n 9 || { echo "learning_unchanged.sh: another driver is running" >&2; exit 1; }
+# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
+bash scripts/experiments/keeper.sh restore
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-learning-unchanged)
 export BIN
 jobs=()

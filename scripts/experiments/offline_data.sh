@@ -27,6 +27,8 @@ pin=build-offline-data
 mkdir -p "$root"
 exec 9> "$root/.driver.lock"
 flock -n 9 || { echo "offline_data.sh: another driver is running" >&2; exit 1; }
+# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
+bash scripts/experiments/keeper.sh restore
 seer=$(bash scripts/experiments/pin_build.sh "$COMMIT" "$pin")
 # The pinned commit's presets, wherever the program was built (a copy of another pinned folder of
 # the same commit keeps its compiled-in path).
