@@ -129,6 +129,7 @@ TEST(Runtime, ThreadsGoToLargeProductsOnly) {
   const std::string banner = RuntimeBanner();
   EXPECT_NE(banner.find("BLAS:"), std::string::npos);
   EXPECT_NE(banner.find("threads: 1 (torch 1"), std::string::npos);
+  EXPECT_NE(banner.find("oneDNN ISA: "), std::string::npos);
 }
 
 // The MLP's hidden layers (512 wide, batch 512) on two threads

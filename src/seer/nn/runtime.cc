@@ -98,6 +98,10 @@ std::string RuntimeBanner() {
                   std::to_string(omp_get_max_threads());
   if (get_threads) s += ", OpenBLAS " + std::to_string(get_threads());
   s += ")";
+  // oneDNN (libtorch's convolutions) picks its kernels by CPU: AVX-512 machines get other last
+  // bits than AVX2 ones unless ONEDNN_MAX_CPU_ISA caps it (the experiment drivers set AVX2).
+  const char* isa = std::getenv("ONEDNN_MAX_CPU_ISA");
+  s += std::string(" | oneDNN ISA: ") + (isa && *isa ? isa : "the CPU's best");
   if (b.is_openblas && b.parallel == "pthreads") {
     s += " | warning: pthread OpenBLAS spins against torch's OpenMP pool with threads > 1; "
          "scripts/setup.sh selects the OpenMP build";

@@ -28,9 +28,15 @@ if(SEER_BUILD_TESTS)
   add_executable(reproduce_test reproduce_test.cc)
   target_link_libraries(reproduce_test PRIVATE seer_train seer_test_main GTest::gtest)
   target_precompile_headers(reproduce_test REUSE_FROM seer_torch_pch)
-  gtest_discover_tests(reproduce_test DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT
-                                  "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_CORETYPE=Haswell")
+  # One ctest test per replayed run, added by name: gtest_discover_tests passes each element of
+  # an ENVIRONMENT list as a separate property argument, so only the first variable was set.
+  # OPENBLAS_CORETYPE is read when OpenBLAS loads and ONEDNN_MAX_CPU_ISA at the first
+  # convolution, so both must come from the environment, not from the test's own code.
+  foreach(case MainJobSeerRunToThirtyThousandSteps MainJobWithFiftyRoomsToThirtyThousandSteps)
+    add_test(NAME Reproduce.${case} COMMAND reproduce_test --gtest_filter=Reproduce.${case})
+    set_tests_properties(Reproduce.${case} PROPERTIES ENVIRONMENT
+      "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_CORETYPE=Haswell;ONEDNN_MAX_CPU_ISA=AVX2")
+  endforeach()
 endif()
 include(entropy.cmake)
 

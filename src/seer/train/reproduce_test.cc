@@ -2,8 +2,11 @@
 // each run's own config.yaml (train.steps kept, so every schedule is the run's), stopped at a
 // step; every column the committed eval.csv has must equal today's at each evaluation up to it.
 // The committed runs used OpenBLAS's Haswell kernel (their log.txt); ctest sets
-// OPENBLAS_CORETYPE=Haswell so that the GEMMs match on any AVX2 machine (docs/architecture.md,
-// "Reproducibility"). A failure means today's code computes other numbers than the commit that
+// OPENBLAS_CORETYPE=Haswell so that the GEMMs match on any AVX2 machine, and
+// ONEDNN_MAX_CPU_ISA=AVX2 so that the Sokoban network's convolution does too: on an AVX-512 CPU
+// (session 15's AMD EPYC) oneDNN's own kernels give other last bits, and these runs diverge by
+// step 10,000 (docs/architecture.md, "Reproducibility"). Each TEST here is registered with ctest
+// by name in CMakeLists.txt, which sets those variables: add a new one there too. A failure means today's code computes other numbers than the commit that
 // made the run: say why in the commit that changes them, and rerun what compares against it.
 #include <gtest/gtest.h>
 
