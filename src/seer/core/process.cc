@@ -2,6 +2,8 @@
 
 #include <malloc.h>
 
+#include <cstdlib>
+
 namespace seer {
 
 void ConfigureProcess() {
@@ -10,6 +12,7 @@ void ConfigureProcess() {
   done = true;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  setenv("ONEDNN_MAX_CPU_ISA", "AVX2", /*overwrite=*/0);
 }
 
 }  // namespace seer
