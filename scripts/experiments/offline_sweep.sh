@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # results/offline/sweep/PLAN.md (issue 19): offline SEER's η, then β_awr, then β on
-# hopper-medium-replay-seer, seed 1, 50k updates per run (PLAN.md change 2), one factor at a time; each stage's
+# hopper-medium-replay-seer, seed 1, 40k updates per run (PLAN.md change 2), one factor at a time; each stage's
 # choice by the plan's rule, written to choice.csv, and the next stage run at it. A program pinned
 # at a recorded commit (pin_build.sh into build-offline-sweep/), nice 10, 1 thread, resumable
 # (a stopped run continues from its checkpoint), each finished run committed at once. Waits for
@@ -17,7 +17,7 @@ out=results/offline/sweep
 root=$out/runs
 data=results/offline/data/hopper-medium-replay-seer.hdf5
 labels=$out/hopper-medium-replay-seer.s1.labels
-steps=50000
+steps=40000
 mkdir -p "$root"
 exec 9> "$out/.driver.lock"
 flock -n 9 || { echo "offline_sweep.sh: another driver is running" >&2; exit 1; }
@@ -53,7 +53,7 @@ run() {  # name eta beta_awr beta
   else
     rm -rf "$dir"
     args=(preset=hopper-medium-replay method=seer dataset="$data" labels="$labels" seed=1
-          threads=1 train.steps=$steps train.eval_every=5000 train.checkpoint_keep=2
+          threads=1 train.steps=$steps train.eval_every=4000 train.checkpoint_keep=2
           train.progress_seconds=600 runs_dir="$root/$name" name=seed1
           offline_seer.eta="$2" iql.temperature="$3" offline_seer.beta="$4")
   fi
