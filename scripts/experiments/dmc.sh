@@ -89,6 +89,11 @@ run_one() {
       runs_dir="$root" name="seed$seed" >> "$root/driver.log" 2>&1
   fi
   echo "$(date -u +%FT%TZ) done $task $method $seed eta=$eta" >> "$root/driver.log"
+  # A finished run's raw outputs are committed at once (checkpoints are ignored by git).
+  if tail -n 1 "$dir/eval.csv" 2> /dev/null | grep -q "^$steps,"; then
+    source scripts/experiments/lib_runs.sh
+    commit_paths "$root/driver.log" "dmc ($root): finished $task $method seed$seed" "$dir"
+  fi
 }
 export -f run_one
 export steps common bin
