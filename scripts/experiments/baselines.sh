@@ -7,12 +7,7 @@
 # by side (default 1). Restart it at the start of every session.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
-# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
-export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-# And oneDNN (libtorch's convolutions: the Sokoban and CraftEnv networks) kept to its AVX2
-# kernels: on an AVX-512 machine it takes others, whose results differ in the last bits.
-export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+source scripts/experiments/lib_env.sh
 export PIN_COMMIT=5ef807910972a41b3eaa6378c9cb95002f693806
 export ROOT=results/baselines/runs TAG=baselines STEPS=100000
 mkdir -p "$ROOT"

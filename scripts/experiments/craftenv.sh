@@ -6,12 +6,7 @@
 # (see lib_runs.sh). Restart it at the start of every session. Only one driver runs at a time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
-# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
-export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-# And oneDNN (libtorch's convolutions: the Sokoban and CraftEnv networks) kept to its AVX2
-# kernels: on an AVX-512 machine it takes others, whose results differ in the last bits.
-export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+source scripts/experiments/lib_env.sh
 export PIN_COMMIT=ba6da47322632a078472251bdad9423c96272e20
 export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"

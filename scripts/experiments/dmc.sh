@@ -8,12 +8,7 @@
 # Do not start a second driver while one runs: two processes would share a run directory.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
-# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
-export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-# And oneDNN (libtorch's convolutions: the Sokoban and CraftEnv networks) kept to its AVX2
-# kernels: on an AVX-512 machine it takes others, whose results differ in the last bits.
-export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+source scripts/experiments/lib_env.sh
 steps=100000
 common="threads=1 train.steps=$steps train.checkpoint_keep=2 pref.feedback_every=8000 train.progress_seconds=600"
 phase=${PHASE:-all}

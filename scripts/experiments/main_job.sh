@@ -11,11 +11,7 @@
 # main job's 10-room evaluation (runs/ and runs-1d170a2/).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-# One BLAS kernel on every machine (docs/architecture.md, "Reproducibility").
-export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-# And oneDNN (libtorch's convolutions: the Sokoban and CraftEnv networks) kept to its AVX2
-# kernels: on an AVX-512 machine it takes others, whose results differ in the last bits.
-export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+source scripts/experiments/lib_env.sh
 root=${ROOT:-results/main-job/runs}
 times=$(dirname "$root")/times$(basename "$root" | sed 's/^runs//').csv
 steps=300000

@@ -7,11 +7,7 @@
 # nothing: without the dataset (offline_data.sh makes it) it says so and stops.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-# One BLAS kernel on every machine these sessions run on (docs/architecture.md, "Reproducibility").
-export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-# And oneDNN (libtorch's convolutions: the Sokoban and CraftEnv networks) kept to its AVX2
-# kernels: on an AVX-512 machine it takes others, whose results differ in the last bits.
-export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+source scripts/experiments/lib_env.sh
 PIN_COMMIT=5ef807910972a41b3eaa6378c9cb95002f693806
 out=results/offline/sweep
 root=$out/runs

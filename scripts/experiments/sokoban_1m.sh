@@ -13,12 +13,7 @@
 # restrict the set; JOBS sets the runs side by side (default 2). Only one driver runs at a time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-# One BLAS kernel on every machine these sessions run on (Intel "Haswell" and AMD "Zen"), so a
-# run resumed on the other kind stays bit-identical (docs/architecture.md, "Reproducibility").
-export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
-# And oneDNN (libtorch's convolutions: the Sokoban and CraftEnv networks) kept to its AVX2
-# kernels: on an AVX-512 machine it takes others, whose results differ in the last bits.
-export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+source scripts/experiments/lib_env.sh
 COMMIT=b45a4c5d7334c216043ed459b9a417bbedd9ca28
 root=results/sokoban-1m/runs
 pin=build-sokoban-1m
