@@ -184,10 +184,4 @@ torch::Tensor IplAgent::PairLogits(const PreferenceBatch& pref) {
   return r[1].sum(1) - r[0].sum(1);
 }
 
-torch::Tensor IplAgent::Q(const torch::Tensor& obs, const torch::Tensor& act) {
-  torch::NoGradGuard ng;
-  const auto [q1, q2] = critic_->forward(obs, act);
-  return torch::min(q1, q2);
-}
-
 }  // namespace seer

@@ -68,8 +68,6 @@ class IplAgent : public IqlAgent {
                               const torch::Tensor& next_obs, const torch::Tensor& not_done);
   // The members' mean logit Σ_t r(σ2_t) − Σ_t r(σ1_t) of each pair [P], without gradient.
   torch::Tensor PairLogits(const PreferenceBatch& pref);
-  // min_j Q_j(s, a) of the online critic, without gradient.
-  torch::Tensor Q(const torch::Tensor& obs, const torch::Tensor& act);
 
  private:
   // Both members' implied rewards [2, N] for N transitions, V(s′) without gradient.

@@ -152,6 +152,12 @@ torch::Tensor IqlAgent::log_std() const {
   return actor_->LogStd(config_.log_std_min, config_.log_std_max).clone();
 }
 
+torch::Tensor IqlAgent::Q(const torch::Tensor& obs, const torch::Tensor& act) {
+  torch::NoGradGuard ng;
+  const auto [q1, q2] = critic_->forward(obs, act);
+  return torch::min(q1, q2);
+}
+
 void IqlAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {
   ar.Put(prefix + "nets",
          SaveModules({{"actor", actor_.ptr().get()}, {"value", value_.ptr().get()},

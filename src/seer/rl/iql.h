@@ -82,6 +82,8 @@ class IqlAgent : public Agent {
   int64_t updates() const { return updates_; }
   // π's log σ clipped as the update uses it: [A], without gradient.
   torch::Tensor log_std() const;
+  // min_j Q_j(s, a) of the online critic [B], without gradient (the value-accuracy report's Q_θ).
+  torch::Tensor Q(const torch::Tensor& obs, const torch::Tensor& act);
 
  protected:
   // Learners on IQL's networks (IPL, rl/ipl.h) share them, Act, Save and Load.

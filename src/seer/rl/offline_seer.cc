@@ -125,6 +125,15 @@ UpdateStats OfflineSeerAgent::Update(const ReplayBatch& b) {
   return s;
 }
 
+torch::Tensor OfflineSeerAgent::QTheta(const torch::Tensor& obs, const torch::Tensor& act) {
+  return iql_.Q(obs, act);
+}
+
+torch::Tensor OfflineSeerAgent::QXi(const torch::Tensor& obs, const torch::Tensor& act) {
+  torch::NoGradGuard ng;
+  return q_xi_->Q(obs, act);
+}
+
 void OfflineSeerAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {
   iql_.Save(ar, prefix + "iql/");
   q_xi_->Save(ar, prefix + "q_xi/");

@@ -72,6 +72,10 @@ class OfflineSeerAgent : public Agent {
   void Load(const ArchiveReader& archive, const std::string& prefix) override;
 
   int64_t updates() const { return iql_.updates(); }
+  // The backbone's min_j Q_j(s, a) and Q_ξ(s, a), each [B], without gradient (the
+  // value-accuracy report's Q_θ and Q_ξ).
+  torch::Tensor QTheta(const torch::Tensor& obs, const torch::Tensor& act);
+  torch::Tensor QXi(const torch::Tensor& obs, const torch::Tensor& act);
 
  private:
   OfflineSeerConfig config_;

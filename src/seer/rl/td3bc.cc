@@ -54,8 +54,10 @@ Td3BcAgent::Td3BcAgent(const StepLayout& layout, Td3BcConfig config, Rng& rng)
       << "TD3+BC needs a continuous action space";
   SEER_CHECK(config_.policy_delay > 0) << "TD3+BC: policy_delay must be positive";
   // PyTorch's default initialisation, as the reference code has (π, then Q_1 and Q_2).
-  const MlpOptions o{.input = layout_.obs_size, .output = layout_.act_size,
-                     .hidden = config_.hidden, .depth = config_.depth,
+  const MlpOptions o{.input = layout_.obs_size,
+                     .output = layout_.act_size,
+                     .hidden = config_.hidden,
+                     .depth = config_.depth,
                      .output_activation = Activation::kTanh};
   actor_ = Mlp(o);
   actor_target_ = Mlp(o);
@@ -67,8 +69,8 @@ Td3BcAgent::Td3BcAgent(const StepLayout& layout, Td3BcConfig config, Rng& rng)
   HardUpdate(*critic_target_, *critic_);
   for (auto& p : actor_target_->parameters()) p.requires_grad_(false);
   for (auto& p : critic_target_->parameters()) p.requires_grad_(false);
-  actor_opt_ = MakeOptimizer(actor_->parameters(), config_.actor_lr, 0.9, 0.999,
-                             OptimizerKind::kAdam, 0.0);
+  actor_opt_ =
+      MakeOptimizer(actor_->parameters(), config_.actor_lr, 0.9, 0.999, OptimizerKind::kAdam, 0.0);
   critic_opt_ = MakeOptimizer(critic_->parameters(), config_.critic_lr, 0.9, 0.999,
                               OptimizerKind::kAdam, 0.0);
   noise_rng_ = Rng(rng.Next());
@@ -94,6 +96,19 @@ Action Td3BcAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
   const float* p = pi.data_ptr<float>();
   for (int64_t i = 0; i < layout_.act_size; ++i) act_buf_[i] = p[i];
   return Action::Continuous(act_buf_);
+}
+
+torch::Tensor Td3BcAgent::Q(const torch::Tensor& obs, const torch::Tensor& act) {
+  torch::NoGradGuard ng;
+  torch::Tensor s = obs.to(torch::kFloat32).contiguous().clone();
+  if (!state_mean_.empty()) {
+    float* x = s.data_ptr<float>();
+    const int dim = static_cast<int>(layout_.obs_size);
+    for (int64_t i = 0; i < s.size(0); ++i)
+      NormalizeState(x + i * dim, dim, state_mean_, state_denom_);
+  }
+  const auto [q1, q2] = critic_->forward(s, act);
+  return torch::min(q1, q2);
 }
 
 UpdateStats Td3BcAgent::Update(const ReplayBatch& b) {
@@ -141,8 +156,10 @@ UpdateStats Td3BcAgent::Update(const ReplayBatch& b) {
 
 void Td3BcAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {
   ar.Put(prefix + "nets",
-         SaveModules({{"actor", actor_.ptr().get()}, {"actor_target", actor_target_.ptr().get()},
-                      {"critic", critic_.ptr().get()}, {"critic_target", critic_target_.ptr().get()}},
+         SaveModules({{"actor", actor_.ptr().get()},
+                      {"actor_target", actor_target_.ptr().get()},
+                      {"critic", critic_.ptr().get()},
+                      {"critic_target", critic_target_.ptr().get()}},
                      {{"actor_opt", actor_opt_.get()}, {"critic_opt", critic_opt_.get()}}));
   ByteWriter w;
   w.Put(updates_);
@@ -154,8 +171,10 @@ void Td3BcAgent::Save(ArchiveWriter& ar, const std::string& prefix) const {
 
 void Td3BcAgent::Load(const ArchiveReader& ar, const std::string& prefix) {
   LoadModules(ar.Get(prefix + "nets"), "TD3+BC agent",
-              {{"actor", actor_.ptr().get()}, {"actor_target", actor_target_.ptr().get()},
-               {"critic", critic_.ptr().get()}, {"critic_target", critic_target_.ptr().get()}},
+              {{"actor", actor_.ptr().get()},
+               {"actor_target", actor_target_.ptr().get()},
+               {"critic", critic_.ptr().get()},
+               {"critic_target", critic_target_.ptr().get()}},
               {{"actor_opt", actor_opt_.get()}, {"critic_opt", critic_opt_.get()}});
   // libtorch 1.13 does not restore learning rates.
   SetLearningRate(*actor_opt_, config_.actor_lr, OptimizerKind::kAdam);

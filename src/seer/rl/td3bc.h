@@ -55,6 +55,9 @@ class Td3BcAgent : public Agent {
   void Save(ArchiveWriter& archive, const std::string& prefix) const override;
   void Load(const ArchiveReader& archive, const std::string& prefix) override;
   int64_t updates() const { return updates_; }
+  // min(Q_1, Q_2)(s, a) [B] of raw (unnormalised) observations [B, S], the state normalisation
+  // applied as Act applies it, without gradient (the value-accuracy report's Q_θ).
+  torch::Tensor Q(const torch::Tensor& obs, const torch::Tensor& act);
 
  private:
   StepLayout layout_;

@@ -1,5 +1,6 @@
 #include "seer/train/offline_trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,8 +20,8 @@
 #include "seer/envs/mujoco/gym_mujoco.h"
 #include "seer/envs/registry.h"
 #include "seer/report/report.h"
-#include "seer/rl/iql.h"
 #include "seer/rl/ipl.h"
+#include "seer/rl/iql.h"
 #include "seer/rl/offline_seer.h"
 #include "seer/rl/td3bc.h"
 #include "seer/train/offline_data.h"
@@ -36,6 +37,15 @@ namespace {
 const std::vector<std::string> kEvalColumns = {"step", "true_episode_reward", "d4rl_score",
                                                "success_rate"};
 const std::vector<std::string> kTrainColumns = {"step", "samples", "epochs"};
+// values.csv (OfflineValueStates): Q_θ and (seer) Q_ξ against the MC return of the method's reward.
+const std::vector<std::string> kValueColumns = {"step",
+                                                "states",
+                                                "episodes_terminated",
+                                                "mc_return",
+                                                "q_theta",
+                                                "q_theta_relative_bias",
+                                                "q_xi",
+                                                "q_xi_relative_bias"};
 
 // As the online trainer: the evaluation stream depends only on (seed, step).
 Rng OfflineEvalRng(int64_t seed, int64_t step) {
@@ -75,8 +85,10 @@ void CheckLabelsKey(const OfflineConfig& c) {
   // Only TD3+BC's actor normalises the states it acts on; any other learner would train on
   // normalised states and act on raw ones.
   if (c.data.normalize_states && c.method != "td3bc") {
-    throw Error("config key 'data.normalize_states': only method td3bc normalises the states it "
-                "acts on, not '" + c.method + "'");
+    throw Error(
+        "config key 'data.normalize_states': only method td3bc normalises the states it "
+        "acts on, not '" +
+        c.method + "'");
   }
 }
 
@@ -85,9 +97,10 @@ void CheckLabelsKey(const OfflineConfig& c) {
 void CheckBudget(const OfflineConfig& c, const data::OfflineLabels& labels) {
   const auto n = static_cast<int64_t>(labels.pairs.size());
   if (c.reward.queries > n) {
-    throw Error("config key 'reward.queries': a budget of " + std::to_string(c.reward.queries) +
-                " labels, but " + c.labels + " holds " + std::to_string(n) +
-                " labelled pairs (make more with seer dataset labels --pairs, or lower the budget)");
+    throw Error(
+        "config key 'reward.queries': a budget of " + std::to_string(c.reward.queries) +
+        " labels, but " + c.labels + " holds " + std::to_string(n) +
+        " labelled pairs (make more with seer dataset labels --pairs, or lower the budget)");
   }
 }
 
@@ -163,6 +176,10 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("train.progress_seconds", &c.train.progress_seconds,
         "seconds between progress lines when not on a terminal")
       .Range(0.1, 86400);
+  b.Add("train.value_tail", &c.train.value_tail,
+        "values.csv: last steps of an episode cut by the time limit left out of the value "
+        "accuracy (its Monte-Carlo return's missing tail weighs at most gamma^value_tail)")
+      .Range(0, 1.0e9);
   b.Add("score.expert_return", &c.score.expert_return,
         "seer's own expert's mean return (dataset make's final actor save) for eval.csv's "
         "own_score = 100 (G - G_random) / (G_expert - G_random); 0: none")
@@ -200,13 +217,11 @@ void Bind(ConfigBinder& b, OfflineConfig& c) {
   b.Add("td3bc.critic_lr", &c.td3bc.critic_lr, "TD3+BC critic learning rate").Range(0, 1);
   b.Add("td3bc.gamma", &c.td3bc.gamma, "TD3+BC discount").Range(0, 1);
   b.Add("td3bc.tau", &c.td3bc.tau, "TD3+BC Polyak rate").Range(0, 1);
-  b.Add("td3bc.policy_noise", &c.td3bc.policy_noise, "TD3+BC target smoothing sigma")
-      .Range(0, 10);
+  b.Add("td3bc.policy_noise", &c.td3bc.policy_noise, "TD3+BC target smoothing sigma").Range(0, 10);
   b.Add("td3bc.noise_clip", &c.td3bc.noise_clip, "TD3+BC smoothing noise clip").Range(0, 10);
   b.Add("td3bc.policy_delay", &c.td3bc.policy_delay, "TD3+BC critic updates per actor update")
       .Range(1, 1e6);
-  b.Add("td3bc.alpha", &c.td3bc.alpha, "TD3+BC alpha of lambda = alpha / mean|Q|")
-      .Range(0, 1e6);
+  b.Add("td3bc.alpha", &c.td3bc.alpha, "TD3+BC alpha of lambda = alpha / mean|Q|").Range(0, 1e6);
   b.Add("reward.members", &c.reward.members, "reward model: ensemble members").Range(1, 100);
   b.Add("reward.hidden", &c.reward.hidden, "reward model: hidden width").Range(1, 1e6);
   b.Add("reward.depth", &c.reward.depth, "reward model: hidden layers").Range(1, 100);
@@ -297,7 +312,8 @@ OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
     const fs::path file = fs::path(config_dir) / "offline" / "dataset" / (dataset_preset + ".yaml");
     if (!fs::exists(file)) {
       std::string known;
-      for (const auto& n : OfflineDatasetPresets(config_dir)) known += (known.empty() ? "" : ", ") + n;
+      for (const auto& n : OfflineDatasetPresets(config_dir))
+        known += (known.empty() ? "" : ", ") + n;
       throw Error("config key 'preset': no dataset preset '" + dataset_preset + "' (" +
                   (known.empty() ? std::string("none in ") + file.parent_path().string() : known) +
                   ")");
@@ -305,7 +321,8 @@ OfflineConfig ComposeOfflineConfig(const std::string& config_dir,
     b.ApplyYamlFile(file.string());
   }
   for (const auto& arg : overrides) b.ApplyOverride(arg);
-  if (c.method != method) throw Error("presets may not change 'method'; choose it on the command line");
+  if (c.method != method)
+    throw Error("presets may not change 'method'; choose it on the command line");
   if (c.preset != dataset_preset) {
     throw Error("presets may not change 'preset'; choose it on the command line");
   }
@@ -374,7 +391,7 @@ struct OfflineTrainer::Parts {
   std::string ipl_summary;
   // The uniform random policy's return (Start; recomputed on resume when needed).
   std::optional<double> random_return;
-  CsvWriter eval_csv, train_csv, updates_csv;
+  CsvWriter eval_csv, train_csv, updates_csv, values_csv;
   std::map<std::string, double> update_sums;
   std::map<std::string, int64_t> update_counts;
   std::vector<std::string> update_columns;
@@ -384,8 +401,8 @@ struct OfflineTrainer::Parts {
 namespace {
 
 // The env and the learner of a config (no dataset); throws naming the key on a discrete task.
-void BuildLearner(const OfflineConfig& config, StepLayout* layout,
-                  std::unique_ptr<Env>* env, std::unique_ptr<Agent>* agent,
+void BuildLearner(const OfflineConfig& config, StepLayout* layout, std::unique_ptr<Env>* env,
+                  std::unique_ptr<Agent>* agent,
                   std::function<UpdateStats(const ReplayBatch&)>* update) {
   *env = MakeEnv(config.task);
   const EnvSpec& spec = (*env)->spec();
@@ -405,7 +422,7 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
     };
     *agent = std::move(a);
   } else if (config.method == "iql" || config.method == "mr" || config.method == "pt" ||
-      config.method == "lstm") {
+             config.method == "lstm") {
     auto a = std::make_unique<IqlAgent>(*layout, iql, init);
     IqlAgent* p = a.get();
     *update = [p](const ReplayBatch& b) { return p->Update(b); };
@@ -428,9 +445,9 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout,
   }
 }
 
-OfflineEval EvaluatePolicy(Env& env, Agent& agent, const std::string& task, int episodes,
-                           Rng& rng) {
-  const EvalResult r = Evaluate(env, agent, episodes, rng);
+OfflineEval EvaluatePolicy(Env& env, Agent& agent, const std::string& task, int episodes, Rng& rng,
+                           EvalTrace* trace = nullptr) {
+  const EvalResult r = Evaluate(env, agent, episodes, rng, trace);
   return OfflineEval{r.mean_return, r.success_rate, D4rlScore(task, r.mean_return)};
 }
 
@@ -510,7 +527,8 @@ void OfflineTrainer::PrepareData() {
     throw Error("dataset '" + config_.dataset + "': " + e.what());
   }
   p.view.reset();
-  if (auto* td3bc = dynamic_cast<Td3BcAgent*>(p.agent.get()); td3bc && config_.data.normalize_states) {
+  if (auto* td3bc = dynamic_cast<Td3BcAgent*>(p.agent.get());
+      td3bc && config_.data.normalize_states) {
     td3bc->SetStateNormalization(p.data->state_mean(), p.data->state_denom());
   }
 }
@@ -547,8 +565,8 @@ void OfflineTrainer::PrepareIpl(const data::OfflineLabels& labels) {
                 "ipl: %zu labelled pairs (%ld equal), %ld for training, %ld held out for the "
                 "accuracy; per update %ld pairs, windows of %ld of their %ld steps",
                 pairs.size(), equal, p.pairs->size(),
-                p.heldout_pairs ? p.heldout_pairs->size() : int64_t{0},
-                config_.ipl.feedback_pairs, config_.ipl.feedback_steps, labels.segment);
+                p.heldout_pairs ? p.heldout_pairs->size() : int64_t{0}, config_.ipl.feedback_pairs,
+                config_.ipl.feedback_steps, labels.segment);
   p.ipl_summary = buf;
 }
 
@@ -587,9 +605,8 @@ void OfflineTrainer::Start(RunDir run_dir, const std::string& resolved_yaml) {
   p.random_return = r.mean_return;
   WriteFileAtomic(run_dir_->File(kRandomBaselineFile),
                   "episodes,true_episode_reward,d4rl_score,success_rate\n" +
-                      std::to_string(config_.train.eval_episodes) + "," +
-                      CsvNumber(r.mean_return) + "," + CsvNumber(r.d4rl_score) + "," +
-                      CsvNumber(r.success_rate) + "\n");
+                      std::to_string(config_.train.eval_episodes) + "," + CsvNumber(r.mean_return) +
+                      "," + CsvNumber(r.d4rl_score) + "," + CsvNumber(r.success_rate) + "\n");
   char buf[200];
   std::snprintf(buf, sizeof(buf),
                 "a uniform random policy on the %d held-out episodes: return %.3f, D4RL score %.2f",
@@ -602,6 +619,10 @@ void OfflineTrainer::Start(RunDir run_dir, const std::string& resolved_yaml) {
 void OfflineTrainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   parts_->eval_csv.Open(run_dir_->File("eval.csv"), EvalColumns(config_), keep_through_step);
   parts_->train_csv.Open(run_dir_->File("train.csv"), kTrainColumns, keep_through_step);
+  // (A run resumed from before values.csv existed starts a new one.)
+  const bool values_exist = fs::exists(run_dir_->File("values.csv"));
+  parts_->values_csv.Open(run_dir_->File("values.csv"), kValueColumns,
+                          values_exist ? keep_through_step : std::nullopt);
 }
 
 void OfflineTrainer::Say(const std::string& line) {
@@ -614,8 +635,10 @@ void OfflineTrainer::Say(const std::string& line) {
 void OfflineTrainer::EvaluateNow() {
   Parts& p = *parts_;
   Rng rng = OfflineEvalRng(config_.seed, step_);
+  EvalTrace trace;
   OfflineEval e =
-      EvaluatePolicy(*p.eval_env, *p.agent, config_.task, config_.train.eval_episodes, rng);
+      EvaluatePolicy(*p.eval_env, *p.agent, config_.task, config_.train.eval_episodes, rng, &trace);
+  ValueAccuracy(trace);
   std::vector<double> row = {static_cast<double>(step_), e.mean_return, e.d4rl_score,
                              e.success_rate};
   if (config_.score.expert_return != 0) {
@@ -637,6 +660,109 @@ void OfflineTrainer::EvaluateNow() {
     line += buf;
   }
   Say(line);
+}
+
+std::vector<int64_t> OfflineValueStates(const std::vector<uint8_t>& episode_end,
+                                        const std::vector<uint8_t>& terminated, int64_t tail) {
+  SEER_CHECK(episode_end.size() == terminated.size()) << "one flag of each kind per step";
+  std::vector<int64_t> keep;
+  int64_t begin = 0;
+  const auto n = static_cast<int64_t>(episode_end.size());
+  for (int64_t t = 0; t < n; ++t) {
+    if (!episode_end[t] && t + 1 < n) continue;
+    // [begin, t]: one episode (an unfinished last one counts as cut).
+    const int64_t end = terminated[t] && episode_end[t] ? t + 1 : t + 1 - tail;
+    for (int64_t i = begin; i < end; ++i) keep.push_back(i);
+    begin = t + 1;
+  }
+  return keep;
+}
+
+void OfflineTrainer::ValueAccuracy(const EvalTrace& trace) {
+  // OfflineValueStates' comment has the definition. The evaluation episodes become a view
+  // (one trajectory per episode: a gap in the source rows between them), so the reward models
+  // relabel them as they relabelled the dataset.
+  Parts& p = *parts_;
+  const int64_t n = static_cast<int64_t>(trace.reward.size());
+  const int od = static_cast<int>(p.layout.obs_size), ad = static_cast<int>(p.layout.act_size);
+  SEER_CHECK(p.layout.obs_bytes() == od * static_cast<int64_t>(sizeof(float)))
+      << "offline tasks have float32 vector observations";
+  data::TransitionStore ep;
+  ep.size = n;
+  ep.obs_dim = od;
+  ep.act_dim = ad;
+  ep.values.resize(static_cast<size_t>(n) * ep.stride());
+  ep.source_row.resize(n);
+  const auto* obs = reinterpret_cast<const float*>(trace.obs.data());
+  const auto* final_obs = reinterpret_cast<const float*>(trace.final_obs.data());
+  int64_t episode = 0;
+  for (int64_t t = 0; t < n; ++t) {
+    float* row = ep.values.data() + t * ep.stride();
+    std::copy_n(obs + t * od, od, row);
+    std::copy_n(trace.action_values.data() + t * ad, ad, row + ep.action_offset());
+    row[ep.reward_offset()] = trace.reward[t];
+    const float* next = trace.episode_end[t] ? final_obs + episode * od : obs + (t + 1) * od;
+    std::copy_n(next, od, row + ep.next_observation_offset());
+    row[ep.done_offset()] = trace.terminated[t] ? 1.0f : 0.0f;
+    ep.source_row[t] = t + episode;
+    episode += trace.episode_end[t];
+  }
+  int64_t terminated = 0;
+  for (int64_t t = 0; t < n; ++t) terminated += trace.episode_end[t] && trace.terminated[t];
+
+  torch::NoGradGuard no_grad;
+  const auto table = torch::from_blob(ep.values.data(), {n, ep.stride()}, torch::kFloat32);
+  const auto s = table.narrow(1, 0, od);
+  const auto a = table.narrow(1, ep.action_offset(), ad);
+  // The reward the critic learns on.
+  std::vector<float> r(n);
+  if (auto* ipl = dynamic_cast<IplAgent*>(p.agent.get())) {
+    const auto implied = ipl->ImpliedReward(s, a, table.narrow(1, ep.next_observation_offset(), od),
+                                            1.0f - table.select(1, ep.done_offset()));
+    std::copy_n(implied.contiguous().data_ptr<float>(), n, r.data());
+  } else {
+    if (p.reward) {
+      r = p.reward->Predict(ep);
+    } else {
+      r = trace.reward;
+    }
+    if (config_.data.normalize_reward) {
+      for (float& x : r) {
+        x = static_cast<float>(x * p.data->reward_factor() + config_.data.reward_shift);
+      }
+    }
+  }
+  const double gamma = config_.method == "td3bc" ? config_.td3bc.gamma : config_.iql.gamma;
+  std::vector<int64_t> ends;
+  for (int64_t t = 0; t < n; ++t) {
+    if (trace.episode_end[t]) ends.push_back(t + 1);
+  }
+  const auto g = SoftMonteCarloReturns(r, std::vector<double>(n, 0.0), ends, gamma, 0.0);
+  const std::vector<int64_t> keep =
+      OfflineValueStates(trace.episode_end, trace.terminated, config_.train.value_tail);
+  const double m = static_cast<double>(keep.size());
+  double mc = NAN, q_theta = NAN, q_xi = NAN;
+  if (!keep.empty()) {
+    const auto index = torch::tensor(keep);
+    const auto ks = s.index_select(0, index), ka = a.index_select(0, index);
+    torch::Tensor q, qx;
+    if (auto* seer = dynamic_cast<OfflineSeerAgent*>(p.agent.get())) {
+      q = seer->QTheta(ks, ka);
+      qx = seer->QXi(ks, ka);
+    } else if (auto* td3bc = dynamic_cast<Td3BcAgent*>(p.agent.get())) {
+      q = td3bc->Q(ks, ka);
+    } else {
+      q = static_cast<IqlAgent*>(p.agent.get())->Q(ks, ka);
+    }
+    mc = 0;
+    for (const int64_t t : keep) mc += g[t];
+    mc /= m;
+    q_theta = q.mean().item<double>();
+    if (qx.defined()) q_xi = qx.mean().item<double>();
+  }
+  const auto bias = [](double q, double g) { return g != 0 ? (q - g) / std::fabs(g) : NAN; };
+  p.values_csv.Write({static_cast<double>(step_), m, static_cast<double>(terminated), mc, q_theta,
+                      bias(q_theta, mc), q_xi, bias(q_xi, mc)});
 }
 
 void OfflineTrainer::WriteUpdateStats() {
@@ -666,8 +792,7 @@ void OfflineTrainer::WriteUpdateStats() {
   std::vector<double> row = {static_cast<double>(step_), static_cast<double>(p.period_updates)};
   for (size_t i = 2; i < p.update_columns.size(); ++i) {
     const auto it = p.update_sums.find(p.update_columns[i]);
-    row.push_back(it == p.update_sums.end() ? NAN
-                                            : it->second / p.update_counts.at(it->first));
+    row.push_back(it == p.update_sums.end() ? NAN : it->second / p.update_counts.at(it->first));
   }
   p.updates_csv.Write(row);
   p.update_sums.clear();
@@ -764,10 +889,11 @@ void OfflineTrainer::LoadCheckpoint(const ArchiveReader& a) {
     const auto fingerprint = d.Get<uint64_t>();
     d.ExpectEnd();
     if (size != p.data->size() || fingerprint != p.data->fingerprint()) {
-      throw Error("--resume: dataset '" + config_.dataset + "' is not the one the run trained on (" +
-                  std::to_string(p.data->size()) + " transitions, fingerprint " +
-                  std::to_string(p.data->fingerprint()) + "; the checkpoint's: " +
-                  std::to_string(size) + ", " + std::to_string(fingerprint) + ")");
+      throw Error("--resume: dataset '" + config_.dataset +
+                  "' is not the one the run trained on (" + std::to_string(p.data->size()) +
+                  " transitions, fingerprint " + std::to_string(p.data->fingerprint()) +
+                  "; the checkpoint's: " + std::to_string(size) + ", " +
+                  std::to_string(fingerprint) + ")");
     }
   }
   p.agent->Load(a, "agent/");
@@ -796,9 +922,9 @@ std::unique_ptr<OfflineTrainer> OfflineTrainer::Resume(RunDir run_dir,
   if (config.train.steps != saved_steps) {
     // Everything loaded: config.yaml now records the extended budget (the next checkpoint
     // carries it too).
-    WriteFileAtomic(t->run_dir_->File("config.yaml"),
-                    WithTrainSteps(ReadTextFile(t->run_dir_->File("config.yaml")),
-                                   config.train.steps));
+    WriteFileAtomic(
+        t->run_dir_->File("config.yaml"),
+        WithTrainSteps(ReadTextFile(t->run_dir_->File("config.yaml")), config.train.steps));
     t->Say("train.steps " + std::to_string(saved_steps) + " -> " +
            std::to_string(config.train.steps) + " (config.yaml updated)");
   }
@@ -822,8 +948,8 @@ OfflineTrainer::Outcome OfflineTrainer::Run() {
   std::snprintf(buf, sizeof(buf),
                 "train %s offline with %s (dataset %s): steps %ld..%ld (updates), batch %ld, seed "
                 "%ld; %ld transitions in %ld trajectories, returns %.3f..%.3f, reward factor %.6g",
-                config_.task.c_str(), config_.method.c_str(), config_.dataset.c_str(), step_,
-                total, config_.train.batch, config_.seed, p.data->size(), p.data->trajectories(),
+                config_.task.c_str(), config_.method.c_str(), config_.dataset.c_str(), step_, total,
+                config_.train.batch, config_.seed, p.data->size(), p.data->trajectories(),
                 p.data->return_min(), p.data->return_max(), p.data->reward_factor());
   Say(buf);
   const auto elapsed = [&] {
@@ -841,9 +967,8 @@ OfflineTrainer::Outcome OfflineTrainer::Run() {
     for (const auto& [k, v] : p.update(batch)) {
       if (!std::isfinite(v)) {
         progress.Finish();
-        throw Error("update " + std::to_string(step_ + 1) + ": '" + k + "' is " +
-                    CsvNumber(v) + "; the last good checkpoint is kept in " +
-                    run_dir_->checkpoint_dir());
+        throw Error("update " + std::to_string(step_ + 1) + ": '" + k + "' is " + CsvNumber(v) +
+                    "; the last good checkpoint is kept in " + run_dir_->checkpoint_dir());
       }
       p.update_sums[k] += v;
       ++p.update_counts[k];
@@ -855,9 +980,8 @@ OfflineTrainer::Outcome OfflineTrainer::Run() {
       EvaluateNow();
       SaveCheckpoint();
     }
-    progress.Update(step_, last_eval_ ? std::optional<double>(last_eval_->mean_return)
-                                      : std::nullopt,
-                    0, 0);
+    progress.Update(
+        step_, last_eval_ ? std::optional<double>(last_eval_->mean_return) : std::nullopt, 0, 0);
   }
   progress.Finish();
   const double wall = elapsed();

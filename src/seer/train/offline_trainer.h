@@ -4,7 +4,8 @@
 // Per update: sample B transitions of the prepared qlearning view (train/offline_data.h) from the
 // run's "sample" stream, one learner update. Every `eval_every` updates (and at the last): the
 // means of the update statistics to updates.csv, an evaluation on the held-out episodes to
-// eval.csv (raw return and D4RL's normalised score), a checkpoint. Run directory, resolved
+// eval.csv (raw return and D4RL's normalised score), the value accuracy on those episodes to
+// values.csv (OfflineValueStates below), a checkpoint. Run directory, resolved
 // config.yaml, log.txt, checkpoints and --resume work as for `seer train` (core/run_dir.h), so
 // `seer plot` and `seer report` read offline runs as they read online ones.
 //
@@ -54,6 +55,9 @@ struct OfflineSchedule {
   int eval_episodes = 10;       // held-out episodes per evaluation (IQL, TD3+BC: 10)
   int checkpoint_keep = 2;      // newest checkpoints kept
   double progress_seconds = 30; // seconds between plain progress lines when not on a terminal
+  int64_t value_tail = 500;     // values.csv: last steps of an episode cut by the time limit left
+                                // out, so the Monte-Carlo return's missing tail weighs at most
+                                // γ^value_tail (0.7% at 0.99; the online trainer's rule)
 };
 
 // How the dataset is prepared for the learner (train/offline_data.h); the method presets set it.
@@ -159,6 +163,8 @@ class OfflineTrainer {
 
   void OpenMetrics(std::optional<int64_t> keep_through_step);
   void EvaluateNow();
+  // values.csv's row for the evaluation episodes of `trace`.
+  void ValueAccuracy(const struct EvalTrace& trace);
   void WriteUpdateStats();
   void SaveCheckpoint();
   void LoadCheckpoint(const class ArchiveReader& a);
@@ -178,6 +184,18 @@ class OfflineTrainer {
   std::optional<int64_t> stop_at_step_;
   std::optional<int64_t> resumed_at_;
 };
+
+// The value accuracy (values.csv): at each evaluation, Q_θ(s_t, a_t) of the method's critic
+// (min_j Q_j; seer also Q_ξ) against the discounted Monte-Carlo return of the reward it learns
+// on, G_t = r_t + γ G_{t+1} (G = r at an episode's last step), on the states its evaluation
+// episodes visited with the mean action. r is the true reward (iql, td3bc) or the reward model's
+// r̂ (mr, seer: the ensemble mean; pt, lstm: windowed inference over the episode, timesteps from
+// its start), each through the dataset's reward transform r · f + shift; for ipl the implied
+// reward min_j Q_j(s, a) − γ · not_done · V(s′). These are the states scored: every step of an
+// episode that ended by termination (its return is exact), and all but the last `tail` steps of
+// one cut by the time limit. `episode_end` and `terminated` are EvalTrace's (1 per step).
+std::vector<int64_t> OfflineValueStates(const std::vector<uint8_t>& episode_end,
+                                        const std::vector<uint8_t>& terminated, int64_t tail);
 
 // `seer offline eval RUN`: the policy of the run's newest intact checkpoint (or `checkpoint`)
 // on `episodes` held-out episodes (0: the run's eval_episodes), with the evaluation stream of

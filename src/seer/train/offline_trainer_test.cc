@@ -237,9 +237,8 @@ TEST(OfflineData, PairSamplerDrawsAlignedWindowsOfTheLabelledSegments) {
   prep.action_clip = 1e-5;
   const OfflineTransitions data(data::QLearningView(d), prep);
   const int64_t H = 8, T = 3;
-  const std::vector<data::OfflinePair> pairs = {{0, 10, Label::kFirst},
-                                                {5, 20, Label::kSecond},
-                                                {12, 15, Label::kEqual}};
+  const std::vector<data::OfflinePair> pairs = {
+      {0, 10, Label::kFirst}, {5, 20, Label::kSecond}, {12, 15, Label::kEqual}};
   const OfflinePairSampler sampler(pairs, H, T);
   Rng rng(7);
   std::set<std::pair<int64_t, int64_t>> seen;  // (pair, offset)
@@ -329,9 +328,9 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_EQ(mr_budget.task, "gym-walker2d");
   EXPECT_EQ(mr_budget.reward.queries, 500);
   EXPECT_EQ(mr_budget.reward.members, 3);  // the method preset still applies
-  const auto me = ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=ipl", "labels=l",
-                                                     "preset=hopper-medium-expert",
-                                                     "reward.queries=50"});
+  const auto me =
+      ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=ipl", "labels=l",
+                                         "preset=hopper-medium-expert", "reward.queries=50"});
   EXPECT_EQ(me.task, "gym-hopper");
   EXPECT_EQ(me.reward.queries, 50);  // the command line wins
   try {
@@ -385,8 +384,8 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_EQ(seer.offline_seer.reg, "awr");
   EXPECT_TRUE(fs::path(seer.labels).is_absolute());
   try {
-    ComposeOfflineConfig(ConfigDir(), {"dataset=x", "method=seer", "labels=l",
-                                       "offline_seer.reg=forward"});
+    ComposeOfflineConfig(ConfigDir(),
+                         {"dataset=x", "method=seer", "labels=l", "offline_seer.reg=forward"});
     ADD_FAILURE() << "offline_seer.reg=forward accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("offline_seer.reg"), std::string::npos) << e.what();
@@ -486,37 +485,35 @@ TEST(OfflineTrainer, MrBadInputNamesTheKeyAndWritesNothing) {
 
 // ---- Runs -------------------------------------------------------------------------------------
 
-const std::vector<std::string> kSmallIql = {"method=iql", "train.steps=40", "train.eval_every=10",
-                                            "train.eval_episodes=2", "train.batch=32",
-                                            "iql.hidden=16", "data.reward_scale=20"};
-const std::vector<std::string> kSmallMr = {"method=mr",           "train.steps=40",
-                                           "train.eval_every=10",  "train.eval_episodes=2",
-                                           "train.batch=32",       "iql.hidden=16",
-                                           "data.reward_scale=20", "reward.members=2",
-                                           "reward.hidden=16",     "reward.epochs=10",
-                                           "reward.batch=16"};
-const std::vector<std::string> kSmallSeer = {"method=seer",          "train.steps=40",
-                                             "train.eval_every=10",  "train.eval_episodes=2",
-                                             "train.batch=32",       "iql.hidden=16",
-                                             "data.reward_scale=20", "reward.members=2",
-                                             "reward.hidden=16",     "reward.epochs=10",
-                                             "reward.batch=16",      "offline_seer.hidden=16"};
+const std::vector<std::string> kSmallIql = {
+    "method=iql",         "train.steps=40", "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5", "train.batch=32", "iql.hidden=16",       "data.reward_scale=20"};
+const std::vector<std::string> kSmallMr = {
+    "method=mr",          "train.steps=40",   "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5", "train.batch=32",   "iql.hidden=16",       "data.reward_scale=20",
+    "reward.members=2",   "reward.hidden=16", "reward.epochs=10",    "reward.batch=16"};
+const std::vector<std::string> kSmallSeer = {
+    "method=seer",           "train.steps=40",   "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5",    "train.batch=32",   "iql.hidden=16",       "data.reward_scale=20",
+    "reward.members=2",      "reward.hidden=16", "reward.epochs=10",    "reward.batch=16",
+    "offline_seer.hidden=16"};
 const std::vector<std::string> kSmallPt = {
-    "method=pt",      "train.steps=40",      "train.eval_every=10",  "train.eval_episodes=2",
-    "train.batch=32", "iql.hidden=16",       "data.reward_scale=20", "pt.embd=16",
-    "pt.heads=2",     "pt.pref_attn_embd=8", "pt.epochs=4",          "pt.batch=16",
-    "pt.seq_len=5"};
+    "method=pt",          "train.steps=40", "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5", "train.batch=32", "iql.hidden=16",       "data.reward_scale=20",
+    "pt.embd=16",         "pt.heads=2",     "pt.pref_attn_embd=8", "pt.epochs=4",
+    "pt.batch=16",        "pt.seq_len=5"};
 const std::vector<std::string> kSmallLstm = {
-    "method=lstm",         "train.steps=40", "train.eval_every=10",  "train.eval_episodes=2",
-    "train.batch=32",      "iql.hidden=16",  "data.reward_scale=20", "lstm.hidden=16",
-    "lstm.head_hidden=16", "lstm.epochs=4",  "lstm.batch=16",        "lstm.seq_len=5"};
-const std::vector<std::string> kSmallIpl = {"method=ipl",           "train.steps=40",
-                                            "train.eval_every=10",  "train.eval_episodes=2",
-                                            "train.batch=32",       "iql.hidden=16",
-                                            "ipl.feedback_pairs=4", "ipl.feedback_steps=6"};
-const std::vector<std::string> kSmallTd3bc = {"method=td3bc", "train.steps=40",
-                                              "train.eval_every=10", "train.eval_episodes=2",
-                                              "train.batch=32", "td3bc.hidden=16"};
+    "method=lstm",        "train.steps=40",      "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5", "train.batch=32",      "iql.hidden=16",       "data.reward_scale=20",
+    "lstm.hidden=16",     "lstm.head_hidden=16", "lstm.epochs=4",       "lstm.batch=16",
+    "lstm.seq_len=5"};
+const std::vector<std::string> kSmallIpl = {
+    "method=ipl",          "train.steps=40", "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5",  "train.batch=32", "iql.hidden=16",       "ipl.feedback_pairs=4",
+    "ipl.feedback_steps=6"};
+const std::vector<std::string> kSmallTd3bc = {
+    "method=td3bc",       "train.steps=40", "train.eval_every=10", "train.eval_episodes=2",
+    "train.value_tail=5", "train.batch=32", "td3bc.hidden=16"};
 
 TEST(OfflineTrainer, WritesCompleteRunDirectory) {
   const auto root = Root("complete");
@@ -524,8 +521,8 @@ TEST(OfflineTrainer, WritesCompleteRunDirectory) {
   auto t = NewRun(root, data, "r", kSmallIql);
   ASSERT_EQ(t->Run(), OfflineTrainer::Outcome::kFinished);
   const fs::path dir = root / "runs/debug-pointmass/iql/r";
-  for (const char* f : {"config.yaml", "eval.csv", "train.csv", "updates.csv", "log.txt",
-                        "random_baseline.csv", "checkpoints/LATEST"}) {
+  for (const char* f : {"config.yaml", "eval.csv", "train.csv", "updates.csv", "values.csv",
+                        "log.txt", "random_baseline.csv", "checkpoints/LATEST"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
   const CsvTable eval = ReadCsv((dir / "eval.csv").string());
@@ -545,6 +542,52 @@ TEST(OfflineTrainer, WritesCompleteRunDirectory) {
   EXPECT_EQ(report.eval.mean_return, eval.rows.back()[eval.Column("true_episode_reward")]);
 }
 
+// The scored states: every step of a terminated episode, all but the last `tail` of a cut one.
+TEST(OfflineValues, StatesScoredOnHandMadeEpisodes) {
+  // Episodes: steps 0–2 terminated, 3–6 cut by the time limit, 7–8 cut.
+  const std::vector<uint8_t> end = {0, 0, 1, 0, 0, 0, 1, 0, 1};
+  const std::vector<uint8_t> terminated = {0, 0, 1, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(OfflineValueStates(end, terminated, 2), (std::vector<int64_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(OfflineValueStates(end, terminated, 0),
+            (std::vector<int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(OfflineValueStates(end, terminated, 9), (std::vector<int64_t>{0, 1, 2}));
+}
+
+// With γ = 0, no reward transform and no tail left out, the Monte-Carlo return of the true
+// reward is the evaluation's mean reward per step: the evaluation's return / 20 on the point
+// mass's 20-step episodes. values.csv scores the evaluation's own episodes.
+TEST(OfflineTrainer, ValuesScoreTheEvaluationEpisodesWithTheMethodsReward) {
+  const auto root = Root("values");
+  const std::string data = WritePointMassDataset(root, 20, 0.5, 4);
+  NewRun(root, data, "g0",
+         With(kSmallIql, {"iql.gamma=0", "data.normalize_reward=false", "train.value_tail=0"}))
+      ->Run();
+  const fs::path dir = root / "runs/debug-pointmass/iql/g0";
+  const CsvTable eval = ReadCsv((dir / "eval.csv").string());
+  const CsvTable values = ReadCsv((dir / "values.csv").string());
+  ASSERT_EQ(values.rows.size(), eval.rows.size());
+  for (size_t i = 0; i < values.rows.size(); ++i) {
+    EXPECT_EQ(values.rows[i][0], eval.rows[i][0]);
+    EXPECT_EQ(values.rows[i][values.Column("states")], 40);
+    EXPECT_NEAR(values.rows[i][values.Column("mc_return")],
+                eval.rows[i][eval.Column("true_episode_reward")] / 20, 1e-5);
+  }
+  // The dataset's reward transform (r · f, f = 20 / (max G − min G)) scales the same return.
+  NewRun(root, data, "scaled", With(kSmallIql, {"iql.gamma=0", "train.value_tail=0"}))->Run();
+  const CsvTable scaled = ReadCsv((root / "runs/debug-pointmass/iql/scaled/values.csv").string());
+  const CsvTable scaled_eval =
+      ReadCsv((root / "runs/debug-pointmass/iql/scaled/eval.csv").string());
+  data::TransitionStore view = data::QLearningView(data::ReadD4rl(data));
+  OfflinePreprocessing prep;
+  prep.normalize_reward = true;
+  prep.reward_scale = 20;
+  const double f = OfflineTransitions(std::move(view), prep).reward_factor();
+  for (size_t i = 0; i < scaled.rows.size(); ++i) {
+    EXPECT_NEAR(scaled.rows[i][scaled.Column("mc_return")],
+                f * scaled_eval.rows[i][scaled_eval.Column("true_episode_reward")] / 20, 1e-4);
+  }
+}
+
 void ExpectResumeEqualsUninterrupted(const std::string& name, std::vector<std::string> settings) {
   const auto root = Root("resume_" + name);
   const std::string data = WritePointMassDataset(root, 20, 0.5, 2);
@@ -562,8 +605,19 @@ void ExpectResumeEqualsUninterrupted(const std::string& name, std::vector<std::s
   auto r = OfflineTrainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
   EXPECT_EQ(r->step(), 25);
   ASSERT_EQ(r->Run(), OfflineTrainer::Outcome::kFinished);
-  for (const char* f : {"eval.csv", "train.csv", "updates.csv"}) {
+  for (const char* f : {"eval.csv", "train.csv", "updates.csv", "values.csv"}) {
     EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
+  }
+  // values.csv: a row per evaluation, 2 episodes of 20 steps less their 5-step tails scored;
+  // Q_ξ only for seer.
+  const CsvTable values = ReadCsv((base / "full/values.csv").string());
+  ASSERT_EQ(values.rows.size(), 4u);
+  for (const auto& row : values.rows) {
+    EXPECT_EQ(row[values.Column("states")], 30);
+    EXPECT_EQ(row[values.Column("episodes_terminated")], 0);
+    EXPECT_TRUE(std::isfinite(row[values.Column("mc_return")]));
+    EXPECT_TRUE(std::isfinite(row[values.Column("q_theta")]));
+    EXPECT_EQ(std::isfinite(row[values.Column("q_xi")]), method == "seer");
   }
   if (OfflineMethodUsesLabels(method) && method != "ipl") {
     EXPECT_EQ(Read(base / "full/reward_model.csv"), Read(base / "cut/reward_model.csv"));
@@ -714,8 +768,8 @@ TEST(OfflineTrainer, SeerWritesCompleteRunDirectory) {
   const std::string data = WritePointMassDataset(root, 20, 0.5, 1);
   const std::string labels = WritePointMassLabels(root, data, 50, 1, false);
   for (const std::string reg : {"awr", "reverse_kl"}) {
-    auto t = NewRun(root, data, reg, With(kSmallSeer, {"labels=" + labels,
-                                                       "offline_seer.reg=" + reg}));
+    auto t =
+        NewRun(root, data, reg, With(kSmallSeer, {"labels=" + labels, "offline_seer.reg=" + reg}));
     ASSERT_EQ(t->Run(), OfflineTrainer::Outcome::kFinished);
     const fs::path dir = root / "runs/debug-pointmass/seer" / reg;
     for (const char* f : {"config.yaml", "eval.csv", "train.csv", "updates.csv", "log.txt",
@@ -745,8 +799,9 @@ TEST(OfflineTrainer, SeerWithoutSmoothingAndRegularizerIsMrBitForBit) {
   const std::string data = WritePointMassDataset(root, 20, 0.5, 5);
   const std::string labels = WritePointMassLabels(root, data, 50, 5, false);
   NewRun(root, data, "r", With(kSmallMr, {"labels=" + labels}))->Run();
-  NewRun(root, data, "r", With(kSmallSeer, {"labels=" + labels, "reward.label_smoothing=0",
-                                            "offline_seer.eta=0"}))->Run();
+  NewRun(root, data, "r",
+         With(kSmallSeer, {"labels=" + labels, "reward.label_smoothing=0", "offline_seer.eta=0"}))
+      ->Run();
   const fs::path mr = root / "runs/debug-pointmass/mr/r";
   const fs::path seer = root / "runs/debug-pointmass/seer/r";
   for (const char* f : {"eval.csv", "train.csv", "reward_model.csv", "random_baseline.csv"}) {
@@ -847,10 +902,9 @@ TEST(OfflineTrainer, MrWritesCompleteRunDirectory) {
 TEST(OfflineReward, HeldOutAccuracyOracleAgainstShuffledLabels) {
   const auto root = Root("mr_accuracy");
   const std::string data = WritePointMassDataset(root, 300, 0.3, 7);
-  const std::vector<std::string> s = {"method=mr",          "train.steps=1",
-                                      "train.eval_every=1", "train.eval_episodes=1",
-                                      "iql.hidden=16",      "data.reward_scale=20",
-                                      "reward.hidden=32",   "reward.epochs=50"};
+  const std::vector<std::string> s = {
+      "method=mr",     "train.steps=1",        "train.eval_every=1", "train.eval_episodes=1",
+      "iql.hidden=16", "data.reward_scale=20", "reward.hidden=32",   "reward.epochs=50"};
   double acc[2], corr[2], decisive[2];
   for (int shuffled = 0; shuffled < 2; ++shuffled) {
     const std::string name = shuffled ? "shuffled" : "oracle";
@@ -925,11 +979,12 @@ void ExpectBeatsCloning(const std::string& method, const std::vector<std::string
     const std::string data = WritePointMassDataset(root, 300, 0.3, 100 + seed);
     const std::string s = "seed=" + std::to_string(seed);
     Scores g;
-    g.method = FinalReturn(root, data, "method", With(With({"method=" + method, s}, kLearn), settings));
-    g.clone = FinalReturn(root, data, "clone",
-                          With({"method=iql", s, "iql.temperature=0", "iql.hidden=64",
-                                "data.reward_scale=20"},
-                               kLearn));
+    g.method =
+        FinalReturn(root, data, "method", With(With({"method=" + method, s}, kLearn), settings));
+    g.clone = FinalReturn(
+        root, data, "clone",
+        With({"method=iql", s, "iql.temperature=0", "iql.hidden=64", "data.reward_scale=20"},
+             kLearn));
     // The expert and the random policy on the same held-out episodes as every evaluation.
     auto env = MakeEnv("debug-pointmass");
     ExpertAgent expert;
@@ -939,14 +994,15 @@ void ExpectBeatsCloning(const std::string& method, const std::vector<std::string
     g.random = Evaluate(*env, *random, 50, rng).mean_return;
     const double score = (g.method - g.clone) / (g.expert - g.clone);
     const double clone_share = (g.clone - g.random) / (g.expert - g.random);
-    std::printf("%s seed %d: return %.3f, cloning %.3f, expert %.3f, random %.3f; score %.3f, "
-                "cloning at %.3f of random→expert\n",
-                method.c_str(), seed, g.method, g.clone, g.expert, g.random, score, clone_share);
+    std::printf(
+        "%s seed %d: return %.3f, cloning %.3f, expert %.3f, random %.3f; score %.3f, "
+        "cloning at %.3f of random→expert\n",
+        method.c_str(), seed, g.method, g.clone, g.expert, g.random, score, clone_share);
     EXPECT_LT(clone_share, 0.5) << "cloning should be poor on this dataset (seed " << seed << ")";
     passed += score >= 0.5;
   }
-  EXPECT_EQ(passed, 3) << method << " closed half the gap from cloning to the expert in "
-                       << passed << " of 3 seeds";
+  EXPECT_EQ(passed, 3) << method << " closed half the gap from cloning to the expert in " << passed
+                       << " of 3 seeds";
 }
 
 TEST(OfflineLearning, IqlBeatsCloningOnMixedQualityData) {
@@ -977,19 +1033,20 @@ void ExpectOracleLabelsBeatShuffled(const std::string& method,
           WritePointMassLabels(root, data, 1000, 100 + seed, shuffled, name + ".labels");
       g[shuffled] = FinalReturn(root, data, name, With(settings, {"labels=" + labels}));
     }
-    const double clone = FinalReturn(root, data, "clone",
-                                     With({"method=iql", s, "iql.temperature=0", "iql.hidden=64",
-                                           "data.reward_scale=20"},
-                                          kLearn));
+    const double clone = FinalReturn(
+        root, data, "clone",
+        With({"method=iql", s, "iql.temperature=0", "iql.hidden=64", "data.reward_scale=20"},
+             kLearn));
     auto env = MakeEnv("debug-pointmass");
     ExpertAgent expert;
     Rng rng(0);
     const double g_expert = Evaluate(*env, expert, 50, rng).mean_return;
     const double oracle = (g[0] - clone) / (g_expert - clone);
     const double shuffled = (g[1] - clone) / (g_expert - clone);
-    std::printf("%s seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
-                "cloning %.3f, expert %.3f\n",
-                method.c_str(), seed, g[0], oracle, g[1], shuffled, clone, g_expert);
+    std::printf(
+        "%s seed %d: oracle labels %.3f (score %.3f), shuffled %.3f (score %.3f), "
+        "cloning %.3f, expert %.3f\n",
+        method.c_str(), seed, g[0], oracle, g[1], shuffled, clone, g_expert);
     passed += oracle >= 0.5 && oracle - shuffled >= 0.25;
   }
   EXPECT_EQ(passed, 3) << method << ": oracle labels beat shuffled ones in " << passed
@@ -997,9 +1054,9 @@ void ExpectOracleLabelsBeatShuffled(const std::string& method,
 }
 
 TEST(OfflineLearning, SeerOracleLabelsBeatShuffledLabels) {
-  ExpectOracleLabelsBeatShuffled("seer", {"iql.hidden=64", "offline_seer.hidden=64",
-                                          "data.reward_scale=20", "reward.hidden=32",
-                                          "reward.epochs=50"});
+  ExpectOracleLabelsBeatShuffled("seer",
+                                 {"iql.hidden=64", "offline_seer.hidden=64", "data.reward_scale=20",
+                                  "reward.hidden=32", "reward.epochs=50"});
 }
 
 // IPL learns from the labels alone (it never reads a reward): with oracle labels it must pick out

@@ -130,6 +130,7 @@ EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* t
         const auto bytes = ts.observation.bytes();
         trace->obs.insert(trace->obs.end(), bytes.begin(), bytes.end());
         trace->actions.push_back(a.index);
+        trace->action_values.insert(trace->action_values.end(), a.values.begin(), a.values.end());
       }
       ts = env.Step(a);
       ret += ts.reward;
@@ -138,7 +139,12 @@ EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* t
       if (trace) {
         trace->reward.push_back(static_cast<float>(ts.reward));
         trace->episode_end.push_back(ts.done());
+        trace->terminated.push_back(ts.terminated);
       }
+    }
+    if (trace) {
+      const auto bytes = ts.observation.bytes();
+      trace->final_obs.insert(trace->final_obs.end(), bytes.begin(), bytes.end());
     }
     r.mean_return += ret;
     r.success_rate += ts.info.success ? 1.0 : 0.0;

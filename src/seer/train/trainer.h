@@ -48,9 +48,12 @@ struct EvalResult {
 // What an evaluation saw, step by step (for the value-accuracy diagnostics).
 struct EvalTrace {
   std::vector<uint8_t> obs;        // observation bytes of s_t
-  std::vector<int64_t> actions;    // a_t (discrete)
+  std::vector<int64_t> actions;    // a_t (discrete; −1 on continuous tasks)
+  std::vector<float> action_values;  // a_t (continuous: act_size floats per step; else empty)
   std::vector<float> reward;       // true r_t
   std::vector<uint8_t> episode_end;  // 1 where the episode ended after step t
+  std::vector<uint8_t> terminated;   // 1 where it ended by termination (not by a time limit)
+  std::vector<uint8_t> final_obs;    // observation bytes after each episode's last step
 };
 
 // Runs `episodes` held-out episodes (episode seeds EvalEpisodeSeed(0..episodes-1)) with
