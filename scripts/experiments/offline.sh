@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# results/offline/PLAN.md (issue 23): does offline SEER beat MR, PT, LSTM and IPL at equal labels?
+# Seven methods (iql and td3bc on the true reward; mr, lstm, pt, ipl, seer on the labels) on
+# seer's four self-made datasets, 5 seeds, 40,000 updates each, evaluations every 4,000; then the
+# noisy-label arm (mr, pt, seer with B-Pref's mistake teacher and an equal-share oracle on the two
+# medium-replay datasets, seed 1).
+#
+# A program pinned at the commit that added the value accuracy (values.csv), nice 10, 1 thread,
+# resumable (a stopped run continues from its checkpoint, bit-identically); each finished run's
+# raw outputs, with its CPU time (cputime.csv), are committed at once. One label file per
+# (dataset, seed, teacher) under results/offline/labels/, shared by every label-using method and
+# committed before its first run. Waits for nothing: a dataset not made yet (offline_data.sh) is
+# skipped, and seer's runs wait for the sweep's choices (results/offline/sweep/choice.csv), whose
+# η, β_awr and β they are given; the other methods do not depend on them and run meanwhile.
+# JOBS=N runs N at once (default 1). STEPS, SEEDS, METHODS (the plan's 40,000 updates, seeds 1-5,
+# seven methods) and SMOKE_BIN (a program instead of the pinned one) are for a smoke test of the
+# driver only. Runs go to results/offline/runs/<dataset>/<task>/<method>/
+# seed<k>/ and results/offline/runs-noisy/<dataset>-<teacher>/<task>/<method>/seed1/.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+source scripts/experiments/lib_env.sh
+PIN_COMMIT=c1d019a304e1df39e9f8e78ba929af664b8ab771
+out=results/offline
+data=$out/data
+mkdir -p "$out/labels" "$out/runs" "$out/runs-noisy"
+exec 9> "$out/.driver.lock"
+flock -n 9 || { echo "offline.sh: another driver is running ($out/.driver.lock)" >&2; exit 1; }
+# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
+bash scripts/experiments/keeper.sh restore
+made() { [ -f "$data/$1-seer.hdf5" ] && grep -q "^$1-seer.hdf5 " "$data/CHECKSUMS.txt" 2> /dev/null; }
+sets=("hopper-medium-replay gym-hopper 500" "walker2d-medium-replay gym-walker2d 500"
+      "hopper-medium-expert gym-hopper 100" "walker2d-medium-expert gym-walker2d 100")
+any=""
+for s in "${sets[@]}"; do made "${s%% *}" && any=1; done
+if [ -z "$any" ]; then
+  echo "offline.sh: no dataset is made yet (scripts/experiments/offline_data.sh)" >&2
+  exit 0
+fi
+if [ -n "${SMOKE_BIN:-}" ]; then  # a smoke test of the driver with another program
+  BIN=$SMOKE_BIN
+  export SEER_CONFIG_DIR=$PWD/configs
+else
+  BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-offline)
+  export SEER_CONFIG_DIR=$PWD/build-offline/src/configs
+fi
+log=$out/driver.log
+STEPS=${STEPS:-40000}
+seeds=${SEEDS:-"1 2 3 4 5"}
+methods=${METHODS:-"iql td3bc mr lstm pt ipl seer"}
+TAG="offline (issue 23)"
+run_train() {
+  shift
+  nice -n 10 "$BIN" offline "$@" >> "$ROOT/driver.log" 2>&1
+}
+source scripts/experiments/lib_runs.sh  # run_one, commit_paths
+
+# The sweep's choices, or nothing while it is unfinished.
+seer_args=""
+if [ -f "$out/sweep/choice.csv" ]; then
+  seer_args=$(awk -F, '$1 == "eta" { e = $3 } $1 == "beta_awr" { a = $3 } $1 == "beta" { b = $3 }
+    END { if (e != "" && a != "" && b != "")
+            printf "offline_seer.eta=%s iql.temperature=%s offline_seer.beta=%s", e, a, b }' \
+    "$out/sweep/choice.csv")
+fi
+[ -n "$seer_args" ] || echo "offline.sh: the sweep has not chosen η, β_awr and β yet; seer's runs wait" >&2
+
+# labels NAME TASK PAIRS SEED SUFFIX TEACHER-FLAGS...: the label file's path, made and committed
+# when missing (uniform pairs of 100-step segments).
+labels() {
+  local name=$1 task=$2 pairs=$3 seed=$4 suffix=$5
+  shift 5
+  local f=$out/labels/$name-seer.s$seed$suffix.labels
+  if [ ! -f "$f" ]; then
+    nice -n 10 "$BIN" dataset labels --dataset "$data/$name-seer.hdf5" --task "$task" \
+      --pairs "$pairs" --segment 100 --seed "$seed" "$@" --out "$f.tmp" >> "$log" 2>&1
+    mv "$f.tmp" "$f"
+    commit_paths "$log" "$TAG: labels $(basename "$f")" "$f"
+  fi
+  echo "$f"
+}
+
+# The per-method settings (PLAN.md, "Methods").
+method_args() {  # METHOD LABELS
+  case "$1" in
+    iql | td3bc) ;;
+    mr | ipl) echo "labels=$2" ;;
+    lstm) echo "labels=$2 lstm.epochs=100 lstm.patience=10" ;;
+    pt) echo "labels=$2 pt.epochs=10 pt.patience=5" ;;
+    seer) echo "labels=$2 $seer_args" ;;
+  esac
+}
+
+jobs=()
+add() {  # ROOT NAME TASK METHOD SEED LABELS
+  local root=$1 name=$2 task=$3 method=$4 seed=$5 labels=$6
+  if [ "$method" = seer ] && [ -z "$seer_args" ]; then return 0; fi
+  # (No value may hold a space: the job line is split on them. No trailing blank either: xargs
+  # would continue the line onto the next.)
+  local line="$root $task $method $seed preset=$name dataset=$data/$name-seer.hdf5 \
+train.eval_every=4000 $(method_args "$method" "$labels")"
+  jobs+=("${line% }")
+}
+
+# Main arm: seed by seed, medium-replay before medium-expert, all seven methods.
+for seed in $seeds; do
+  for s in "${sets[@]}"; do
+    read -r name task pairs <<< "$s"
+    made "$name" || continue
+    l=$(labels "$name" "$task" "$pairs" "$seed" "" --teacher oracle)
+    for method in $methods; do
+      add "$out/runs/$name" "$name" "$task" "$method" "$seed" "$l"
+    done
+  done
+done
+# The noisy arm: seed 1, mr, pt and seer, two teachers (PT's human files' equal shares).
+for s in "hopper-medium-replay gym-hopper 500 0.382" "walker2d-medium-replay gym-walker2d 500 0.234"; do
+  read -r name task pairs share <<< "$s"
+  made "$name" || continue
+  mistake=$(labels "$name" "$task" "$pairs" 1 .mistake --teacher mistake)
+  equal=$(labels "$name" "$task" "$pairs" 1 .equal --teacher oracle --equal-share "$share")
+  for method in mr pt seer; do
+    [[ " $methods " == *" $method "* ]] || continue
+    add "$out/runs-noisy/$name-mistake" "$name" "$task" "$method" 1 "$mistake"
+    add "$out/runs-noisy/$name-equal" "$name" "$task" "$method" 1 "$equal"
+  done
+done
+[ "${#jobs[@]}" -gt 0 ] || exit 0
+export -f run_one run_train commit_paths
+export BIN STEPS TAG PIN_COMMIT SEER_CONFIG_DIR
+printf '%s\n' "${jobs[@]}" | xargs -r -P "${JOBS:-1}" -L 1 \
+  bash -c 'ROOT=$0; mkdir -p "$ROOT"; export ROOT; run_one "$@"'
