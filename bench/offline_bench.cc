@@ -17,6 +17,7 @@
 #include <cstdio>
 
 #include "bench_common.h"
+#include "floor.h"
 #include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/rl/iql.h"
@@ -29,6 +30,7 @@
 namespace {
 
 using namespace seer;
+using bench::RunAndReport;
 using bench::MlpMacs;
 
 constexpr int64_t kS = 11, kA = 3;  // hopper
@@ -51,16 +53,6 @@ double Td3BcUpdateMacsPerRow(int64_t h) {
   const double critic = fa + 2 * fc + 2 * (3 * fc - (kS + kA) * h);
   const double actor = fa + fc + fc + (2 * fa - kS * h);
   return critic + 0.5 * actor;
-}
-
-double MatmulGflops(int64_t rows, int64_t h) {
-  const auto x = torch::randn({rows, h}), w = torch::randn({h, h});
-  for (int i = 0; i < 3; ++i) benchmark::DoNotOptimize(x.mm(w));
-  const int reps = 50;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < reps; ++i) benchmark::DoNotOptimize(x.mm(w));
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return 2.0 * rows * h * h * reps / s / 1e9;
 }
 
 // A prepared view of `n` random transitions (trajectories of 1000, the last done).
@@ -86,20 +78,6 @@ const OfflineTransitions& View() {
     return OfflineTransitions(std::move(s), p);
   }();
   return view;
-}
-
-template <class Body>
-void RunAndReport(benchmark::State& state, double flops_per_iter, int64_t rows, int64_t h,
-                  Body body) {
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : state) body();
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double achieved = flops_per_iter * state.iterations() / s / 1e9;
-  const double floor = MatmulGflops(rows, h);
-  state.counters["GFLOP"] = flops_per_iter / 1e9;
-  state.counters["GFLOP/s"] = achieved;
-  state.counters["matmul_GFLOP/s"] = floor;
-  state.counters["ratio"] = achieved / floor;
 }
 
 void BM_IqlUpdate(benchmark::State& state) {

@@ -15,6 +15,7 @@
 #include <cstdio>
 
 #include "bench_common.h"
+#include "floor.h"
 #include "seer/core/process.h"
 #include "seer/nn/runtime.h"
 #include "seer/pref/reward_model.h"
@@ -49,15 +50,12 @@ EpisodeStore MakeStore(int episodes, int length, uint64_t seed) {
   return store;
 }
 
-// GFLOP/s of a same-shape matrix product: [rows, 256] × [256, 256].
+// GFLOP/s of a same-shape matrix product [rows, 256] × [256, 256]: the median of 10 blocks
+// (bench/floor.h).
 double MatmulGflops(int64_t rows) {
-  const auto x = torch::randn({rows, kHidden}), w = torch::randn({kHidden, kHidden});
-  for (int i = 0; i < 3; ++i) x.mm(w);
-  const int reps = 20;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < reps; ++i) benchmark::DoNotOptimize(x.mm(w));
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return 2.0 * rows * kHidden * kHidden * reps / s / 1e9;
+  bench::MatmulFloor floor(rows, kHidden);
+  floor.Sample(10);
+  return floor.Median();
 }
 
 void Report(benchmark::State& state, double flops_per_iter, int64_t matmul_rows) {

@@ -7,7 +7,8 @@
 // As in training, every update gets a fresh batch sampled from a replay buffer (100k random
 // transitions; the sampling and gather are part of the timed update). Each update figure is
 // printed with its multiply-adds counted (×2 = FLOP), the achieved GFLOP/s and the ratio to a
-// same-run matrix product [batch, hidden] × [hidden, hidden] — the arithmetic floor. Figures
+// same-run matrix product [batch, hidden] × [hidden, hidden] — the arithmetic floor (bench/floor.h:
+// the median of 10 timed blocks, 5 before the loop and 5 after, with their spread). Figures
 // measured with this setup are in bench/README.md.
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
@@ -16,6 +17,7 @@
 #include <cstdio>
 
 #include "bench_common.h"
+#include "floor.h"
 #include "seer/core/process.h"
 #include "seer/nn/adam.h"
 #include "seer/nn/runtime.h"
@@ -26,23 +28,13 @@
 namespace {
 
 using namespace seer;
+using bench::RunAndReport;
 
 using bench::CriticUpdateMacsPerRow;
 using bench::kAct;
 using bench::kObs;
 using bench::SacUpdateMacsPerRow;
 const StepLayout kLayout{.obs_size = kObs, .act_size = kAct};
-
-// GFLOP/s of a same-shape matrix product: [rows, h] × [h, h].
-double MatmulGflops(int64_t rows, int64_t h) {
-  const auto x = torch::randn({rows, h}), w = torch::randn({h, h});
-  for (int i = 0; i < 3; ++i) benchmark::DoNotOptimize(x.mm(w));
-  const int reps = h >= 1024 ? 10 : 50;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < reps; ++i) benchmark::DoNotOptimize(x.mm(w));
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return 2.0 * rows * h * h * reps / s / 1e9;
-}
 
 // A replay buffer of `n` random transitions, from which each timed update samples its batch.
 ReplayBuffer RandomReplay(int64_t n, uint64_t seed) {
@@ -58,21 +50,6 @@ ReplayBuffer RandomReplay(int64_t n, uint64_t seed) {
                false);
   }
   return replay;
-}
-
-// Runs `body` under the benchmark loop and reports GFLOP per iteration, achieved GFLOP/s, the
-// same-run matrix product's GFLOP/s and their ratio.
-template <class Body>
-void RunAndReport(benchmark::State& state, double flops_per_iter, int64_t rows, int64_t h, Body body) {
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : state) body();
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double achieved = flops_per_iter * state.iterations() / s / 1e9;
-  const double floor = MatmulGflops(rows, h);
-  state.counters["GFLOP"] = flops_per_iter / 1e9;
-  state.counters["GFLOP/s"] = achieved;
-  state.counters["matmul_GFLOP/s"] = floor;
-  state.counters["ratio"] = achieved / floor;
 }
 
 void BM_SacUpdate(benchmark::State& state) {
