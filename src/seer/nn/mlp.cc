@@ -129,10 +129,31 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
     }
     torch::Tensor g = grad_output[0];
     bool owned = false;  // g is grad_output until the first product makes a new one
+    // Only dx wanted (a frozen network: SAC's critics in the actor step, Q_ξ in SEER's KL): each
+    // row's dx depends on that row alone, and a row whose output gradient is exactly zero has
+    // dx = 0. min(Q_1, Q_2) sends each row's gradient through one critic, so about half the
+    // rows are zero; the rest are gathered and backpropagated alone. Every kept row meets the
+    // same element-wise kernels and the same products (each output element of g·W is one dot
+    // product over W's rows, whatever the number of rows), so its values are unchanged; the
+    // skipped rows get +0 where the dense pass gives ±0.
+    torch::Tensor kept;  // the rows backpropagated; undefined: all
+    bool weights = false;
+    for (size_t k = 1; k <= 2 * layers; ++k) weights = weights || ctx->needs_input_grad(k);
+    if (!weights && ctx->needs_input_grad(0) && g.dim() == 2) {
+      const auto live = g.ne(0).any(1);
+      const int64_t n = live.sum().item<int64_t>();
+      if (4 * n <= 3 * g.size(0)) {
+        kept = live.nonzero().squeeze(1);
+        g = g.index_select(0, kept);
+        owned = true;
+      }
+    }
     for (size_t i = layers; i-- > 0;) {
       const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
-      const auto& pre = saved[1 + 2 * i];
-      const auto& post = saved[2 + 2 * i];
+      const auto& pre_all = saved[1 + 2 * i];
+      const auto& post_all = saved[2 + 2 * i];
+      const auto pre = kept.defined() && pre_all.defined() ? pre_all.index_select(0, kept) : pre_all;
+      const auto post = kept.defined() ? post_all.index_select(0, kept) : post_all;
       const auto& input = i == 0 ? saved[0] : saved[2 + 2 * (i - 1)];
       const auto& w = saved[1 + 2 * layers + 2 * i];
       g = ActivationBackward(g, pre, post, a, owned);
@@ -146,7 +167,11 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
         owned = true;
       }
     }
-    if (ctx->needs_input_grad(0)) grads[0] = g;
+    if (ctx->needs_input_grad(0)) {
+      grads[0] = kept.defined() ? torch::zeros({saved[0].size(0), g.size(1)}, g.options())
+                                      .index_copy_(0, kept, g)
+                                : g;
+    }
     return grads;
   }
 };

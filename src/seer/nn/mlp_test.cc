@@ -102,6 +102,50 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
   EXPECT_TRUE(torch::allclose(g2[0], g2[1], 1e-5, 1e-6));
 }
 
+// A frozen network asked only for dx skips the rows whose output gradient is exactly zero (SAC's
+// actor step: min(Q_1, Q_2) sends each row through one critic). The skipped rows' dx is exactly
+// zero; the kept rows' dx is autograd's dense backward to the last bits, not bit for bit: OpenBLAS
+// takes other kernel paths for the gathered rows' products (measured: at most 2.6e-8 on
+// gradients of ≈ 0.1), so this change of floating-point results is covered by results/learning-
+// unchanged's cheetah runs. At the cpu preset's shapes and at odd ones.
+TEST(Mlp, FrozenBackwardSkipsZeroRows) {
+  for (const auto [rows, hidden] : {std::pair<int64_t, int64_t>{256, 256}, {37, 64}, {5, 16}}) {
+    const MlpOptions o{.input = 23, .output = 1, .hidden = hidden, .depth = 2};
+    torch::manual_seed(11);
+    Mlp q1_f(o), q2_f(o);
+    torch::manual_seed(11);
+    Mlp q1_r(o), q2_r(o);
+    for (Mlp* m : {&q1_f, &q2_f, &q1_r, &q2_r}) {
+      for (auto& p : (*m)->parameters()) p.requires_grad_(false);
+    }
+    const auto obs = torch::randn({rows, 17});
+    const auto act = torch::rand({rows, 6}) * 2 - 1;
+    auto af = act.clone().requires_grad_(true), ar = act.clone().requires_grad_(true);
+    const auto xf = torch::cat({obs, af}, 1), xr = torch::cat({obs, ar}, 1);
+    // Which critic each row's gradient goes through: a seeded half of the rows each, as min()
+    // chooses (the fresh critics here would send most rows through one).
+    const auto first = torch::rand({rows, 1}) < 0.5;
+    const auto qf = torch::where(first, q1_f->forward(xf), q2_f->forward(xf));
+    const auto qr = torch::where(first, q1_r->forward_reference(xr), q2_r->forward_reference(xr));
+    ASSERT_TRUE(torch::equal(qf, qr));
+    // The loss weights each row; every 3rd row gets weight 0, so its gradient reaches neither.
+    auto weight = torch::linspace(-1, 2, rows);
+    const auto dead = torch::arange(0, rows, 3);
+    weight.index_fill_(0, dead, 0);
+    (qf.squeeze(1) * weight).sum().backward();
+    (qr.squeeze(1) * weight).sum().backward();
+    EXPECT_TRUE(torch::allclose(af.grad(), ar.grad(), 1e-5, 1e-7))
+        << rows << " rows, width " << hidden << ": max difference "
+        << (af.grad() - ar.grad()).abs().max().item<float>();
+    // Rows whose gradient reaches neither critic: exactly zero.
+    EXPECT_EQ(af.grad().index_select(0, dead).abs().max().item<float>(), 0.0f);
+    // Each critic took at most ¾ of the rows, so the skipping path ran for both.
+    const int64_t n = first.sum().item<int64_t>();
+    EXPECT_LE(4 * n, 3 * rows);
+    EXPECT_LE(4 * (rows - n), 3 * rows);
+  }
+}
+
 TEST(Runtime, ThreadsGoToLargeProductsOnly) {
   SetThreads(2);
   EXPECT_EQ(RunThreads(), 2);
