@@ -75,6 +75,12 @@ bool SelfCheck() {
 
 }  // namespace
 
+void DropGradients(torch::optim::Optimizer& optimizer) {
+  for (auto& group : optimizer.param_groups()) {
+    for (auto& p : group.params()) p.mutable_grad().reset();
+  }
+}
+
 bool FusedAdamActive() {
   static const bool active = SelfCheck();
   return active;

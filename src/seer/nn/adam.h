@@ -20,4 +20,11 @@ class FusedAdam : public torch::optim::Adam {
 // Whether the one-pass update runs on this CPU (AVX2 + FMA and the self-check passed).
 bool FusedAdamActive();
 
+// Drops the gradients of `optimizer`'s parameters (libtorch 1.13's zero_grad() zeroes them
+// instead: a pass over every parameter, and the next backward adds into the zeros). The next
+// backward's gradient is then taken as it is, the same values as 0 + g. Only for an update whose
+// loss reaches every parameter: Adam skips a parameter without a gradient, where a zeroed one
+// would still take a step.
+void DropGradients(torch::optim::Optimizer& optimizer);
+
 }  // namespace seer

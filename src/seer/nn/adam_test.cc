@@ -81,5 +81,31 @@ TEST(FusedAdam, StateIsTorchAdamsFormat) {
   for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "parameter " << i;
 }
 
+// Dropping the gradients instead of zeroing them: the next backward's gradient is taken as it is,
+// and the parameters after 20 steps are the zeroing run's, bit for bit.
+TEST(FusedAdam, DroppedGradientsStepAsZeroedOnes) {
+  torch::Tensor final[2];
+  for (int drop = 0; drop < 2; ++drop) {
+    torch::manual_seed(5);
+    auto w = torch::randn({64, 23}).requires_grad_(true);
+    auto b = torch::randn({64}).requires_grad_(true);
+    FusedAdam opt({w, b}, torch::optim::AdamOptions(1e-3));
+    for (int step = 0; step < 20; ++step) {
+      const auto x = torch::randn({256, 23});
+      const auto loss = torch::relu(torch::addmm(b, x, w.t())).pow(2).mean();
+      if (drop) {
+        DropGradients(opt);
+        EXPECT_FALSE(w.grad().defined());
+      } else {
+        opt.zero_grad();
+      }
+      loss.backward();
+      opt.step();
+    }
+    final[drop] = torch::cat({w.detach().flatten(), b.detach()});
+  }
+  EXPECT_TRUE(torch::equal(final[0], final[1]));
+}
+
 }  // namespace
 }  // namespace seer

@@ -56,7 +56,7 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
     }
     const auto v = v_->forward(b.obs).squeeze(1);
     const auto v_loss = GumbelRegressionLoss(q_sa_fixed, v, config_.beta, config_.max_z);
-    v_opt_->zero_grad();
+    DropGradients(*v_opt_);  // V_ξ's and Q_ξ's losses reach every parameter
     v_loss.backward();
     v_opt_->step();
     // Q_ξ: regression to r̂ + γ · not_done · V̄_ξ(s′).
@@ -67,7 +67,7 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
     }
     const auto q = q_->forward(x).squeeze(1);
     const auto q_loss = torch::mse_loss(q, target);
-    q_opt_->zero_grad();
+    DropGradients(*q_opt_);
     q_loss.backward();
     q_opt_->step();
     SoftUpdate(*v_target_, *v_, config_.tau);

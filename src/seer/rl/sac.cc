@@ -268,7 +268,7 @@ UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
   }
   const auto [q1, q2] = critic_->forward(b.obs, b.action);
   const auto critic_loss = torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
-  critic_opt_->zero_grad();
+  DropGradients(*critic_opt_);  // every critic parameter takes a gradient
   critic_loss.backward();
   critic_opt_->step();
   s["critic_loss"] = critic_loss.item<double>();
@@ -289,7 +289,7 @@ UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
         const double tau = reg_.alpha_temperature ? alpha : reg_.tau_reg;
         s[kRegularizerStat] = ContinuousKlTerm(logp.detach(), q_xi.detach(), tau).item<double>();
       }
-      actor_opt_->zero_grad();
+      DropGradients(*actor_opt_);
       actor_loss.backward();
       actor_opt_->step();
     }
