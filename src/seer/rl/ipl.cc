@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/rl/dqn.h"
 
 namespace seer {
@@ -101,7 +102,7 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   const auto v_data = value_->forward(data.obs).squeeze(1);
   const auto value_loss = (1.0 - w) * ExpectileLoss(q_fb - v_fb, config_.expectile) +
                           w * ExpectileLoss(q_data - v_data, config_.expectile);
-  value_opt_->zero_grad();
+  DropGradients(*value_opt_);
   value_loss.backward();
   value_opt_->step();
 
@@ -123,7 +124,7 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   const auto lp_data = DiagonalGaussianLogProb(data.action, actor_->Mean(data.obs), log_std);
   const auto actor_loss =
       (1.0 - w) * AwrActorLoss(lp_fb, w_fb) + w * AwrActorLoss(lp_data, w_data);
-  actor_opt_->zero_grad();
+  DropGradients(*actor_opt_);
   actor_loss.backward();
   actor_opt_->step();
 
@@ -141,7 +142,7 @@ UpdateStats IplAgent::Update(const PreferenceBatch& pref, const ReplayBatch& dat
   chi2 = Chi2Regularizer(r_fb1, r_d1, ipl_.chi2_coeff, w) +
          Chi2Regularizer(r_fb2, r_d2, ipl_.chi2_coeff, w);
   const auto critic_loss = pref_loss + chi2;
-  critic_opt_->zero_grad();
+  DropGradients(*critic_opt_);
   critic_loss.backward();
   critic_opt_->step();
   SoftUpdate(*critic_target_, *critic_, config_.tau);

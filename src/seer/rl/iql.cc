@@ -5,6 +5,7 @@
 
 #include "seer/core/bytes.h"
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/rl/dqn.h"
 
@@ -93,7 +94,7 @@ UpdateStats IqlAgent::Update(const ReplayBatch& b, const IqlActorTerm& extra) {
   // V: the τ-expectile of Q̄ over the dataset's actions (eq. 5).
   const auto v = value_->forward(b.obs).squeeze(1);
   const auto value_loss = ExpectileLoss(q_bar - v, config_.expectile);
-  value_opt_->zero_grad();
+  DropGradients(*value_opt_);
   value_loss.backward();
   value_opt_->step();
 
@@ -113,7 +114,7 @@ UpdateStats IqlAgent::Update(const ReplayBatch& b, const IqlActorTerm& extra) {
   const auto mean = actor_->Mean(b.obs);
   const auto log_prob = DiagonalGaussianLogProb(b.action, mean, log_std);
   const auto actor_loss = AwrActorLoss(log_prob, weights);
-  actor_opt_->zero_grad();
+  DropGradients(*actor_opt_);
   if (extra) {
     (actor_loss + extra(b, mean, log_std, log_prob, s)).backward();
   } else {
@@ -129,7 +130,7 @@ UpdateStats IqlAgent::Update(const ReplayBatch& b, const IqlActorTerm& extra) {
   }
   const auto [q1, q2] = critic_->forward(b.obs, b.action);
   const auto critic_loss = (q1 - target).pow(2).mean() + (q2 - target).pow(2).mean();
-  critic_opt_->zero_grad();
+  DropGradients(*critic_opt_);
   critic_loss.backward();
   critic_opt_->step();
   SoftUpdate(*critic_target_, *critic_, config_.tau);

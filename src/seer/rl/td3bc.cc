@@ -5,6 +5,7 @@
 
 #include "seer/core/bytes.h"
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/rl/dqn.h"
 #include "seer/rl/td3.h"
@@ -127,7 +128,7 @@ UpdateStats Td3BcAgent::Update(const ReplayBatch& b) {
   }
   const auto [q1, q2] = critic_->forward(b.obs, b.action);
   const auto critic_loss = torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
-  critic_opt_->zero_grad();
+  DropGradients(*critic_opt_);
   critic_loss.backward();
   critic_opt_->step();
   s["critic_loss"] = critic_loss.item<double>();
@@ -141,7 +142,7 @@ UpdateStats Td3BcAgent::Update(const ReplayBatch& b) {
     const auto q = critic_->forward(b.obs, pi).first;
     const double lambda = Td3BcLambda(q, config_.alpha);
     const auto actor_loss = Td3BcActorLoss(q, pi, b.action, config_.alpha);
-    actor_opt_->zero_grad();
+    DropGradients(*actor_opt_);
     actor_loss.backward();
     actor_opt_->step();
     for (auto& p : critic_params) p.requires_grad_(true);
