@@ -551,7 +551,7 @@ std::string WriteReport(const std::vector<RunData>& runs, const ReportOptions& o
       {"q_hat", "graph_mc_return", "Q̂ vs MC return of r̂ (graph states)"},
       {"graph_q_theta", "graph_mc_return", "Q_θ vs MC return of r̂ (graph states)"},
       {"q_min", "soft_mc_return", "min(Q_1, Q_2) vs soft MC return (r̂, or true r)"},
-      {"q_xi", "mc_return", "Q_ξ vs MC return of r̂ (offline seer, mean action)"}};
+      {"q_xi", "mc_return", "Q_ξ vs MC return of r̂ (seer's conservative estimate)"}};
   std::ostringstream vmd;
   for (const auto& g : groups) {
     for (const auto& e : estimates) {
