@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include "seer/nn/runtime.h"
+
 namespace seer {
 namespace {
 
@@ -84,6 +86,7 @@ TEST(FusedAdam, StateIsTorchAdamsFormat) {
 // Dropping the gradients instead of zeroing them: the next backward's gradient is taken as it is,
 // and the parameters after 20 steps are the zeroing run's, bit for bit.
 TEST(FusedAdam, DroppedGradientsStepAsZeroedOnes) {
+  SetThreads(1);  // as training runs by default (two threads are not run-to-run identical here)
   torch::Tensor final[2];
   for (int drop = 0; drop < 2; ++drop) {
     torch::manual_seed(5);
