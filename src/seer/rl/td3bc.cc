@@ -101,7 +101,7 @@ Action Td3BcAgent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
 
 torch::Tensor Td3BcAgent::Q(const torch::Tensor& obs, const torch::Tensor& act) {
   torch::NoGradGuard ng;
-  torch::Tensor s = obs.to(torch::kFloat32).contiguous().clone();
+  torch::Tensor s = obs.to(torch::kFloat32).clone(at::MemoryFormat::Contiguous);
   if (!state_mean_.empty()) {
     float* x = s.data_ptr<float>();
     const int dim = static_cast<int>(layout_.obs_size);

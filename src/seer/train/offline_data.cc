@@ -40,9 +40,11 @@ OfflineTransitions::OfflineTransitions(data::TransitionStore store, const Offlin
                   std::to_string(return_min_) + " (max − min must be positive)");
     }
     reward_factor_ = prep.reward_scale / (return_max_ - return_min_);
+    reward_shift_ = prep.reward_shift;
+    normalized_ = true;
     for (int64_t i = 0; i < n; ++i) {
       float& r = v[i * stride + store_.reward_offset()];
-      r = static_cast<float>(r * reward_factor_ + prep.reward_shift);
+      r = PreparedReward(r);
     }
   }
   // Actions: clipped inside the open box, where a tanh policy's log-density is finite.

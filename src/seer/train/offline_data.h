@@ -57,6 +57,11 @@ class OfflineTransitions {
   double return_min() const { return return_min_; }
   double return_max() const { return return_max_; }
   double reward_factor() const { return reward_factor_; }  // 1 when not normalised
+  // A reward as the preparation transformed the dataset's: r · factor + shift when rewards are
+  // normalised, else r (the value accuracy applies it to the evaluation episodes' rewards).
+  float PreparedReward(float r) const {
+    return normalized_ ? static_cast<float>(r * reward_factor_ + reward_shift_) : r;
+  }
   const std::vector<float>& state_mean() const { return state_mean_; }    // empty when off
   const std::vector<float>& state_denom() const { return state_denom_; }  // σ_s + ε
   // FNV-1a of the prepared values: a resumed run checks that it reads the same data.
@@ -66,7 +71,8 @@ class OfflineTransitions {
   data::TransitionStore store_;
   torch::Tensor table_;  // [N, stride] over store_.values
   int64_t trajectories_ = 0;
-  double return_min_ = 0, return_max_ = 0, reward_factor_ = 1;
+  double return_min_ = 0, return_max_ = 0, reward_factor_ = 1, reward_shift_ = 0;
+  bool normalized_ = false;
   std::vector<float> state_mean_, state_denom_;
   uint64_t fingerprint_ = 0;
 };

@@ -695,7 +695,8 @@ void OfflineTrainer::ValueAccuracy(const EvalTrace& trace) {
   ep.source_row.resize(n);
   const auto* obs = reinterpret_cast<const float*>(trace.obs.data());
   const auto* final_obs = reinterpret_cast<const float*>(trace.final_obs.data());
-  int64_t episode = 0;
+  int64_t episode = 0, terminated = 0;
+  std::vector<int64_t> ends;  // one past each episode's last step
   for (int64_t t = 0; t < n; ++t) {
     float* row = ep.values.data() + t * ep.stride();
     std::copy_n(obs + t * od, od, row);
@@ -705,10 +706,12 @@ void OfflineTrainer::ValueAccuracy(const EvalTrace& trace) {
     std::copy_n(next, od, row + ep.next_observation_offset());
     row[ep.done_offset()] = trace.terminated[t] ? 1.0f : 0.0f;
     ep.source_row[t] = t + episode;
-    episode += trace.episode_end[t];
+    if (trace.episode_end[t]) {
+      ++episode;
+      ends.push_back(t + 1);
+      terminated += trace.terminated[t];
+    }
   }
-  int64_t terminated = 0;
-  for (int64_t t = 0; t < n; ++t) terminated += trace.episode_end[t] && trace.terminated[t];
 
   torch::NoGradGuard no_grad;
   const auto table = torch::from_blob(ep.values.data(), {n, ep.stride()}, torch::kFloat32);
@@ -726,17 +729,9 @@ void OfflineTrainer::ValueAccuracy(const EvalTrace& trace) {
     } else {
       r = trace.reward;
     }
-    if (config_.data.normalize_reward) {
-      for (float& x : r) {
-        x = static_cast<float>(x * p.data->reward_factor() + config_.data.reward_shift);
-      }
-    }
+    for (float& x : r) x = p.data->PreparedReward(x);
   }
   const double gamma = config_.method == "td3bc" ? config_.td3bc.gamma : config_.iql.gamma;
-  std::vector<int64_t> ends;
-  for (int64_t t = 0; t < n; ++t) {
-    if (trace.episode_end[t]) ends.push_back(t + 1);
-  }
   const auto g = SoftMonteCarloReturns(r, std::vector<double>(n, 0.0), ends, gamma, 0.0);
   const std::vector<int64_t> keep =
       OfflineValueStates(trace.episode_end, trace.terminated, config_.train.value_tail);
