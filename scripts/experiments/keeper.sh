@@ -15,14 +15,28 @@
 # link names either the old complete file or the new one, and its CSVs grow in place (a resume
 # rolls them back to the checkpoint's step). A snapshot can still catch LATEST a moment before
 # or after its checkpoint appears: restore rewrites LATEST to name the newest checkpoint kept.
-# A machine that is not kept loses the mirror too; nothing here helps then.
+#
+# A machine that is not kept (one unused for days is not) loses that mirror too. So the watcher
+# also keeps a second one inside the work tree, in carry/ (not ignored by git, never committed):
+# a session's uncommitted, untracked files are brought into the next session's work tree with
+# its checkpoints, where the ignored checkpoints/ folders are not. carry/<run>/ holds the run's
+# files and only its newest checkpoint (hard links again, so no space here), and carry/ is
+# pruned of runs that finished or stopped being mirrored. restore looks in both, the kept
+# machine's mirror first.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 keep=${SEER_KEEP:-/var/lib/seer-keep}/$(basename "$PWD")
+carry=${SEER_CARRY:-carry}
 mkdir -p "$keep"
 
 restore() {
-  local latest run kept newest
+  restore_from "$keep"
+  [ -d "$carry" ] && restore_from "$carry"
+  return 0
+}
+
+restore_from() {
+  local keep=$1 latest run kept newest
   while IFS= read -r latest; do
     kept=${latest%/checkpoints/LATEST}
     run=${kept#"$keep"/}
@@ -52,6 +66,40 @@ restore() {
   done < <(find "$keep/results" -name '*.hdf5' 2> /dev/null)
 }
 
+# The in-tree mirror: each unfinished run's files with its newest checkpoint only.
+carry_runs() {
+  local latest run newest f
+  local -A live=()
+  while IFS= read -r latest; do
+    run=${latest%/checkpoints/LATEST}
+    git ls-files --error-unmatch "$run/eval.csv" > /dev/null 2>&1 && continue
+    newest=$(find "$run/checkpoints" -maxdepth 1 -name 'step_*.ckpt' -printf '%f\n' |
+             sort -t_ -k2 -n | tail -n 1)
+    [ -n "$newest" ] || continue
+    live[$run]=1
+    rm -rf "$carry/$run.new"
+    mkdir -p "$(dirname "$carry/$run")"
+    cp -al "$run" "$carry/$run.new" 2> /dev/null || { rm -rf "$carry/$run.new"; continue; }
+    # The newest checkpoint only; the link to LATEST is replaced, never written through.
+    for f in "$carry/$run.new"/checkpoints/*; do
+      [ "$(basename "$f")" = "$newest" ] || rm -f "$f"
+    done
+    if [ -f "$carry/$run.new/checkpoints/$newest" ]; then
+      echo "$newest" > "$carry/$run.new/checkpoints/LATEST"
+      rm -rf "${carry:?}/$run" && mv "$carry/$run.new" "$carry/$run"
+    else
+      rm -rf "$carry/$run.new"
+    fi
+  done < <(find results -path '*/checkpoints/LATEST' 2> /dev/null)
+  # Runs no longer in flight here (finished and committed, or gone) leave carry/.
+  while IFS= read -r latest; do
+    run=${latest#"$carry"/}
+    run=${run%/checkpoints/LATEST}
+    [ -n "${live[$run]:-}" ] || rm -rf "${carry:?}/$run"
+  done < <(find "$carry" -path '*/checkpoints/LATEST' 2> /dev/null)
+  find "$carry" -mindepth 1 -type d -empty -delete 2> /dev/null || true
+}
+
 mirror() {
   local latest run
   while IFS= read -r latest; do
@@ -74,14 +122,15 @@ mirror() {
 # One restore or mirror pass at a time: every driver runs `keeper.sh restore` at its start,
 # before it decides which runs to resume, and the watcher mirrors beside them.
 locked() { flock "$keep/.lock" "$@"; }
-export -f restore mirror
-export keep
+export -f restore restore_from mirror carry_runs
+export keep carry
 case ${1:-watch} in
   restore) locked bash -c restore ;;
   watch)
     locked bash -c restore
     while true; do
       locked bash -c mirror
+      locked bash -c carry_runs
       sleep "${KEEP_EVERY:-300}"
     done
     ;;
