@@ -64,10 +64,12 @@ inline double SacUpdateMacsPerRow(int64_t h) {
   return critic + actor;
 }
 
-// One Q_ξ/V_ξ update: V step (Q fwd, V fwd + bwd), Q step (V̄ fwd, Q fwd + bwd).
+// One Q_ξ/V_ξ update: Q fwd (read detached by the V step, differentiated by the Q step), V step
+// (V fwd + bwd), Q step (V̄ fwd, Q bwd). Until session 17 the V step took Q_ξ(s, a) from a
+// forward pass of its own, and this count had that second Q fwd too.
 inline double CriticUpdateMacsPerRow(int64_t h) {
   const double fq = MlpMacs(kObs + kAct, h, 1), fv = MlpMacs(kObs, h, 1);
-  return fq + fv + (2 * fv - kObs * h) + fv + fq + (2 * fq - (kObs + kAct) * h);
+  return fq + fv + (2 * fv - kObs * h) + fv + (2 * fq - (kObs + kAct) * h);
 }
 
 // SEER's KL term in the actor step: Q_ξ forward on the actor's sample and its input gradients

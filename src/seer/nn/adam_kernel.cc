@@ -22,4 +22,9 @@ void AdamUpdateAvx2(float* __restrict p, const float* __restrict g, float* __res
   }
 }
 
+void SoftUpdateAvx2(float* __restrict target, const float* __restrict source, int64_t n,
+                    float keep, float tau) {
+  for (int64_t i = 0; i < n; ++i) target[i] = std::fma(source[i], tau, target[i] * keep);
+}
+
 }  // namespace seer

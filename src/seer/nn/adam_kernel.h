@@ -24,4 +24,9 @@ struct AdamScalars {
 bool CpuHasAvx2Fma();
 void AdamUpdateAvx2(float* p, const float* g, float* m, float* v, int64_t n, const AdamScalars& s);
 
+// The Polyak average of a target network, in the roundings of torch's
+// target.mul_(1 − τ).add_(source, τ) (the same pair of ops as Adam's first moment):
+//   target ← fma(source, τ, target · (1 − τ)), for i < n.
+void SoftUpdateAvx2(float* target, const float* source, int64_t n, float keep, float tau);
+
 }  // namespace seer

@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "seer/nn/init.h"
 #include "seer/nn/runtime.h"
 
 namespace seer {
@@ -108,6 +109,28 @@ TEST(FusedAdam, DroppedGradientsStepAsZeroedOnes) {
     final[drop] = torch::cat({w.detach().flatten(), b.detach()});
   }
   EXPECT_TRUE(torch::equal(final[0], final[1]));
+}
+
+// The one-pass soft target update gives torch's mul_(1 − τ).add_(source, τ) bit for bit, on the
+// parameter shapes above (the non-contiguous one takes torch's ops), over 50 updates.
+TEST(SoftUpdate, OnePassBitIdenticalToTorchsOps) {
+  EXPECT_TRUE(FusedSoftUpdateActive());
+  torch::nn::ParameterDict source, fused, reference;
+  const auto s = Params(21), t = Params(22);
+  for (size_t i = 0; i < s.size(); ++i) {
+    source->insert("p" + std::to_string(i), s[i].detach().clone());
+    fused->insert("p" + std::to_string(i), t[i].detach().clone());
+    reference->insert("p" + std::to_string(i), t[i].detach().clone());
+  }
+  torch::NoGradGuard no_grad;
+  for (int k = 0; k < 50; ++k) {
+    SoftUpdate(*fused, *source, 0.005);
+    auto r = reference->values();
+    const auto src = source->values();
+    for (size_t i = 0; i < r.size(); ++i) r[i].mul_(1.0 - 0.005).add_(src[i], 0.005);
+  }
+  const auto f = fused->values(), r = reference->values();
+  for (size_t i = 0; i < f.size(); ++i) EXPECT_TRUE(torch::equal(f[i], r[i])) << "parameter " << i;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "seer/core/error.h"
+#include "seer/nn/adam_kernel.h"
 
 namespace seer {
 
@@ -91,12 +92,62 @@ void InitOrthogonal(torch::nn::Module& module, Rng& rng) {
   }
 }
 
+namespace {
+
+void TorchSoftUpdate(torch::Tensor& dst, const torch::Tensor& src, double tau) {
+  dst.mul_(1.0 - tau).add_(src, tau);
+}
+
+bool SoftFusable(const torch::Tensor& dst, const torch::Tensor& src) {
+  auto ok = [](const torch::Tensor& t) {
+    return t.scalar_type() == torch::kFloat32 && t.is_contiguous() && t.device().is_cpu();
+  };
+  return ok(dst) && ok(src) && dst.numel() == src.numel();
+}
+
+// The one-pass average against torch's two ops on this CPU, every bit, at sizes that exercise the
+// vector loop and its tail.
+bool SoftSelfCheck() {
+  if (!CpuHasAvx2Fma()) return false;
+  torch::NoGradGuard no_grad;
+  const auto gen = at::detail::createCPUGenerator(54321);
+  for (const double tau : {0.005, 0.01, 0.1}) {
+    for (const int64_t n : {1, 7, 13, 64, 1000}) {
+      auto a = torch::randn({n}, gen), b = a.clone();
+      const auto src = torch::randn({n}, gen);
+      for (int k = 0; k < 3; ++k) {
+        TorchSoftUpdate(a, src, tau);
+        SoftUpdateAvx2(b.data_ptr<float>(), src.data_ptr<float>(), n,
+                       static_cast<float>(1.0 - tau), static_cast<float>(tau));
+      }
+      if (!torch::equal(a, b)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool FusedSoftUpdateActive() {
+  static const bool active = SoftSelfCheck();
+  return active;
+}
+
 void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
   torch::NoGradGuard no_grad;
   const auto src = source.parameters();
   auto dst = target.parameters();
   SEER_CHECK(src.size() == dst.size()) << "SoftUpdate: modules differ";
-  for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - tau).add_(src[i], tau);
+  // One pass per tensor where it gives torch's bits (FusedSoftUpdateActive), else torch's ops.
+  const bool fused = FusedSoftUpdateActive();
+  for (size_t i = 0; i < src.size(); ++i) {
+    if (fused && SoftFusable(dst[i], src[i])) {
+      SoftUpdateAvx2(dst[i].data_ptr<float>(), src[i].data_ptr<float>(), dst[i].numel(),
+                     static_cast<float>(1.0 - tau), static_cast<float>(tau));
+    } else {
+      TorchSoftUpdate(dst[i], src[i], tau);
+    }
+  }
 }
 
 }  // namespace seer

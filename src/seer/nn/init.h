@@ -18,8 +18,12 @@ void InitFanInUniform(torch::nn::Module& module, Rng& rng);
 
 // Copies every parameter and buffer of `from` into `to` (hard target update).
 void HardUpdate(torch::nn::Module& to, const torch::nn::Module& from);
-// target ← (1 − τ) target + τ source, parameter by parameter (soft target update).
+// target ← (1 − τ) target + τ source, parameter by parameter (soft target update): one pass
+// over each float tensor where that gives the bits of torch's target.mul_(1 − τ).add_(source, τ)
+// on this CPU (FusedSoftUpdateActive: AVX2 + FMA and a start-up self-check), those two ops
+// otherwise.
 void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau);
+bool FusedSoftUpdateActive();
 
 // Orthogonal weights (gain 1) and zero biases for every Linear layer of `module` (B_Pref's
 // weight_init), drawn from a torch generator seeded from `rng`: QR of a standard normal matrix,

@@ -28,9 +28,12 @@ MlpImpl::MlpImpl(const MlpOptions& o) : options_(o) {
 
 namespace {
 
-// One layer's addmm(b, h, Wᵀ), on the run's threads when it is large enough (ProductThreads).
-torch::Tensor LayerProduct(const torch::Tensor& b, const torch::Tensor& h, const torch::Tensor& w) {
+// One layer's product (LinearLayer, 2-D h), on the run's threads when it is large enough
+// (ProductThreads).
+torch::Tensor LayerProduct(const torch::Tensor& b, const torch::Tensor& h, const torch::Tensor& w,
+                           bool vector_output) {
   const ProductThreads threads(h.size(0), w.size(1), w.size(0));
+  if (vector_output && w.size(0) == 1) return at::addmv(b, h, w[0]).unsqueeze(1);
   return at::addmm(b, h, w.t());
 }
 
@@ -82,13 +85,13 @@ torch::Tensor InputGradient(const torch::Tensor& g, const torch::Tensor& w) {
 // backward compute it: g ← act′(g); dW_i = gᵀ·h_i; db_i = Σ_rows g; dh_i = g·W_i.
 struct MlpFunction : public torch::autograd::Function<MlpFunction> {
   static torch::Tensor forward(AutogradContext* ctx, torch::Tensor x, at::TensorList params,
-                               int64_t activation, int64_t output_activation) {
+                               int64_t activation, int64_t output_activation, bool vector_output) {
     const size_t layers = params.size() / 2;
     std::vector<torch::Tensor> saved = {x};  // h_0, then (pre_i, post_i) per layer
     torch::Tensor h = x;
     for (size_t i = 0; i < layers; ++i) {
       const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
-      const auto pre = LayerProduct(params[2 * i + 1], h, params[2 * i]);
+      const auto pre = LayerProduct(params[2 * i + 1], h, params[2 * i], vector_output);
       h = ActivateFresh(pre, a);
       saved.push_back(a == Activation::kLeakyReLU ? pre : torch::Tensor());
       saved.push_back(h);
@@ -98,6 +101,7 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
     ctx->saved_data["layers"] = static_cast<int64_t>(layers);
     ctx->saved_data["activation"] = activation;
     ctx->saved_data["output_activation"] = output_activation;
+    ctx->saved_data["vector_output"] = vector_output;
     return h;
   }
 
@@ -106,8 +110,9 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
     const auto layers = static_cast<size_t>(ctx->saved_data["layers"].toInt());
     const auto activation = ctx->saved_data["activation"].toInt();
     const auto output_activation = ctx->saved_data["output_activation"].toInt();
-    // Gradient slots: x, each parameter, the two activation codes.
-    variable_list grads(1 + 2 * layers + 2);
+    const bool vector_output = ctx->saved_data["vector_output"].toBool();
+    // Gradient slots: x, each parameter, the two activation codes and the vector flag.
+    variable_list grads(1 + 2 * layers + 3);
     if (torch::GradMode::is_enabled()) {
       // create_graph: the gradient must itself be differentiable, and the activations saved by
       // forward are not connected to x and the weights. Recompute the layers with autograd.
@@ -121,7 +126,7 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
         if (ctx->needs_input_grad(1 + 2 * i)) wrt.push_back(w), slot.push_back(1 + 2 * i);
         if (ctx->needs_input_grad(2 + 2 * i)) wrt.push_back(b), slot.push_back(2 + 2 * i);
         const auto a = static_cast<Activation>(i + 1 < layers ? activation : output_activation);
-        h = Activate(LayerProduct(b, h, w), a);
+        h = Activate(LayerProduct(b, h, w, vector_output), a);
       }
       const auto g = torch::autograd::grad({h}, wrt, {grad_output[0]}, true, true, true);
       for (size_t k = 0; k < slot.size(); ++k) grads[slot[k]] = g[k];
@@ -159,7 +164,9 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
       g = ActivationBackward(g, pre, post, a, owned);
       if (ctx->needs_input_grad(1 + 2 * i)) {  // dW: [out, rows] × [rows, in]
         const ProductThreads threads(w.size(0), g.size(0), w.size(1));
-        grads[1 + 2 * i] = g.t().mm(input);
+        grads[1 + 2 * i] = vector_output && w.size(0) == 1
+                               ? at::mv(input.t(), g.squeeze(1)).unsqueeze(0)
+                               : g.t().mm(input);
       }
       if (ctx->needs_input_grad(2 + 2 * i)) grads[2 + 2 * i] = g.sum(0);
       if (i > 0 || ctx->needs_input_grad(0)) {  // dh: [rows, out] × [out, in]
@@ -178,11 +185,20 @@ struct MlpFunction : public torch::autograd::Function<MlpFunction> {
 
 }  // namespace
 
+torch::Tensor LinearLayer(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                          bool vector_output) {
+  if (x.dim() == 2) return LayerProduct(b, x, w, vector_output);
+  const ProductThreads threads(x.numel() / std::max<int64_t>(1, w.size(1)), w.size(1), w.size(0));
+  return torch::nn::functional::linear(x, w, b);
+}
+
 torch::Tensor MlpImpl::forward_reference(torch::Tensor x) {
   for (size_t i = 0; i < layers_.size(); ++i) {
     const auto& w = layers_[i]->weight;
     torch::Tensor pre;
-    {
+    if (x.dim() == 2) {
+      pre = LayerProduct(layers_[i]->bias, x, w, options_.vector_output);
+    } else {
       const ProductThreads threads(x.numel() / std::max<int64_t>(1, w.size(1)), w.size(1), w.size(0));
       pre = layers_[i]->forward(x);
     }
@@ -204,7 +220,8 @@ torch::Tensor MlpImpl::forward(torch::Tensor x) {
   }
   if (!any_grad) return forward_reference(x);
   return MlpFunction::apply(x, at::TensorList(params), static_cast<int64_t>(options_.activation),
-                            static_cast<int64_t>(options_.output_activation));
+                            static_cast<int64_t>(options_.output_activation),
+                            options_.vector_output);
 }
 
 }  // namespace seer

@@ -16,6 +16,11 @@ struct MlpOptions {
   int depth = 2;             // number of hidden layers
   Activation activation = Activation::kReLU;
   Activation output_activation = Activation::kNone;
+  // A last layer with one output (a critic's, a value's) as matrix-vector products (sgemv)
+  // forward and for its weight gradient, instead of matrix products with an inner or outer size
+  // of 1: ≈ 3 against ≈ 14 µs at 256 × 256 here, but other last bits than the product's.
+  // Off for the reward model, whose r̂ committed runs reproduce bit for bit.
+  bool vector_output = false;
 };
 
 // A 2-D forward that gradients must flow through runs as one autograd node (MlpFunction in
@@ -37,5 +42,11 @@ class MlpImpl : public torch::nn::Module {
 TORCH_MODULE(Mlp);
 
 torch::Tensor Activate(const torch::Tensor& x, Activation a);
+
+// One layer's pre-activation x·Wᵀ + b as the Mlp computes it (differentiable): for 2-D x,
+// addmm(b, x, Wᵀ), or, with `vector_output` and one output, addmv(b, x, W₀) as a column;
+// other inputs through torch's linear.
+torch::Tensor LinearLayer(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                          bool vector_output);
 
 }  // namespace seer

@@ -34,6 +34,7 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
     Activation act, out;
     int depth;
     int64_t output = 3;
+    bool vector_output = false;
   };
   int cases = 0;
   for (const Case c : {Case{Activation::kReLU, Activation::kNone, 2},
@@ -41,12 +42,15 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
                        Case{Activation::kReLU, Activation::kNone, 0},
                        Case{Activation::kLeakyReLU, Activation::kTanh, 3},
                        Case{Activation::kTanh, Activation::kNone, 1},
-                       Case{Activation::kTanh, Activation::kTanh, 2, 1}}) {
+                       Case{Activation::kTanh, Activation::kTanh, 2, 1},
+                       Case{Activation::kReLU, Activation::kNone, 2, 1, true},
+                       Case{Activation::kReLU, Activation::kNone, 0, 1, true}}) {
     for (bool frozen : {false, true}) {
       for (bool x_grad : {false, true}) {
         if (frozen && !x_grad) continue;  // nothing needs a gradient: the plain path runs
         const MlpOptions o{.input = 23, .output = c.output, .hidden = 64, .depth = c.depth,
-                           .activation = c.act, .output_activation = c.out};
+                           .activation = c.act, .output_activation = c.out,
+                           .vector_output = c.vector_output};
         torch::manual_seed(7);
         Mlp fused(o);
         torch::manual_seed(7);
@@ -83,7 +87,7 @@ TEST(Mlp, FusedBackwardIsBitIdenticalToAutograd) {
       }
     }
   }
-  EXPECT_EQ(cases, 18);
+  EXPECT_EQ(cases, 24);
   // Second order (as MRN's meta step needs): d/dx of |∂y/∂x|² through both paths.
   torch::manual_seed(3);
   Mlp fused(MlpOptions{.input = 5, .output = 1, .hidden = 16, .depth = 2,

@@ -8,10 +8,68 @@
 
 namespace seer {
 
+namespace {
+
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+// The loss as one autograd node, in double precision over the batch (the composition is seven
+// tensor ops forward and as many backward on [B]): L = (1/B) Σ exp(z) − z − 1 and
+// ∂L/∂v = −(exp(z) − 1) / (β B) where (q − v)/β ≤ max_z, 0 where the clip holds (as clamp_max's
+// backward). Also counts the clipped rows (z_clipped).
+struct GumbelFunction : public torch::autograd::Function<GumbelFunction> {
+  static torch::Tensor forward(AutogradContext* ctx, torch::Tensor q, torch::Tensor v,
+                               double beta, double max_z, int64_t* clipped) {
+    SEER_CHECK(q.dim() == 1 && v.dim() == 1 && q.size(0) == v.size(0) &&
+               q.scalar_type() == torch::kFloat32 && v.scalar_type() == torch::kFloat32)
+        << "GumbelRegressionLoss: q and v must be float [B] of one size";
+    const auto qc = q.contiguous(), vc = v.contiguous();
+    const int64_t B = qc.size(0);
+    auto dv = torch::empty({B}, vc.options());  // ∂L/∂v, for the backward
+    const float* pq = qc.data_ptr<float>();
+    const float* pv = vc.data_ptr<float>();
+    float* pd = dv.data_ptr<float>();
+    double sum = 0;
+    int64_t n_clipped = 0;
+    for (int64_t i = 0; i < B; ++i) {
+      const double x = (static_cast<double>(pq[i]) - pv[i]) / beta;
+      const bool clip = x > max_z;
+      const double z = clip ? max_z : x;
+      const double ez = std::exp(z);
+      sum += ez - z - 1.0;
+      pd[i] = clip ? 0.0f : static_cast<float>(-(ez - 1.0) / (beta * static_cast<double>(B)));
+      n_clipped += x >= max_z;
+    }
+    if (clipped) *clipped = n_clipped;
+    ctx->save_for_backward({dv});
+    return torch::full({}, static_cast<float>(sum / static_cast<double>(B)), vc.options());
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grad_output) {
+    const auto dv = ctx->get_saved_variables()[0];
+    return {torch::Tensor(), dv * grad_output[0], torch::Tensor(), torch::Tensor(),
+            torch::Tensor()};
+  }
+};
+
+torch::Tensor Gumbel(const torch::Tensor& q, const torch::Tensor& v, double beta, double max_z,
+                     int64_t* clipped) {
+  return GumbelFunction::apply(q.detach(), v, beta, max_z, clipped);
+}
+
+double Mean(const torch::Tensor& t) {
+  const auto c = t.contiguous();
+  const float* p = c.data_ptr<float>();
+  double s = 0;
+  for (int64_t i = 0; i < c.numel(); ++i) s += p[i];
+  return c.numel() > 0 ? s / static_cast<double>(c.numel()) : 0.0;
+}
+
+}  // namespace
+
 torch::Tensor GumbelRegressionLoss(const torch::Tensor& q, const torch::Tensor& v, double beta,
                                    double max_z) {
-  const auto z = ((q.detach() - v) / beta).clamp_max(max_z);
-  return (torch::exp(z) - z - 1.0).mean();
+  return Gumbel(q, v, beta, max_z, nullptr);
 }
 
 torch::Tensor LogMeanExp(const torch::Tensor& q, double beta) {
@@ -24,8 +82,9 @@ ConservativeCritic::ConservativeCritic(int64_t obs_size, int64_t act_size,
     : config_(config) {
   SEER_CHECK(config_.beta > 0) << "ConservativeCritic: β must be positive";
   q_ = Mlp(MlpOptions{.input = obs_size + act_size, .output = 1, .hidden = config_.hidden,
-                      .depth = config_.depth});
-  const MlpOptions vo{.input = obs_size, .output = 1, .hidden = config_.hidden, .depth = config_.depth};
+                      .depth = config_.depth, .vector_output = true});
+  const MlpOptions vo{.input = obs_size, .output = 1, .hidden = config_.hidden,
+                      .depth = config_.depth, .vector_output = true};
   v_ = Mlp(vo);
   v_target_ = Mlp(vo);
   const ModuleInit& draw = init ? init : ModuleInit(InitFanInUniform);
@@ -48,14 +107,15 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
   SetTrainable(true);
   try {
     const auto x = torch::cat({b.obs, b.action}, 1);
+    // Q_ξ(s, a) once, with its graph: the V step reads it detached, and the Q step's loss is
+    // taken on it after the V step, which leaves Q_ξ's parameters as they were (the same values
+    // as a second forward pass, without its cost).
+    const auto q = q_->forward(x).squeeze(1);
+    const auto q_sa_fixed = q.detach();
     // V_ξ: Gumbel regression towards T^β Q_ξ on the stored (s, a).
-    torch::Tensor q_sa_fixed;
-    {
-      torch::NoGradGuard ng;
-      q_sa_fixed = q_->forward(x).squeeze(1);
-    }
     const auto v = v_->forward(b.obs).squeeze(1);
-    const auto v_loss = GumbelRegressionLoss(q_sa_fixed, v, config_.beta, config_.max_z);
+    int64_t clipped = 0;
+    const auto v_loss = Gumbel(q_sa_fixed, v, config_.beta, config_.max_z, &clipped);
     DropGradients(*v_opt_);  // V_ξ's and Q_ξ's losses reach every parameter
     v_loss.backward();
     v_opt_->step();
@@ -65,7 +125,6 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
       torch::NoGradGuard ng;
       target = b.reward + config_.gamma * b.not_done * v_target_->forward(b.next_obs).squeeze(1);
     }
-    const auto q = q_->forward(x).squeeze(1);
     const auto q_loss = torch::mse_loss(q, target);
     DropGradients(*q_opt_);
     q_loss.backward();
@@ -73,12 +132,9 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
     SoftUpdate(*v_target_, *v_, config_.tau);
     s["v_loss"] = v_loss.item<double>();
     s["q_loss"] = q_loss.item<double>();
-    s["q_mean"] = q_sa_fixed.mean().item<double>();
-    s["v_mean"] = v.mean().item<double>();
-    s["z_clipped"] = ((q_sa_fixed - v.detach()) / config_.beta >= config_.max_z)
-                         .to(torch::kFloat)
-                         .mean()
-                         .item<double>();
+    s["q_mean"] = Mean(q_sa_fixed);
+    s["v_mean"] = Mean(v.detach());
+    s["z_clipped"] = static_cast<double>(clipped) / static_cast<double>(q_sa_fixed.size(0));
   } catch (...) {
     SetTrainable(false);
     throw;

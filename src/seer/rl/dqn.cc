@@ -78,7 +78,7 @@ UpdateStats DqnAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
     s["kl"] = kl.item<double>();
     s["graph_share"] = reg->valid.to(torch::kFloat32).mean().item<double>();
   }
-  opt_->zero_grad();
+  DropGradients(*opt_);  // the TD loss reaches every parameter of Q
   loss.backward();
   opt_->step();
   // Hard target update every target_update_every environment steps.

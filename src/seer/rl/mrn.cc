@@ -5,10 +5,10 @@
 namespace seer {
 
 torch::Tensor FunctionalMlp(const std::vector<torch::Tensor>& params, size_t begin, size_t layers,
-                            torch::Tensor x, Activation act) {
+                            torch::Tensor x, Activation act, bool vector_output) {
   SEER_CHECK(begin + 2 * layers <= params.size() && layers >= 1) << "FunctionalMlp: bad layers";
   for (size_t l = 0; l < layers; ++l) {
-    x = torch::nn::functional::linear(x, params[begin + 2 * l], params[begin + 2 * l + 1]);
+    x = LinearLayer(x, params[begin + 2 * l], params[begin + 2 * l + 1], vector_output);
     if (l + 1 < layers) x = Activate(x, act);
   }
   return x;
@@ -18,8 +18,8 @@ std::pair<torch::Tensor, torch::Tensor> FunctionalTwinQ(const std::vector<torch:
                                                         const torch::Tensor& x) {
   SEER_CHECK(params.size() % 4 == 0) << "FunctionalTwinQ: two Mlps of (W, b) pairs expected";
   const size_t layers = params.size() / 4;
-  return {FunctionalMlp(params, 0, layers, x).squeeze(1),
-          FunctionalMlp(params, 2 * layers, layers, x).squeeze(1)};
+  return {FunctionalMlp(params, 0, layers, x, Activation::kReLU, true).squeeze(1),
+          FunctionalMlp(params, 2 * layers, layers, x, Activation::kReLU, true).squeeze(1)};
 }
 
 std::vector<torch::Tensor> DifferentiableSgdStep(const torch::Tensor& loss,

@@ -20,11 +20,14 @@
 namespace seer {
 
 // An Mlp's forward from its parameters params[begin .. begin + 2·layers) in Mlp::parameters()
-// order (W_0, b_0, W_1, b_1, ...): `act` after every layer but the last.
+// order (W_0, b_0, W_1, b_1, ...): `act` after every layer but the last; each layer as the Mlp
+// computes it (LinearLayer, with the Mlp's `vector_output`).
 torch::Tensor FunctionalMlp(const std::vector<torch::Tensor>& params, size_t begin, size_t layers,
-                            torch::Tensor x, Activation act = Activation::kReLU);
+                            torch::Tensor x, Activation act = Activation::kReLU,
+                            bool vector_output = false);
 
-// The twin critic (DoubleQCritic: q1's parameters, then q2's) on rows x = [s, a]: (Q_1, Q_2), [B].
+// The twin critic (DoubleQCritic: q1's parameters, then q2's, vector outputs) on rows x = [s, a]:
+// (Q_1, Q_2), [B].
 std::pair<torch::Tensor, torch::Tensor> FunctionalTwinQ(const std::vector<torch::Tensor>& params,
                                                         const torch::Tensor& x);
 

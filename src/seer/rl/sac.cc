@@ -69,6 +69,110 @@ torch::Tensor TanhGaussianLogProb(const torch::Tensor& u, const torch::Tensor& m
   return (gaussian - log_det).sum(1);
 }
 
+namespace {
+
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+// tanh x from one expf: sign(x) (1 − e) / (1 + e), e = exp(−2|x|).
+float Tanh(float x) {
+  const float e = std::exp(-2.0f * std::fabs(x));
+  return std::copysign((1.0f - e) / (1.0f + e), x);
+}
+
+struct TanhGaussianFunction : public torch::autograd::Function<TanhGaussianFunction> {
+  static variable_list forward(AutogradContext* ctx, torch::Tensor raw, torch::Tensor eps,
+                               double lo, double hi) {
+    SEER_CHECK(raw.dim() == 2 && eps.dim() == 2 && raw.size(0) == eps.size(0) &&
+               raw.size(1) == 2 * eps.size(1) && raw.scalar_type() == torch::kFloat32 &&
+               eps.scalar_type() == torch::kFloat32)
+        << "TanhGaussianSample: raw must be [B, 2A] and eps [B, A], float32";
+    const auto r = raw.contiguous();
+    const auto e = eps.contiguous();
+    const int64_t B = e.size(0), A = e.size(1);
+    auto action = torch::empty({B, A}, r.options());
+    auto logp = torch::empty({B}, r.options());
+    // Saved for the backward: tanh(raw log σ) and σ ε per element.
+    auto th = torch::empty({B, A}, r.options());
+    auto sigma_eps = torch::empty({B, A}, r.options());
+    const float* pr = r.data_ptr<float>();
+    const float* pe = e.data_ptr<float>();
+    float* pa = action.data_ptr<float>();
+    float* pl = logp.data_ptr<float>();
+    float* pt = th.data_ptr<float>();
+    float* ps = sigma_eps.data_ptr<float>();
+    // Single precision, three exponentials and a logarithm an element (libm's tanhf and expm1f
+    // cost several times expf): tanh x = sign(x) (1 − e) / (1 + e) with e = exp(−2|x|), for the
+    // raw log σ and for u, and softplus(−2u) = max(−2u, 0) + log(1 + e). Absolute errors are a
+    // few float ulps of 1.
+    const float half_range = static_cast<float>(0.5 * (hi - lo)), low = static_cast<float>(lo);
+    const double log2 = std::log(2.0), half_log_2pi = 0.5 * std::log(2.0 * M_PI);
+    for (int64_t b = 0; b < B; ++b) {
+      double lp = 0;
+      for (int64_t i = 0; i < A; ++i) {
+        const float mu = pr[b * 2 * A + i];
+        const float t = Tanh(pr[b * 2 * A + A + i]);
+        const float log_std = low + half_range * (t + 1.0f);
+        const float eps_i = pe[b * A + i];
+        const float se = std::exp(log_std) * eps_i;
+        const float u = mu + se;
+        const float e = std::exp(-2.0f * std::fabs(u));
+        const float softplus = std::max(-2.0f * u, 0.0f) + std::log(1.0f + e);
+        // log N(u; μ, σ) − log(1 − tanh²u), the latter as 2 (log 2 − u − softplus(−2u)).
+        lp += -0.5 * eps_i * eps_i - log_std - half_log_2pi - 2.0 * (log2 - u - softplus);
+        pa[b * A + i] = std::copysign((1.0f - e) / (1.0f + e), u);
+        pt[b * A + i] = t;
+        ps[b * A + i] = se;
+      }
+      pl[b] = static_cast<float>(lp);
+    }
+    ctx->save_for_backward({action, th, sigma_eps});
+    ctx->saved_data["half_range"] = 0.5 * (hi - lo);
+    return {action, logp};
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grad_output) {
+    const auto saved = ctx->get_saved_variables();
+    const auto& action = saved[0];
+    const auto& th = saved[1];
+    const auto& sigma_eps = saved[2];
+    const double half_range = ctx->saved_data["half_range"].toDouble();
+    const int64_t B = action.size(0), A = action.size(1);
+    // An output the loss does not reach has no gradient: zeros.
+    const auto ga = grad_output[0].defined() ? grad_output[0].contiguous()
+                                             : torch::zeros({B, A}, action.options());
+    const auto gl = grad_output[1].defined() ? grad_output[1].contiguous()
+                                             : torch::zeros({B}, action.options());
+    auto graw = torch::empty({B, 2 * A}, action.options());
+    const float* pa = action.data_ptr<float>();
+    const float* pt = th.data_ptr<float>();
+    const float* ps = sigma_eps.data_ptr<float>();
+    const float* pga = ga.data_ptr<float>();
+    const float* pgl = gl.data_ptr<float>();
+    float* pg = graw.data_ptr<float>();
+    for (int64_t b = 0; b < B; ++b) {
+      const double g_lp = pgl[b];
+      for (int64_t i = 0; i < A; ++i) {
+        const double a = pa[b * A + i], t = pt[b * A + i];
+        const double g_u = pga[b * A + i] * (1.0 - a * a) + g_lp * 2.0 * a;
+        const double g_log_std = g_u * ps[b * A + i] - g_lp;
+        pg[b * 2 * A + i] = static_cast<float>(g_u);
+        pg[b * 2 * A + A + i] = static_cast<float>(g_log_std * half_range * (1.0 - t * t));
+      }
+    }
+    return {graw, torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+
+}  // namespace
+
+std::pair<torch::Tensor, torch::Tensor> TanhGaussianSample(const torch::Tensor& raw,
+                                                           const torch::Tensor& eps, double lo,
+                                                           double hi) {
+  const auto out = TanhGaussianFunction::apply(raw, eps, lo, hi);
+  return {out[0], out[1]};
+}
+
 torch::Tensor SacCriticTarget(const torch::Tensor& reward, const torch::Tensor& not_done,
                               const torch::Tensor& min_q_next, const torch::Tensor& logp_next,
                               double alpha, double gamma) {
@@ -96,7 +200,8 @@ torch::Tensor ContinuousRegularizerLoss(const torch::Tensor& logp, const torch::
 }
 
 DoubleQCriticImpl::DoubleQCriticImpl(int64_t obs, int64_t act, int64_t hidden, int depth) {
-  const MlpOptions o{.input = obs + act, .output = 1, .hidden = hidden, .depth = depth};
+  const MlpOptions o{
+      .input = obs + act, .output = 1, .hidden = hidden, .depth = depth, .vector_output = true};
   q1_ = register_module("q1", Mlp(o));
   q2_ = register_module("q2", Mlp(o));
 }
@@ -245,10 +350,9 @@ Action SacAgent::Draw(const ObsView& obs, ActMode mode, Rng& rng, double* log_pr
 
 std::pair<torch::Tensor, torch::Tensor> SacAgent::Sample(const torch::Tensor& obs,
                                                          at::Generator& gen) {
-  auto [mu, log_std] = actor_->forward(obs);
-  const auto eps = torch::empty_like(mu).normal_(0.0, 1.0, gen);
-  const auto u = mu + log_std.exp() * eps;
-  return {torch::tanh(u), TanhGaussianLogProb(u, mu, log_std)};
+  const auto raw = actor_->raw(obs);
+  const auto eps = torch::empty({raw.size(0), layout_.act_size}).normal_(0.0, 1.0, gen);
+  return TanhGaussianSample(raw, eps, actor_->log_std_min(), actor_->log_std_max());
 }
 
 UpdateStats SacAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* reg, int64_t env_step) {

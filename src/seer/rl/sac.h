@@ -63,6 +63,17 @@ torch::Tensor BoundLogStd(const torch::Tensor& raw, double lo, double hi);
 // which is exact (no ε): log π = Σ_i [log N(u_i; μ_i, σ_i) − 2 (log 2 − u_i − softplus(−2 u_i))].
 torch::Tensor TanhGaussianLogProb(const torch::Tensor& u, const torch::Tensor& mu,
                                   const torch::Tensor& log_std);
+// The reparameterised tanh-Gaussian sample and its log-probability as one autograd node (the
+// composition BoundLogStd → u = μ + σ ε → (tanh u, TanhGaussianLogProb) is ≈ 25 small tensor
+// ops forward and as many backward, ≈ 3% of a 256-wide SAC update). raw: the actor's output
+// [B, 2A] = (μ, raw log σ); eps: ε ~ N(0, 1) [B, A], no gradient. Returns (a = tanh u [B, A],
+// log π(a | s) [B]), computed per element in single precision. The backward uses z = ε exactly
+// (the composition's (u − μ)/σ, whose gradient in μ and log σ is zero in exact arithmetic):
+//   ∂logπ/∂u = 2a, ∂logπ/∂log σ = −1 (direct), ∂a/∂u = 1 − a², ∂u/∂μ = 1, ∂u/∂log σ = σ ε,
+//   ∂log σ/∂raw = ½ (hi − lo)(1 − tanh(raw)²).
+std::pair<torch::Tensor, torch::Tensor> TanhGaussianSample(const torch::Tensor& raw,
+                                                           const torch::Tensor& eps, double lo,
+                                                           double hi);
 // y = r + γ · not_done · (min_q_next − α · logp_next), all [B].
 torch::Tensor SacCriticTarget(const torch::Tensor& reward, const torch::Tensor& not_done,
                               const torch::Tensor& min_q_next, const torch::Tensor& logp_next,
@@ -128,6 +139,10 @@ class GaussianActorImpl : public torch::nn::Module {
                     double log_std_max);
   // (μ, log σ), each [B, A].
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& obs);
+  // The network's output (μ, raw log σ) [B, 2A], before the bound.
+  torch::Tensor raw(const torch::Tensor& obs) { return net_->forward(obs); }
+  double log_std_min() const { return lo_; }
+  double log_std_max() const { return hi_; }
 
  private:
   Mlp net_{nullptr};

@@ -102,7 +102,7 @@ UpdateStats SacDiscreteAgent::Update(const ReplayBatch& b, const DiscreteRegular
   const auto q1 = q1_->forward(b.obs), q2 = q2_->forward(b.obs);
   const auto critic_loss = (q1.gather(1, a).squeeze(1) - target).pow(2).mean() +
                            (q2.gather(1, a).squeeze(1) - target).pow(2).mean();
-  critic_opt_->zero_grad();
+  DropGradients(*critic_opt_);  // both critics' losses reach all their parameters
   critic_loss.backward();
   critic_opt_->step();
   // Actor (critics fixed).
@@ -117,7 +117,7 @@ UpdateStats SacDiscreteAgent::Update(const ReplayBatch& b, const DiscreteRegular
     actor_loss = actor_loss + reg->eta * kl;
     s["kl"] = kl.item<double>();
   }
-  actor_opt_->zero_grad();
+  DropGradients(*actor_opt_);  // the actor loss reaches every actor parameter
   actor_loss.backward();
   actor_opt_->step();
   // Temperature.

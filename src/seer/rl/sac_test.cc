@@ -90,6 +90,43 @@ TEST(Sac, TanhGaussianLogProbByHandAndNumerically) {
   }
 }
 
+// The fused sample-and-log-probability node against the composition it replaces: values to
+// float rounding, and the gradients of a loss that reads both outputs, in double precision where
+// the composition's own rounding is negligible.
+TEST(Sac, TanhGaussianSampleMatchesTheComposition) {
+  const double lo = -5, hi = 2;
+  torch::manual_seed(3);
+  const auto raw64 = (2 * torch::randn({7, 6}, torch::kFloat64)).requires_grad_(true);
+  const auto eps64 = torch::randn({7, 3}, torch::kFloat64);
+  const auto w = torch::randn({7, 3}, torch::kFloat64);
+  const auto c = torch::randn({7}, torch::kFloat64);
+  // The composition, in double.
+  const auto mu = raw64.narrow(1, 0, 3);
+  const auto log_std = BoundLogStd(raw64.narrow(1, 3, 3), lo, hi);
+  const auto u = mu + log_std.exp() * eps64;
+  const auto a_ref = torch::tanh(u);
+  const auto lp_ref = TanhGaussianLogProb(u, mu, log_std);
+  ((a_ref * w).sum() + (lp_ref * c).sum()).backward();
+  const auto grad_ref = raw64.grad().clone();
+  // The fused node, in float.
+  const auto raw = raw64.detach().to(torch::kFloat32).requires_grad_(true);
+  const auto [a, lp] = TanhGaussianSample(raw, eps64.to(torch::kFloat32), lo, hi);
+  ((a * w.to(torch::kFloat32)).sum() + (lp * c.to(torch::kFloat32)).sum()).backward();
+  EXPECT_LT((a.to(torch::kFloat64) - a_ref).abs().max().item<double>(), 1e-6);
+  EXPECT_LT((lp.to(torch::kFloat64) - lp_ref).abs().max().item<double>(), 1e-5);
+  EXPECT_LT((raw.grad().to(torch::kFloat64) - grad_ref).abs().max().item<double>(), 1e-5);
+  // One output alone: the other's gradient counts as zero.
+  raw.mutable_grad().reset();
+  TanhGaussianSample(raw, eps64.to(torch::kFloat32), lo, hi).second.sum().backward();
+  raw64.mutable_grad().reset();
+  const auto log_std2 = BoundLogStd(raw64.narrow(1, 3, 3), lo, hi);
+  const auto u2 = raw64.narrow(1, 0, 3) + log_std2.exp() * eps64;
+  TanhGaussianLogProb(u2, raw64.narrow(1, 0, 3), log_std2).sum().backward();
+  EXPECT_LT((raw.grad().to(torch::kFloat64) - raw64.grad()).abs().max().item<double>(), 1e-5);
+  // Bad shapes name the function.
+  EXPECT_THROW(TanhGaussianSample(torch::zeros({2, 5}), torch::zeros({2, 3}), lo, hi), std::exception);
+}
+
 TEST(Sac, OrthogonalInitialisation) {
   torch::nn::Sequential net(torch::nn::Linear(5, 8), torch::nn::Linear(8, 3), torch::nn::Linear(4, 4));
   Rng rng(1);
