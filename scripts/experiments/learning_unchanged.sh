@@ -7,9 +7,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
 # Each part's program: the Sokoban part at ba6da47 (the commit holding PLAN.md's changes 1-2),
-# the cheetah part at d327ebb (those and the fused MLP's row skipping, PLAN.md change 1).
+# the cheetah part at ad4105e (those, the fused MLP's row skipping of PLAN.md change 1, and the
+# vector outputs and fused sample and Gumbel loss of change 2).
 PIN_SOKOBAN=ba6da47322632a078472251bdad9423c96272e20
-PIN_CHEETAH=d327ebb5aedab57c938c31c1818fc02760590b7f
+PIN_CHEETAH=ad4105edd0a9096cfabdce5f35c670bec816dd85
 export ROOT=results/learning-unchanged/runs TAG=learning-unchanged
 mkdir -p "$ROOT"
 exec 9> results/learning-unchanged/.driver.lock
