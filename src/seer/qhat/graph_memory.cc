@@ -499,6 +499,32 @@ int64_t GraphMemory::LookupBatch(std::span<const uint8_t> obs, int64_t n, int64_
   return hits;
 }
 
+int64_t GraphMemory::LookupSlots(std::span<const int64_t> slots, int64_t num_actions, bool* found,
+                                 bool* action_mask, float* q_hat) const {
+  SEER_CHECK(num_actions >= 1) << "graph memory: LookupSlots with " << num_actions << " actions";
+  const int64_t n = static_cast<int64_t>(slots.size()), live = transitions();
+  std::fill(found, found + n, false);
+  std::fill(action_mask, action_mask + n * num_actions, false);
+  std::fill(q_hat, q_hat + n * num_actions, 0.0f);
+  int64_t hits = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    SEER_CHECK(slots[i] >= 0 && slots[i] < live && slots[i] < static_cast<int64_t>(ring_.size()))
+        << "graph memory: LookupSlots slot " << slots[i] << " of " << live << " live transitions";
+    const uint32_t e = ring_[static_cast<size_t>(slots[i])] & kEdgeMask;
+    const uint32_t v = state_actions_[edges_[e].sa].vertex;
+    if (vertices_[v].num_actions == 0) continue;
+    found[i] = true;
+    ++hits;
+    for (uint32_t sa = vertices_[v].first_sa; sa != kNone; sa = state_actions_[sa].next) {
+      const int64_t a = state_actions_[sa].action;
+      SEER_CHECK(a < num_actions) << "graph memory: action " << a << " ≥ " << num_actions;
+      action_mask[i * num_actions + a] = true;
+      q_hat[i * num_actions + a] = static_cast<float>(state_actions_[sa].q_hat);
+    }
+  }
+  return hits;
+}
+
 EdgeView GraphMemory::ViewOf(uint32_t e) const {
   const Edge& edge = edges_[e];
   const StateAction& x = state_actions_[edge.sa];

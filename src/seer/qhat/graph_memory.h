@@ -143,6 +143,16 @@ class GraphMemory {
   int64_t LookupBatch(std::span<const uint8_t> obs, int64_t n, int64_t num_actions,
                       std::vector<uint8_t>* found, std::vector<uint8_t>* action_mask,
                       std::vector<float>* q_hat) const;
+  // LookupBatch for live transitions named by their ring slot instead of their observation: the
+  // slot of a transition is its insertion count mod capacity, which is the replay buffer's row
+  // when the buffer has held the same transitions in the same order (the trainer inserts every
+  // step into both). s_i is the slot's transition's first state; no hashing. found [n],
+  // action_mask and q_hat [n × num_actions]: written whole. A slot that holds no live transition
+  // is an error.
+  int64_t LookupSlots(std::span<const int64_t> slots, int64_t num_actions, bool* found,
+                      bool* action_mask, float* q_hat) const;
+  // Live transitions (≤ capacity).
+  int64_t transitions() const { return static_cast<int64_t>(next_seq_ - oldest_seq_); }
   // The edge (s, a, s′), if present.
   std::optional<EdgeView> FindEdge(std::span<const uint8_t> s, int64_t a,
                                    std::span<const uint8_t> s_next) const;

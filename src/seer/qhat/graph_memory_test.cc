@@ -484,6 +484,56 @@ TEST(GraphMemoryKeys, BatchedLookupMasksTheRecordedActions) {
   EXPECT_THROW(g.LookupBatch(batch, 4, 2, &found, &mask, &q), Error);  // action 2 ≥ 2
 }
 
+// Lookups by ring slot give what lookups by observation give, for a window that has wrapped
+// around the capacity many times, and after a checkpoint round trip: slot k holds the transition
+// inserted k, k + capacity, k + 2·capacity, ... steps in (as a replay buffer's row k does).
+TEST(GraphMemoryKeys, SlotLookupsEqualObservationLookups) {
+  GraphMemoryConfig c;
+  c.capacity = 37;
+  GraphMemory g(c);
+  Rng rng(5);
+  std::vector<int> first_state(c.capacity, -1);  // the replay's view: row → s
+  for (int step = 0; step < 3000; ++step) {
+    const int s = static_cast<int>(rng.Below(12)), a = static_cast<int>(rng.Below(3));
+    g.Insert(Obs(s), a, 0.1f * a, Obs(static_cast<int>(rng.Below(12))), rng.Bernoulli(0.2));
+    first_state[step % c.capacity] = s;
+    if (step % 50 == 0) g.EndEpisode(rng);
+    if (step % 211 != 0 && step != 2999) continue;
+    const int64_t live = std::min<int64_t>(step + 1, c.capacity);
+    ASSERT_EQ(g.transitions(), live);
+    std::vector<int64_t> slots;
+    Bytes batch;
+    for (int k = 0; k < 20; ++k) {
+      slots.push_back(static_cast<int64_t>(rng.Below(static_cast<uint64_t>(live))));
+      const Bytes o = Obs(first_state[slots.back()]);
+      batch.insert(batch.end(), o.begin(), o.end());
+    }
+    std::vector<uint8_t> found, mask;
+    std::vector<float> q;
+    const int64_t hits = g.LookupBatch(batch, 20, 3, &found, &mask, &q);
+    bool found2[20], mask2[60];
+    float q2[60];
+    EXPECT_EQ(g.LookupSlots(slots, 3, found2, mask2, q2), hits);
+    for (int i = 0; i < 20; ++i) EXPECT_EQ(found2[i], found[i] != 0);
+    for (int i = 0; i < 60; ++i) {
+      EXPECT_EQ(mask2[i], mask[i] != 0);
+      EXPECT_EQ(q2[i], q[i]);
+    }
+  }
+  GraphMemory h(c);
+  h.Load(g.Save());
+  std::vector<int64_t> all(c.capacity);
+  for (int64_t k = 0; k < c.capacity; ++k) all[k] = k;
+  bool f1[37], f2[37], m1[111], m2[111];
+  float q1[111], q2[111];
+  g.LookupSlots(all, 3, f1, m1, q1);
+  h.LookupSlots(all, 3, f2, m2, q2);
+  EXPECT_TRUE(std::equal(f1, f1 + 37, f2) && std::equal(m1, m1 + 111, m2) &&
+              std::equal(q1, q1 + 111, q2));
+  const std::vector<int64_t> bad = {c.capacity};
+  EXPECT_THROW(g.LookupSlots(bad, 3, f1, m1, q1), Error);
+}
+
 // ---- (6) the episode-end schedule ----
 
 TEST(GraphMemoryEpisode, UpdatesTheEpisodeInReverseOrder) {

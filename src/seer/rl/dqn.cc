@@ -76,7 +76,7 @@ UpdateStats DqnAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
         DiscreteKl(q, reg->q_hat, reg->mask, reg->valid, reg->reverse, reg->temperature);
     loss = loss + reg->eta * kl;
     s["kl"] = kl.item<double>();
-    s["graph_share"] = reg->valid.to(torch::kFloat32).mean().item<double>();
+    s["graph_share"] = reg->valid_share;
   }
   DropGradients(*opt_);  // the TD loss reaches every parameter of Q
   loss.backward();

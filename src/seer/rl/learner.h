@@ -18,6 +18,7 @@ struct DiscreteRegularizer {
   torch::Tensor mask;   // [B, A] bool: a ∈ ∂A(s)
   torch::Tensor q_hat;  // [B, A] float: Q̂(s, a) where mask, 0 elsewhere
   torch::Tensor valid;  // [B] bool: s is a vertex with ∂A(s) non-empty
+  double valid_share = 0;  // the share of valid rows (the graph_share stat)
   double eta = 6.0;           // η
   double temperature = 1.0;   // softmax temperature of π and π̂
   bool reverse = false;       // KL(π̂ ‖ π) (CEER's direction) instead of KL(π ‖ π̂)

@@ -538,16 +538,21 @@ void Trainer::UpdateAgent() {
   std::optional<DiscreteRegularizer> reg;
   if (p.graph && config_.seer.eta > 0 && !unsup) {
     // ∂A(s) and Q̂(s, ·) of the batch states found in the graph.
+    // The graph holds the replay's transitions in the replay's order, so a batch row's replay
+    // index is its graph slot: no observation is gathered or hashed.
     const int64_t B = batch.index.size(0), A = p.layout.num_actions;
-    const auto rows = p.replay->obs_rows().index_select(0, batch.index).contiguous();
-    std::vector<uint8_t> found, mask;
-    std::vector<float> q_hat;
-    p.graph->LookupBatch(std::span<const uint8_t>(rows.data_ptr<uint8_t>(), rows.numel()), B, A,
-                         &found, &mask, &q_hat);
+    SEER_CHECK(p.graph->transitions() == p.replay->size())
+        << "graph memory and replay buffer hold " << p.graph->transitions() << " and "
+        << p.replay->size() << " transitions";
+    const auto index = batch.index.contiguous();
     reg.emplace();
-    reg->valid = torch::from_blob(found.data(), {B}, torch::kUInt8).to(torch::kBool);
-    reg->mask = torch::from_blob(mask.data(), {B, A}, torch::kUInt8).to(torch::kBool);
-    reg->q_hat = torch::from_blob(q_hat.data(), {B, A}, torch::kFloat32).clone();
+    reg->valid = torch::empty({B}, torch::kBool);
+    reg->mask = torch::empty({B, A}, torch::kBool);
+    reg->q_hat = torch::empty({B, A}, torch::kFloat32);
+    const int64_t hits = p.graph->LookupSlots(
+        std::span<const int64_t>(index.data_ptr<int64_t>(), static_cast<size_t>(B)), A,
+        reg->valid.data_ptr<bool>(), reg->mask.data_ptr<bool>(), reg->q_hat.data_ptr<float>());
+    reg->valid_share = B > 0 ? static_cast<double>(hits) / static_cast<double>(B) : 0.0;
     reg->eta = config_.seer.eta;
     reg->temperature = config_.seer.temperature;
     reg->reverse = config_.seer.reverse_kl;
