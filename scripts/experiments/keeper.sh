@@ -40,6 +40,8 @@ restore_from() {
   while IFS= read -r latest; do
     kept=${latest%/checkpoints/LATEST}
     run=${kept#"$keep"/}
+    # A copy caught half-made (the mirror's <run>.new, before its rename) is not a run.
+    case $run in *.new) continue ;; esac
     [ -f "$run/checkpoints/LATEST" ] && continue
     # Committed as finished (its eval.csv is tracked): the kept copy is stale.
     if git ls-files --error-unmatch "$run/eval.csv" > /dev/null 2>&1; then
