@@ -1,7 +1,7 @@
 # Learning curves written by seer plot; run: gnuplot results/dmc/eta_entropy.gp
-set terminal pngcairo size 640,420 font ',10'
+set terminal pngcairo size 1280,420 font ',10'
 set output 'results/dmc/eta_entropy.png'
-set multiplot layout 1,1
+set multiplot layout 1,2
 set key top left noenhanced
 set grid
 set xlabel 'step'
@@ -21,4 +21,10 @@ plot \
   'results/dmc/eta_entropy.dat' index 4 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer seer.eta=6.0', \
   'results/dmc/eta_entropy.dat' index 5 using 1:3:4 with filledcurves lc 6 notitle, \
   'results/dmc/eta_entropy.dat' index 5 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 6 title 'seer seer.eta=10.0'
+set title 'dmc-walker-walk' noenhanced
+plot \
+  'results/dmc/eta_entropy.dat' index 6 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/dmc/eta_entropy.dat' index 6 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'seer seer.eta=0.0', \
+  'results/dmc/eta_entropy.dat' index 7 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/dmc/eta_entropy.dat' index 7 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'seer seer.eta=0.1'
 unset multiplot
