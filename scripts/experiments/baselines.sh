@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
-export PIN_COMMIT=5ef807910972a41b3eaa6378c9cb95002f693806
+export PIN_COMMIT=ad4105edd0a9096cfabdce5f35c670bec816dd85
 export ROOT=results/baselines/runs TAG=baselines STEPS=100000
 mkdir -p "$ROOT"
 exec 9> results/baselines/.driver.lock

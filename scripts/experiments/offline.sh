@@ -19,7 +19,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
-PIN_COMMIT=c1d019a304e1df39e9f8e78ba929af664b8ab771
+PIN_COMMIT=ad4105edd0a9096cfabdce5f35c670bec816dd85
 out=results/offline
 data=$out/data
 mkdir -p "$out/labels" "$out/runs" "$out/runs-noisy"

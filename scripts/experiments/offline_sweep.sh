@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
-PIN_COMMIT=5ef807910972a41b3eaa6378c9cb95002f693806
+PIN_COMMIT=ad4105edd0a9096cfabdce5f35c670bec816dd85
 out=results/offline/sweep
 root=$out/runs
 data=results/offline/data/hopper-medium-replay-seer.hdf5
