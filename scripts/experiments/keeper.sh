@@ -20,8 +20,8 @@
 # also keeps a second one inside the work tree, in carry/ (not ignored by git, never committed):
 # a session's uncommitted, untracked files are brought into the next session's work tree with
 # its checkpoints, where the ignored checkpoints/ folders are not. carry/<run>/ holds the run's
-# files and only its newest checkpoint (hard links again, so no space here), and carry/ is
-# pruned of runs that finished or stopped being mirrored. restore looks in both, the kept
+# files (hard links again) and only its newest checkpoint, gzipped, and carry/ is pruned of runs
+# that finished or stopped being mirrored. restore looks in both, the kept
 # machine's mirror first.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -48,12 +48,19 @@ restore_from() {
       rm -rf "$kept"
       continue
     fi
-    newest=$(find "$kept/checkpoints" -maxdepth 1 -name 'step_*.ckpt' -printf '%f\n' |
-             sort -t_ -k2 -n | tail -n 1)
+    # The newest checkpoint, plain or (carry/'s) gzipped.
+    newest=$(find "$kept/checkpoints" -maxdepth 1 \( -name 'step_*.ckpt' -o -name 'step_*.ckpt.gz' \) \
+             -printf '%f\n' | sed 's/[.]gz$//' | sort -t_ -k2 -n | tail -n 1)
     [ -n "$newest" ] || continue
     rm -rf "$run"
     mkdir -p "$(dirname "$run")"
     cp -al "$kept" "$run"
+    local gz
+    for gz in "$run"/checkpoints/*.ckpt.gz; do
+      [ -e "$gz" ] || continue
+      gunzip -c "$gz" > "${gz%.gz}.tmp" && mv "${gz%.gz}.tmp" "${gz%.gz}"
+      rm -f "$gz"
+    done
     # The link to the kept LATEST is replaced, never written through.
     rm -f "$run/checkpoints/LATEST"
     echo "$newest" > "$run/checkpoints/LATEST"
@@ -82,11 +89,17 @@ carry_runs() {
     rm -rf "$carry/$run.new"
     mkdir -p "$(dirname "$carry/$run")"
     cp -al "$run" "$carry/$run.new" 2> /dev/null || { rm -rf "$carry/$run.new"; continue; }
-    # The newest checkpoint only; the link to LATEST is replaced, never written through.
-    for f in "$carry/$run.new"/checkpoints/*; do
-      [ "$(basename "$f")" = "$newest" ] || rm -f "$f"
-    done
-    if [ -f "$carry/$run.new/checkpoints/$newest" ]; then
+    # The newest checkpoint only, gzipped (a Sokoban replay's bytes shrink 12×; made once per
+    # checkpoint: an earlier pass's file is linked again); LATEST is replaced, never written
+    # through.
+    rm -f "$carry/$run.new"/checkpoints/*
+    if [ -f "$carry/$run/checkpoints/$newest.gz" ]; then
+      ln "$carry/$run/checkpoints/$newest.gz" "$carry/$run.new/checkpoints/$newest.gz"
+    elif [ -f "$run/checkpoints/$newest" ]; then
+      gzip -1 -c "$run/checkpoints/$newest" > "$carry/$run.new/checkpoints/$newest.gz.tmp" &&
+        mv "$carry/$run.new/checkpoints/$newest.gz.tmp" "$carry/$run.new/checkpoints/$newest.gz"
+    fi
+    if [ -f "$carry/$run.new/checkpoints/$newest.gz" ]; then
       echo "$newest" > "$carry/$run.new/checkpoints/LATEST"
       rm -rf "${carry:?}/$run" && mv "$carry/$run.new" "$carry/$run"
     else
