@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
-export PIN_COMMIT=ba6da47322632a078472251bdad9423c96272e20
+export PIN_COMMIT=d71196ba71c3b51df5e69d89b12852d4d39151a0
 export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"
 exec 9> results/craftenv/.driver.lock
