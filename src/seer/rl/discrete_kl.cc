@@ -12,15 +12,14 @@ namespace {
 using torch::autograd::AutogradContext;
 using torch::autograd::tensor_list;
 
-// One autograd node: the forward computes every valid row's KL and its gradient with respect to
-// the logits; the backward scales that saved gradient by the incoming one.
-class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> {
- public:
-  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& logits,
-                               const torch::Tensor& q_hat, const torch::Tensor& mask,
-                               const torch::Tensor& valid, bool reverse, double temperature) {
+// The mean KL over the valid rows (0 when none) and its gradient in the logits, [B, A] (scaled
+// for the mean and the temperature), into *grad. Inputs are read, never differentiated.
+struct KlPass {
+  static float Run(const torch::Tensor& logits, const torch::Tensor& q_hat,
+                   const torch::Tensor& mask, const torch::Tensor& valid, bool reverse,
+                   double temperature, torch::Tensor* grad) {
     const int64_t B = logits.size(0), A = logits.size(1);
-    const auto x = logits.detach().contiguous(), y = q_hat.detach().contiguous();
+    const auto x = logits.contiguous(), y = q_hat.contiguous();
     const auto m = mask.contiguous(), v = valid.contiguous();
     const float* px = x.data_ptr<float>();
     const float* py = y.data_ptr<float>();
@@ -71,12 +70,11 @@ class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> 
       }
       row_shift[b] = mz - mh;
     }
-    auto grad = torch::empty({B, A});
-    float* g = grad.data_ptr<float>();
+    *grad = torch::empty({B, A});
+    float* g = grad->data_ptr<float>();
     if (n_valid == 0) {
-      grad.zero_();
-      ctx->save_for_backward({grad});
-      return torch::zeros({});
+      grad->zero_();
+      return 0.0f;
     }
     {
       const auto in = torch::from_blob(sz, {2 * B * A});
@@ -128,8 +126,22 @@ class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> 
       }
       kl_sum += kl;
     }
+    return static_cast<float>(kl_sum / static_cast<double>(n_valid));
+  }
+
+};
+
+// One autograd node: the forward computes every valid row's KL and its gradient with respect to
+// the logits; the backward scales that saved gradient by the incoming one.
+class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& logits,
+                               const torch::Tensor& q_hat, const torch::Tensor& mask,
+                               const torch::Tensor& valid, bool reverse, double temperature) {
+    torch::Tensor grad;
+    const float kl = KlPass::Run(logits, q_hat, mask, valid, reverse, temperature, &grad);
     ctx->save_for_backward({grad});
-    return torch::full({}, static_cast<float>(kl_sum / static_cast<double>(n_valid)));
+    return torch::full({}, kl);
   }
 
   // First-order only: the saved gradient is a constant, so a double backward through the KL
@@ -141,11 +153,40 @@ class DiscreteKlFunction : public torch::autograd::Function<DiscreteKlFunction> 
   }
 };
 
+// td + η · KL as one autograd node (DiscreteKlPenalty): the same float operations, in the same
+// order, as `td + eta * DiscreteKl(...)` forward, and as their Add, Mul and KL backward nodes.
+class KlPenaltyFunction : public torch::autograd::Function<KlPenaltyFunction> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& td,
+                               const torch::Tensor& logits, const torch::Tensor& q_hat,
+                               const torch::Tensor& mask, const torch::Tensor& valid, bool reverse,
+                               double temperature, double eta, float* kl_out) {
+    torch::Tensor grad;
+    const float kl = KlPass::Run(logits, q_hat, mask, valid, reverse, temperature, &grad);
+    if (kl_out) *kl_out = kl;
+    // fl(td + fl(kl · fl(η))): torch's float ops on a 0-dim tensor and a Scalar.
+    const float weighted = kl * static_cast<float>(eta);
+    ctx->save_for_backward({grad});
+    ctx->saved_data["eta"] = eta;
+    return torch::full({}, td.item<float>() + weighted);
+  }
+
+  static tensor_list backward(AutogradContext* ctx, tensor_list grad_out) {
+    const auto grad = ctx->get_saved_variables()[0];
+    const double eta = ctx->saved_data["eta"].toDouble();
+    // Add's backward passes the gradient to td; Mul's scales it by η for the KL, whose node
+    // scales its saved gradient by that.
+    return {grad_out[0], grad * (grad_out[0] * eta), torch::Tensor(), torch::Tensor(),
+            torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+
 }  // namespace
 
-torch::Tensor DiscreteKl(const torch::Tensor& logits, const torch::Tensor& q_hat,
-                         const torch::Tensor& mask, const torch::Tensor& valid, bool reverse,
-                         double temperature) {
+namespace {
+
+void CheckKlInputs(const torch::Tensor& logits, const torch::Tensor& q_hat,
+                   const torch::Tensor& mask, const torch::Tensor& valid, double temperature) {
   SEER_CHECK(logits.dim() == 2 && q_hat.sizes() == logits.sizes() &&
              mask.sizes() == logits.sizes() && valid.dim() == 1 &&
              valid.size(0) == logits.size(0))
@@ -154,7 +195,29 @@ torch::Tensor DiscreteKl(const torch::Tensor& logits, const torch::Tensor& q_hat
              mask.scalar_type() == torch::kBool && valid.scalar_type() == torch::kBool)
       << "DiscreteKl: float32 logits and q_hat, bool mask and valid";
   SEER_CHECK(temperature > 0) << "DiscreteKl: temperature must be > 0";
+}
+
+}  // namespace
+
+torch::Tensor DiscreteKl(const torch::Tensor& logits, const torch::Tensor& q_hat,
+                         const torch::Tensor& mask, const torch::Tensor& valid, bool reverse,
+                         double temperature) {
+  CheckKlInputs(logits, q_hat, mask, valid, temperature);
   return DiscreteKlFunction::apply(logits, q_hat, mask, valid, reverse, temperature);
+}
+
+torch::Tensor DiscreteKlPenalty(const torch::Tensor& td, const torch::Tensor& logits,
+                               const torch::Tensor& q_hat, const torch::Tensor& mask,
+                               const torch::Tensor& valid, bool reverse, double temperature,
+                               double eta, double* kl) {
+  SEER_CHECK(td.dim() == 0 && td.scalar_type() == torch::kFloat32)
+      << "DiscreteKlPenalty: td must be a float scalar";
+  CheckKlInputs(logits, q_hat, mask, valid, temperature);
+  float value = 0.0f;
+  auto out = KlPenaltyFunction::apply(td, logits, q_hat, mask, valid, reverse, temperature, eta,
+                                      &value);
+  if (kl) *kl = value;
+  return out;
 }
 
 torch::Tensor DiscreteKlReference(const torch::Tensor& logits, const torch::Tensor& q_hat,

@@ -24,6 +24,14 @@ torch::Tensor DiscreteKl(const torch::Tensor& logits, const torch::Tensor& q_hat
                          const torch::Tensor& mask, const torch::Tensor& valid, bool reverse,
                          double temperature = 1.0);
 
+// The DQN loss with the regularizer, td + eta · DiscreteKl(logits, ...), as one autograd node
+// (td: the TD loss, a float scalar): the same bits, forward and backward, as that composition,
+// without its multiply and add nodes. *kl, if given, receives the KL (the `kl` statistic).
+torch::Tensor DiscreteKlPenalty(const torch::Tensor& td, const torch::Tensor& logits,
+                               const torch::Tensor& q_hat, const torch::Tensor& mask,
+                               const torch::Tensor& valid, bool reverse, double temperature,
+                               double eta, double* kl = nullptr);
+
 // The same value and gradient composed of torch ops (autograd), for tests and benchmarks.
 torch::Tensor DiscreteKlReference(const torch::Tensor& logits, const torch::Tensor& q_hat,
                                   const torch::Tensor& mask, const torch::Tensor& valid,

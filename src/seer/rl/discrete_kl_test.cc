@@ -83,6 +83,38 @@ TEST(DiscreteKl, FusedMatchesReference) {
   }
 }
 
+// td + η · KL as one node gives the composition's bits: the loss, the TD input's gradient and
+// the logits' gradient (which meets the TD path's gradient in the logits, as in the DQN update),
+// for both directions, η = 6 and 0.1, and a batch with no valid row.
+TEST(DiscreteKl, PenaltyIsTheCompositionBitForBit) {
+  torch::manual_seed(11);
+  for (const bool reverse : {false, true}) {
+    for (const double eta : {6.0, 0.1}) {
+      for (const bool none_valid : {false, true}) {
+        const auto base = torch::randn({37, 8}) * 3;
+        const auto q_hat = torch::randn({37, 8});
+        const auto mask = torch::rand({37, 8}) > 0.4;
+        const auto valid = none_valid ? torch::zeros({37}, torch::kBool) : torch::rand({37}) > 0.3;
+        const auto target = torch::randn({37});
+        const auto action = torch::randint(0, 8, {37}, torch::kLong);
+        torch::Tensor loss[2], grad[2];
+        double kl_stat = -1;
+        for (int fused = 0; fused < 2; ++fused) {
+          auto z = base.clone().requires_grad_(true);
+          const auto td = (z.gather(1, action.unsqueeze(1)).squeeze(1) - target).pow(2).mean();
+          loss[fused] = fused ? DiscreteKlPenalty(td, z, q_hat, mask, valid, reverse, 1.0, eta, &kl_stat)
+                              : td + eta * DiscreteKl(z, q_hat, mask, valid, reverse);
+          loss[fused].backward();
+          grad[fused] = z.grad().clone();
+        }
+        EXPECT_TRUE(torch::equal(loss[0], loss[1])) << reverse << " " << eta << " " << none_valid;
+        EXPECT_TRUE(torch::equal(grad[0], grad[1])) << reverse << " " << eta << " " << none_valid;
+        EXPECT_EQ(kl_stat, DiscreteKl(base, q_hat, mask, valid, reverse).item<double>());
+      }
+    }
+  }
+}
+
 TEST(DiscreteKl, RejectsMismatchedShapes) {
   const auto z = torch::zeros({2, 3});
   EXPECT_THROW(DiscreteKl(z, torch::zeros({2, 2}), torch::ones({2, 3}, torch::kBool),

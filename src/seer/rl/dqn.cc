@@ -72,10 +72,11 @@ UpdateStats DqnAgent::Update(const ReplayBatch& b, const DiscreteRegularizer* re
   auto loss = td;
   UpdateStats s;
   if (reg && reg->eta > 0) {
-    const auto kl =
-        DiscreteKl(q, reg->q_hat, reg->mask, reg->valid, reg->reverse, reg->temperature);
-    loss = loss + reg->eta * kl;
-    s["kl"] = kl.item<double>();
+    // td + η · KL in one node (the bits of the composition, without its Mul and Add nodes).
+    double kl = 0;
+    loss = DiscreteKlPenalty(td, q, reg->q_hat, reg->mask, reg->valid, reg->reverse,
+                             reg->temperature, reg->eta, &kl);
+    s["kl"] = kl;
     s["graph_share"] = reg->valid_share;
   }
   DropGradients(*opt_);  // the TD loss reaches every parameter of Q
