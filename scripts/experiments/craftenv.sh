@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
-export PIN_COMMIT=d71196ba71c3b51df5e69d89b12852d4d39151a0
+export PIN_COMMIT=3c38ae179e8fea5b7199c5a65a53d758ea43d588
 export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"
 exec 9> results/craftenv/.driver.lock
