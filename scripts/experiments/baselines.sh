@@ -22,7 +22,12 @@ jobs=()
 if [ "$arm" = dmc ] || [ "$arm" = all ]; then
   for seed in 1 2 3 4 5; do
     for task in dmc-cheetah-run dmc-walker-walk; do
-      for method in pebble mrn surf; do jobs+=("$task $method $seed pref.feedback_every=8000"); done
+      for method in pebble mrn surf; do
+        # PLAN.md change 4: cheetah pebble seeds 1-3 are results/learning-unchanged's (the same
+        # program and protocol), made by learning_unchanged.sh.
+        if [ "$task" = dmc-cheetah-run ] && [ "$method" = pebble ] && [ "$seed" -le 3 ]; then continue; fi
+        jobs+=("$task $method $seed pref.feedback_every=8000")
+      done
     done
   done
 fi

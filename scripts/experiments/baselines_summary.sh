@@ -11,6 +11,9 @@ bin=${SEER_BIN:-./build/seer}
 dmc=()
 for task in dmc-cheetah-run dmc-walker-walk; do
   for m in pebble surf mrn; do [ -d "$runs/$task/$m" ] && dmc+=("$runs/$task/$m"); done
+  # PLAN.md change 4: cheetah pebble seeds 1-3 are results/learning-unchanged's.
+  lu=results/learning-unchanged/runs/$task/pebble
+  [ "$task" = dmc-cheetah-run ] && [ -d "$lu" ] && dmc+=("$lu")
   [ -d "results/dmc/runs/$task/sac" ] && dmc+=("results/dmc/runs/$task/sac")
   [ -d "results/dmc/eta/eta0.1/$task/seer" ] && dmc+=("results/dmc/eta/eta0.1/$task/seer")
 done

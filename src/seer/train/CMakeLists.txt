@@ -32,7 +32,8 @@ if(SEER_BUILD_TESTS)
   # an ENVIRONMENT list as a separate property argument, so only the first variable was set.
   # OPENBLAS_CORETYPE is read when OpenBLAS loads and ONEDNN_MAX_CPU_ISA at the first
   # convolution, so both must come from the environment, not from the test's own code.
-  foreach(case MainJobSeerRunToThirtyThousandSteps MainJobWithFiftyRoomsToThirtyThousandSteps)
+  foreach(case MainJobSeerRunToThirtyThousandSteps MainJobWithFiftyRoomsToThirtyThousandSteps
+               PebbleCheetahToTwentyThousandSteps)
     add_test(NAME Reproduce.${case} COMMAND reproduce_test --gtest_filter=Reproduce.${case})
     set_tests_properties(Reproduce.${case} PROPERTIES ENVIRONMENT
       "SEER_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_CORETYPE=Haswell;ONEDNN_MAX_CPU_ISA=AVX2")

@@ -71,5 +71,15 @@ TEST(Reproduce, MainJobWithFiftyRoomsToThirtyThousandSteps) {
   ExpectReproduces("results/main-job/runs-eval50/sokoban-push-5x5-1/seer/seed1", 30000);
 }
 
+// PEBBLE on cheetah run (100 labels, a session every 8000 steps), seed 1, made by the program
+// pinned at ad4105e (results/learning-unchanged's cheetah part, which is also results/baselines'
+// program and protocol), to 20k steps: SAC's updates with the vector-output critics and the fused
+// tanh-Gaussian sample, the unsupervised phase, the first feedback session with its reward
+// training, relabelling and critic reset, and 10k steps on r̂. Issue 21: a committed pebble run
+// that today's code reproduces bit for bit.
+TEST(Reproduce, PebbleCheetahToTwentyThousandSteps) {
+  ExpectReproduces("results/learning-unchanged/runs/dmc-cheetah-run/pebble/seed1", 20000);
+}
+
 }  // namespace
 }  // namespace seer
