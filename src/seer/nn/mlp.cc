@@ -195,13 +195,7 @@ torch::Tensor LinearLayer(const torch::Tensor& x, const torch::Tensor& w, const 
 torch::Tensor MlpImpl::forward_reference(torch::Tensor x) {
   for (size_t i = 0; i < layers_.size(); ++i) {
     const auto& w = layers_[i]->weight;
-    torch::Tensor pre;
-    if (x.dim() == 2) {
-      pre = LayerProduct(layers_[i]->bias, x, w, options_.vector_output);
-    } else {
-      const ProductThreads threads(x.numel() / std::max<int64_t>(1, w.size(1)), w.size(1), w.size(0));
-      pre = layers_[i]->forward(x);
-    }
+    const torch::Tensor pre = LinearLayer(x, w, layers_[i]->bias, options_.vector_output);
     const Activation a = i + 1 < layers_.size() ? options_.activation : options_.output_activation;
     // Without gradients nothing else reads the layer's output: activate it in place.
     x = torch::GradMode::is_enabled() ? Activate(pre, a) : ActivateFresh(pre, a);

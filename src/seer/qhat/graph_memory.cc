@@ -473,6 +473,15 @@ bool GraphMemory::Lookup(std::span<const uint8_t> s, std::vector<int64_t>* actio
   return true;
 }
 
+template <class Fn>
+void GraphMemory::ForEachAction(uint32_t v, int64_t num_actions, Fn fn) const {
+  for (uint32_t sa = vertices_[v].first_sa; sa != kNone; sa = state_actions_[sa].next) {
+    const int64_t a = state_actions_[sa].action;
+    SEER_CHECK(a < num_actions) << "graph memory: action " << a << " ≥ " << num_actions;
+    fn(a, static_cast<float>(state_actions_[sa].q_hat));
+  }
+}
+
 int64_t GraphMemory::LookupBatch(std::span<const uint8_t> obs, int64_t n, int64_t num_actions,
                                  std::vector<uint8_t>* found, std::vector<uint8_t>* action_mask,
                                  std::vector<float>* q_hat) const {
@@ -489,12 +498,10 @@ int64_t GraphMemory::LookupBatch(std::span<const uint8_t> obs, int64_t n, int64_
     if (v == kNone || vertices_[v].num_actions == 0) continue;
     (*found)[i] = 1;
     ++hits;
-    for (uint32_t sa = vertices_[v].first_sa; sa != kNone; sa = state_actions_[sa].next) {
-      const int64_t a = state_actions_[sa].action;
-      SEER_CHECK(a < num_actions) << "graph memory: action " << a << " ≥ " << num_actions;
+    ForEachAction(v, num_actions, [&](int64_t a, float q) {
       (*action_mask)[i * num_actions + a] = 1;
-      (*q_hat)[i * num_actions + a] = static_cast<float>(state_actions_[sa].q_hat);
-    }
+      (*q_hat)[i * num_actions + a] = q;
+    });
   }
   return hits;
 }
@@ -515,12 +522,10 @@ int64_t GraphMemory::LookupSlots(std::span<const int64_t> slots, int64_t num_act
     if (vertices_[v].num_actions == 0) continue;
     found[i] = true;
     ++hits;
-    for (uint32_t sa = vertices_[v].first_sa; sa != kNone; sa = state_actions_[sa].next) {
-      const int64_t a = state_actions_[sa].action;
-      SEER_CHECK(a < num_actions) << "graph memory: action " << a << " ≥ " << num_actions;
+    ForEachAction(v, num_actions, [&](int64_t a, float q) {
       action_mask[i * num_actions + a] = true;
-      q_hat[i * num_actions + a] = static_cast<float>(state_actions_[sa].q_hat);
-    }
+      q_hat[i * num_actions + a] = q;
+    });
   }
   return hits;
 }

@@ -175,6 +175,11 @@ class GraphMemory {
  private:
   static constexpr uint32_t kNone = 0xffffffffu;
 
+  // fn(a, Q̂(s, a)) for each a ∈ ∂A(s) of vertex v (ascending); an action ≥ num_actions is an
+  // error. The batched lookups' shared inner loop.
+  template <class Fn>
+  void ForEachAction(uint32_t v, int64_t num_actions, Fn fn) const;
+
   struct Vertex {
     uint64_t hash_lo = 0, hash_hi = 0;
     double value = 0;              // max_{a∈∂A(s)} Q̂(s, a); 0 when ∂A(s) is empty
