@@ -41,5 +41,7 @@ if [ "$part" = cheetah ] || [ "$part" = all ]; then
       jobs+=("100000 dmc-cheetah-run $method $seed pref.feedback_every=8000")
     done
   done
+  # PLAN.md change 3: seer's after side also gets seeds 4 and 5 (its seeds 1-3 all ended near 0).
+  for seed in 4 5; do jobs+=("100000 dmc-cheetah-run seer $seed pref.feedback_every=8000"); done
   run_part "$PIN_CHEETAH" build-learning-unchanged-cheetah "${jobs[@]}"
 fi

@@ -26,7 +26,12 @@ for key in "${!before[@]}"; do
   done
   [ ${#done_runs[@]} -gt 0 ] || continue
   present+=("$key")
-  for d in "${done_runs[@]}"; do same+=("$d"); all+=("$d"); done
+  # The same-seeds reading pairs after seeds 1-3 with before seeds 1-3; the second reading takes
+  # every finished after run (PLAN.md change 3: seer's seeds 4-5 on cheetah) and every before seed.
+  for d in "${done_runs[@]}"; do
+    case ${d##*/seed} in 1 | 2 | 3) same+=("$d") ;; esac
+    all+=("$d")
+  done
   for s in 1 2 3; do same+=("${before[$key]}/seed$s"); done
   all+=("${before[$key]}")
 done
@@ -55,20 +60,25 @@ def curve(d):
     with open(os.path.join(d, "eval.csv")) as f:
         return {int(r["step"]): float(r["true_episode_reward"]) for r in csv.DictReader(f)}
 print("# After-runs' mean within the before seeds' range, per evaluation step\n")
-print("| task / method | after seeds | before seeds | steps | within range (seeds 1-3) | within range (all before seeds) |")
+print("| task / method | after seeds | before seeds | steps | within range (seeds 1-3 against 1-3) | within range (all after against all before) |")
 print("|---|---:|---:|---:|---:|---:|")
 for key in sorted(keys):
-    a = [c for c in (curve(d) for d in sorted(glob.glob(os.path.join(after, key, "seed*"))))
-         if c and max(c) >= (300000 if key.startswith("sokoban") else 100000)]
+    last = 300000 if key.startswith("sokoban") else 100000
+    a_all = {os.path.basename(d): c for d, c in
+             ((d, curve(d)) for d in sorted(glob.glob(os.path.join(after, key, "seed*"))))
+             if c and max(c) >= last}
     b_all = {os.path.basename(d): curve(d) for d in sorted(glob.glob(os.path.join(before[key], "seed*")))}
-    b_same = [b_all[s] for s in ("seed1", "seed2", "seed3") if s in b_all]
-    steps = sorted(set.intersection(*[set(c) for c in a + list(b_all.values())]))
-    def share(bs):
+    same = ("seed1", "seed2", "seed3")
+    a_same = [a_all[s] for s in same if s in a_all]
+    b_same = [b_all[s] for s in same if s in b_all]
+    steps = sorted(set.intersection(*[set(c) for c in list(a_all.values()) + list(b_all.values())]))
+    def share(a, bs):
         n = 0
         for t in steps:
             m = sum(c[t] for c in a) / len(a)
             n += min(c[t] for c in bs) <= m <= max(c[t] for c in bs)
-        return n / len(steps) if steps else float("nan")
-    print(f"| {key} | {len(a)} | {len(b_all)} | {len(steps)} | {share(b_same):.2f} | {share(list(b_all.values())):.2f} |")
+        return n / len(steps) if steps and a else float("nan")
+    print(f"| {key} | {len(a_all)} | {len(b_all)} | {len(steps)} | {share(a_same, b_same):.2f} | "
+          f"{share(list(a_all.values()), list(b_all.values())):.2f} |")
 PY
 echo "wrote $out/summary_*.md, curves_*.png, within_range.md"
