@@ -25,6 +25,42 @@ TEST(Mlp, TanhOutputIsBounded) {
   EXPECT_LE(y.abs().max().item<float>(), 1.0f);
 }
 
+// A one-output last layer as matrix-vector products (vector_output) against the matrix product it
+// replaces, at the critics' shape (256 wide, batch 256): the same function, other last bits. The
+// outputs, the input gradient and every parameter's gradient agree to float rounding.
+TEST(Mlp, VectorOutputMatchesTheMatrixProduct) {
+  for (const int depth : {0, 2}) {
+    const MlpOptions o{.input = 23, .output = 1, .hidden = 256, .depth = depth};
+    MlpOptions ov = o;
+    ov.vector_output = true;
+    torch::manual_seed(11);
+    Mlp gemm(o);
+    torch::manual_seed(11);
+    Mlp gemv(ov);
+    const auto x = torch::randn({256, 23}) * 2;
+    const auto w = torch::randn({256, 1});
+    auto xm = x.clone().requires_grad_(true), xv = x.clone().requires_grad_(true);
+    const auto ym = gemm->forward(xm), yv = gemv->forward(xv);
+    const auto scale = ym.abs().max().item<double>();
+    EXPECT_LT((ym - yv).abs().max().item<double>(), 1e-5 * scale) << "depth " << depth;
+    {
+      torch::NoGradGuard no_grad;
+      EXPECT_LT((gemm->forward(x) - gemv->forward(x)).abs().max().item<double>(), 1e-5 * scale);
+    }
+    (ym * w).sum().backward();
+    (yv * w).sum().backward();
+    auto close = [](const torch::Tensor& a, const torch::Tensor& b) {
+      return (a - b).abs().max().item<double>() <= 1e-5 * a.abs().max().item<double>();
+    };
+    EXPECT_TRUE(close(xm.grad(), xv.grad())) << "depth " << depth;
+    const auto pm = gemm->parameters(), pv = gemv->parameters();
+    ASSERT_EQ(pm.size(), pv.size());
+    for (size_t i = 0; i < pm.size(); ++i) {
+      EXPECT_TRUE(close(pm[i].grad(), pv[i].grad())) << "depth " << depth << ", parameter " << i;
+    }
+  }
+}
+
 // The fused forward/backward (one autograd node) against the layer-by-layer reference: equal
 // outputs and gradients bit for bit, over activations, depths, one output (a critic's) and
 // several, frozen weights, inputs that need a gradient, accumulation over two backward passes,

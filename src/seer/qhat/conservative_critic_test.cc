@@ -40,6 +40,36 @@ TEST(GumbelRegression, ClipBoundsTheLoss) {
   EXPECT_EQ(v.grad().item<float>(), 0.0f);
 }
 
+// The loss as one node against the op-by-op composition it replaced, in double precision:
+// L = mean(exp(z) − z − 1), z = min((q − v)/β, max_z), q without gradient; the value and ∂L/∂v,
+// including clipped rows (gradient 0) and rows far below the clip.
+TEST(GumbelRegression, OneNodeMatchesTheComposition) {
+  torch::manual_seed(5);
+  const double beta = 2.0, max_z = 3.0;
+  const auto q = torch::randn({300}) * 4;
+  const auto v0 = torch::randn({300}) * 4;
+  const auto q64 = q.to(torch::kFloat64);
+  const auto v64 = v0.to(torch::kFloat64).requires_grad_(true);
+  const auto z = ((q64 - v64) / beta).clamp_max(max_z);
+  const auto ref = (torch::exp(z) - z - 1.0).mean();
+  ref.backward();
+  const auto v = v0.clone().requires_grad_(true);
+  const auto loss = GumbelRegressionLoss(q, v, beta, max_z);
+  loss.backward();
+  // Some rows are clipped and some are not: both branches are compared.
+  const auto clipped = ((q64 - v64.detach()) / beta > max_z).sum().item<int64_t>();
+  EXPECT_GT(clipped, 10);
+  EXPECT_LT(clipped, 290);
+  EXPECT_NEAR(loss.item<double>(), ref.item<double>(), 1e-6 * ref.item<double>());
+  const auto g = v.grad().to(torch::kFloat64), g_ref = v64.grad();
+  EXPECT_LT((g - g_ref).abs().max().item<double>(), 1e-6 * g_ref.abs().max().item<double>());
+  EXPECT_TRUE(torch::equal(g == 0, g_ref == 0));  // the same rows clipped
+  // q takes no gradient.
+  const auto qg = q.clone().requires_grad_(true);
+  GumbelRegressionLoss(qg, v0.clone().requires_grad_(true), beta, max_z).backward();
+  EXPECT_FALSE(qg.grad().defined());
+}
+
 TEST(LogSumExpOperator, TendsToMeanAndMax) {
   const auto q = torch::tensor({-1.0f, 0.0f, 0.5f, 2.0f, 3.0f});
   const double mean = q.mean().item<double>(), max = q.max().item<double>();
