@@ -11,10 +11,7 @@ source scripts/experiments/lib_env.sh
 export PIN_COMMIT=ad4105edd0a9096cfabdce5f35c670bec816dd85
 export ROOT=results/baselines/runs TAG=baselines STEPS=100000
 mkdir -p "$ROOT"
-exec 9> results/baselines/.driver.lock
-flock -n 9 || { echo "baselines.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver results/baselines/.driver.lock
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-baselines)
 export BIN
 arm=${ARM:-all}

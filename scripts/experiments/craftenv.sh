@@ -10,10 +10,7 @@ source scripts/experiments/lib_env.sh
 export PIN_COMMIT=3c38ae179e8fea5b7199c5a65a53d758ea43d588
 export ROOT=results/craftenv/runs TAG=craftenv
 mkdir -p "$ROOT"
-exec 9> results/craftenv/.driver.lock
-flock -n 9 || { echo "craftenv.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver results/craftenv/.driver.lock
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-craftenv)
 export BIN
 

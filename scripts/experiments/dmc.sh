@@ -13,10 +13,7 @@ steps=100000
 common="threads=1 train.steps=$steps train.checkpoint_keep=2 pref.feedback_every=8000 train.progress_seconds=600"
 phase=${PHASE:-all}
 mkdir -p results/dmc
-exec 9> results/dmc/.driver.lock
-flock -n 9 || { echo "dmc.sh: another driver is running (results/dmc/.driver.lock)" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver results/dmc/.driver.lock
 jobs=()
 main_seed() {
   for task in dmc-cheetah-run dmc-walker-walk; do

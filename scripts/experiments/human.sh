@@ -12,10 +12,7 @@ source scripts/experiments/lib_env.sh
 export PIN_COMMIT=8a533560eade9a0f0e469e6cad98ec60a6fb69ce
 export ROOT=results/human/runs TAG=human STEPS=100000
 mkdir -p "$ROOT"
-exec 9> results/human/.driver.lock
-flock -n 9 || { echo "human.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver results/human/.driver.lock
 BIN=$(PIN_TARGETS="seer seer_standin_labeller" bash scripts/experiments/pin_build.sh \
       "$PIN_COMMIT" build-human)
 export BIN

@@ -13,10 +13,7 @@ PIN_SOKOBAN=ba6da47322632a078472251bdad9423c96272e20
 PIN_CHEETAH=ad4105edd0a9096cfabdce5f35c670bec816dd85
 export ROOT=results/learning-unchanged/runs TAG=learning-unchanged
 mkdir -p "$ROOT"
-exec 9> results/learning-unchanged/.driver.lock
-flock -n 9 || { echo "learning_unchanged.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver results/learning-unchanged/.driver.lock
 part=${PART:-sokoban}
 run_part() {  # PIN_COMMIT PIN_DIR JOB...
   export PIN_COMMIT=$1

@@ -10,9 +10,7 @@ source scripts/experiments/lib_env.sh
 export PIN_COMMIT=d327ebb5aedab57c938c31c1818fc02760590b7f
 export ROOT=results/learning-unchanged/runs-d327ebb TAG=learning-unchanged-d327ebb STEPS=100000
 mkdir -p "$ROOT"
-exec 9> results/learning-unchanged/.bisect.lock
-flock -n 9 || { echo "learning_unchanged_bisect.sh: another driver is running" >&2; exit 1; }
-bash scripts/experiments/keeper.sh restore
+start_driver results/learning-unchanged/.bisect.lock
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-learning-unchanged-d327ebb)
 export BIN
 jobs=()

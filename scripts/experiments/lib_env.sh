@@ -6,3 +6,14 @@
 # Programs built since fa7b7de cap oneDNN themselves; the pinned older ones need the variable.
 export OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-Haswell}
 export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
+
+# start_driver LOCKFILE: one driver of a kind at a time (an flock held on fd 9 for the driver's
+# life; a second one exits at once), then the runs that a kept machine still holds from an
+# earlier session come back first (keeper.sh restore unpacks carry/ where a run's own folder
+# lacks its newest checkpoint).
+start_driver() {
+  mkdir -p "$(dirname "$1")"
+  exec 9> "$1"
+  flock -n 9 || { echo "$(basename "$0"): another driver is running ($1)" >&2; exit 1; }
+  bash scripts/experiments/keeper.sh restore
+}

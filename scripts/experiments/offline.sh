@@ -23,10 +23,7 @@ PIN_COMMIT=ad4105edd0a9096cfabdce5f35c670bec816dd85
 out=results/offline
 data=$out/data
 mkdir -p "$out/labels" "$out/runs" "$out/runs-noisy"
-exec 9> "$out/.driver.lock"
-flock -n 9 || { echo "offline.sh: another driver is running ($out/.driver.lock)" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver "$out/.driver.lock"
 made() { [ -f "$data/$1-seer.hdf5" ] && grep -q "^$1-seer.hdf5 " "$data/CHECKSUMS.txt" 2> /dev/null; }
 sets=("hopper-medium-replay gym-hopper 500" "walker2d-medium-replay gym-walker2d 500"
       "hopper-medium-expert gym-hopper 100" "walker2d-medium-expert gym-walker2d 100")

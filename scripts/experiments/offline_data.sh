@@ -23,10 +23,7 @@ COMMIT=8a533560eade9a0f0e469e6cad98ec60a6fb69ce
 root=results/offline/data
 pin=build-offline-data
 mkdir -p "$root"
-exec 9> "$root/.driver.lock"
-flock -n 9 || { echo "offline_data.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver "$root/.driver.lock"
 seer=$(bash scripts/experiments/pin_build.sh "$COMMIT" "$pin")
 # The pinned commit's presets, wherever the program was built (a copy of another pinned folder of
 # the same commit keeps its compiled-in path).

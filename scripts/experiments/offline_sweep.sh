@@ -15,10 +15,7 @@ data=results/offline/data/hopper-medium-replay-seer.hdf5
 labels=$out/hopper-medium-replay-seer.s1.labels
 steps=40000
 mkdir -p "$root"
-exec 9> "$out/.driver.lock"
-flock -n 9 || { echo "offline_sweep.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver "$out/.driver.lock"
 if [ ! -f "$data" ] || ! grep -q "^$(basename "$data") " results/offline/data/CHECKSUMS.txt 2>/dev/null; then
   echo "offline_sweep.sh: $data is not made yet (scripts/experiments/offline_data.sh)" >&2
   exit 0

@@ -19,10 +19,7 @@ root=results/sokoban-1m/runs
 pin=build-sokoban-1m
 steps=1000000
 mkdir -p "$root"
-exec 9> results/sokoban-1m/.driver.lock
-flock -n 9 || { echo "sokoban_1m.sh: another driver is running" >&2; exit 1; }
-# Runs that a kept machine still holds from an earlier session come back first (keeper.sh).
-bash scripts/experiments/keeper.sh restore
+start_driver results/sokoban-1m/.driver.lock
 
 # The pinned program, built once from the recorded commit.
 bash scripts/experiments/pin_build.sh "$COMMIT" "$pin" > /dev/null
