@@ -24,5 +24,5 @@ endif()
 
 seer_test(core_test
   SOURCES config_test.cc rng_test.cc spaces_test.cc archive_test.cc strings_test.cc
-          run_dir_test.cc
+          run_dir_test.cc image_test.cc
   LIBS seer_core)

@@ -7,18 +7,18 @@
 
 namespace seer {
 
-void WritePng(const Image& image, const std::string& path) {
+std::vector<uint8_t> EncodePng(const Image& image) {
   SEER_CHECK(image.width > 0 && image.height > 0 &&
              image.rgb.size() == static_cast<size_t>(image.width) * image.height * 3)
-      << "WritePng: malformed image for '" << path << "'";
-  // Encode to memory with libpng, then write the bytes atomically.
+      << "EncodePng: malformed image";
+  // libpng writes into `out` through a callback; its errors come back by longjmp.
   std::vector<uint8_t> out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) throw Error("WritePng: libpng initialisation failed for '" + path + "'");
+  if (!png || !info) throw Error("EncodePng: libpng initialisation failed");
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw Error("WritePng: libpng failed to encode '" + path + "'");
+    throw Error("EncodePng: libpng failed to encode");
   }
   png_set_write_fn(
       png, &out,
@@ -35,7 +35,17 @@ void WritePng(const Image& image, const std::string& path) {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  WriteFileAtomic(path, out);
+  return out;
+}
+
+void WritePng(const Image& image, const std::string& path) {
+  std::vector<uint8_t> png;
+  try {
+    png = EncodePng(image);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (writing '" + path + "')");
+  }
+  WriteFileAtomic(path, png);
 }
 
 }  // namespace seer

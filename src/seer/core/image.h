@@ -20,6 +20,10 @@ struct Image {
   }
 };
 
+// The 8-bit RGB PNG encoding of `image`, in memory. Throws seer::Error on a malformed image or a
+// libpng failure.
+std::vector<uint8_t> EncodePng(const Image& image);
+
 // Writes `image` as an 8-bit RGB PNG, atomically (temp file, fsync, rename). Throws seer::Error
 // naming the file on failure.
 void WritePng(const Image& image, const std::string& path);

@@ -13,7 +13,4 @@ namespace seer {
 // frames are empty or differ in size.
 Clip MakeClip(const std::vector<Image>& frames);
 
-// The PNG encoding of an RGB image, in memory.
-std::vector<uint8_t> EncodePng(const Image& image);
-
 }  // namespace seer
