@@ -5,6 +5,7 @@
 
 #include "seer/core/bytes.h"
 #include "seer/core/error.h"
+#include "seer/nn/adam.h"
 #include "seer/nn/init.h"
 #include "seer/rl/dqn.h"
 
@@ -20,16 +21,42 @@ torch::Tensor Td3CriticTarget(const torch::Tensor& reward, const torch::Tensor& 
   return reward + gamma * not_done * min_q_next;
 }
 
+Td3CriticStepResult Td3CriticStep(const ReplayBatch& b, Mlp& actor_target, DoubleQCritic& critic,
+                                  DoubleQCritic& critic_target, torch::optim::Optimizer& critic_opt,
+                                  at::Generator& gen, double gamma, double policy_noise,
+                                  double noise_clip) {
+  torch::Tensor target;
+  {
+    torch::NoGradGuard ng;
+    const auto mu_next = actor_target->forward(b.next_obs);
+    const auto eps = torch::empty_like(mu_next).normal_(0.0, 1.0, gen);
+    const auto a_next = Td3SmoothedAction(mu_next, eps, policy_noise, noise_clip);
+    const auto [tq1, tq2] = critic_target->forward(b.next_obs, a_next);
+    target = Td3CriticTarget(b.reward, b.not_done, torch::min(tq1, tq2), gamma);
+  }
+  const auto [q1, q2] = critic->forward(b.obs, b.action);
+  auto loss = torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
+  // Both heads reach every critic parameter, so their gradients are dropped, not zeroed.
+  DropGradients(critic_opt);
+  loss.backward();
+  critic_opt.step();
+  return {loss, q1};
+}
+
 torch::Tensor Td3RegularizerTerm(const torch::Tensor& q_xi, double eta, double tau_reg) {
   return -(eta / tau_reg) * q_xi.mean();
 }
 
 Td3Agent::Td3Agent(const StepLayout& layout, Td3Config config, Rng& rng)
     : layout_(layout), config_(config), act_buf_(layout.act_size) {
-  SEER_CHECK(layout.num_actions == 0 && layout.act_size > 0) << "TD3 needs a continuous action space";
+  SEER_CHECK(layout.num_actions == 0 && layout.act_size > 0)
+      << "TD3 needs a continuous action space";
   SEER_CHECK(config_.policy_delay > 0) << "TD3: policy_delay must be positive";
-  const MlpOptions o{.input = layout_.obs_size, .output = layout_.act_size, .hidden = config_.hidden,
-                     .depth = config_.depth, .output_activation = Activation::kTanh};
+  const MlpOptions o{.input = layout_.obs_size,
+                     .output = layout_.act_size,
+                     .hidden = config_.hidden,
+                     .depth = config_.depth,
+                     .output_activation = Activation::kTanh};
   actor_ = Mlp(o);
   actor_target_ = Mlp(o);
   InitOrthogonal(*actor_, rng);
@@ -60,32 +87,22 @@ Action Td3Agent::Act(const ObsView& obs, ActMode mode, Rng& rng) {
   const float* pm = mu.data_ptr<float>();
   for (int64_t i = 0; i < layout_.act_size; ++i) {
     double a = pm[i];
-    if (mode == ActMode::kExplore) a = std::clamp(a + config_.exploration_noise * rng.Normal(), -1.0, 1.0);
+    if (mode == ActMode::kExplore)
+      a = std::clamp(a + config_.exploration_noise * rng.Normal(), -1.0, 1.0);
     act_buf_[i] = static_cast<float>(a);
   }
   return Action::Continuous(act_buf_);
 }
 
-UpdateStats Td3Agent::Update(const ReplayBatch& b, const DiscreteRegularizer* reg, int64_t env_step) {
+UpdateStats Td3Agent::Update(const ReplayBatch& b, const DiscreteRegularizer* reg,
+                             int64_t env_step) {
   SEER_CHECK(reg == nullptr) << "TD3: the discrete regularizer does not apply; use SetRegularizer";
   UpdateStats s;
   ++updates_;
   auto gen = at::detail::createCPUGenerator(noise_rng_.Next());
-  torch::Tensor target;
-  {
-    torch::NoGradGuard ng;
-    const auto mu_next = actor_target_->forward(b.next_obs);
-    const auto eps = torch::empty_like(mu_next).normal_(0.0, 1.0, gen);
-    const auto a_next = Td3SmoothedAction(mu_next, eps, config_.policy_noise, config_.noise_clip);
-    const auto [tq1, tq2] = critic_target_->forward(b.next_obs, a_next);
-    target = Td3CriticTarget(b.reward, b.not_done, torch::min(tq1, tq2), config_.gamma);
-  }
-  const auto [q1, q2] = critic_->forward(b.obs, b.action);
-  const auto critic_loss = torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
-  critic_opt_->zero_grad();
-  critic_loss.backward();
-  critic_opt_->step();
-  s["critic_loss"] = critic_loss.item<double>();
+  const auto critic = Td3CriticStep(b, actor_target_, critic_, critic_target_, *critic_opt_, gen,
+                                    config_.gamma, config_.policy_noise, config_.noise_clip);
+  s["critic_loss"] = critic.loss.item<double>();
   if (updates_ % config_.policy_delay == 0) {
     auto critic_params = critic_->parameters();
     for (auto& p : critic_params) p.requires_grad_(false);
@@ -119,8 +136,10 @@ torch::Tensor Td3Agent::QValues(const torch::Tensor& obs) {
 
 void Td3Agent::Save(ArchiveWriter& ar, const std::string& prefix) const {
   ar.Put(prefix + "nets",
-         SaveModules({{"actor", actor_.ptr().get()}, {"actor_target", actor_target_.ptr().get()},
-                      {"critic", critic_.ptr().get()}, {"critic_target", critic_target_.ptr().get()}},
+         SaveModules({{"actor", actor_.ptr().get()},
+                      {"actor_target", actor_target_.ptr().get()},
+                      {"critic", critic_.ptr().get()},
+                      {"critic_target", critic_target_.ptr().get()}},
                      {{"actor_opt", actor_opt_.get()}, {"critic_opt", critic_opt_.get()}}));
   ByteWriter w;
   w.Put(updates_);
@@ -130,8 +149,10 @@ void Td3Agent::Save(ArchiveWriter& ar, const std::string& prefix) const {
 
 void Td3Agent::Load(const ArchiveReader& ar, const std::string& prefix) {
   LoadModules(ar.Get(prefix + "nets"), "TD3 agent",
-              {{"actor", actor_.ptr().get()}, {"actor_target", actor_target_.ptr().get()},
-               {"critic", critic_.ptr().get()}, {"critic_target", critic_target_.ptr().get()}},
+              {{"actor", actor_.ptr().get()},
+               {"actor_target", actor_target_.ptr().get()},
+               {"critic", critic_.ptr().get()},
+               {"critic_target", critic_target_.ptr().get()}},
               {{"actor_opt", actor_opt_.get()}, {"critic_opt", critic_opt_.get()}});
   SetLearningRate(*actor_opt_, config_.actor_lr, config_.optimizer);
   SetLearningRate(*critic_opt_, config_.critic_lr, config_.optimizer);

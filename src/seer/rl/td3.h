@@ -20,21 +20,21 @@
 namespace seer {
 
 struct Td3Config {
-  int64_t hidden = 256;                // width of every hidden layer (Fujimoto: 256)
-  int depth = 2;                       // hidden layers
-  int64_t batch = 256;                 // minibatch size; the trainer samples it (Fujimoto: 256)
-  double actor_lr = 3e-4;              // actor learning rate (Fujimoto: 3e-4)
-  double critic_lr = 3e-4;             // critic learning rate (Fujimoto: 3e-4)
-  double beta1 = 0.9, beta2 = 0.999;   // Adam betas
+  int64_t hidden = 256;               // width of every hidden layer (Fujimoto: 256)
+  int depth = 2;                      // hidden layers
+  int64_t batch = 256;                // minibatch size; the trainer samples it (Fujimoto: 256)
+  double actor_lr = 3e-4;             // actor learning rate (Fujimoto: 3e-4)
+  double critic_lr = 3e-4;            // critic learning rate (Fujimoto: 3e-4)
+  double beta1 = 0.9, beta2 = 0.999;  // Adam betas
   OptimizerKind optimizer = OptimizerKind::kAdam;  // Adam or AdamW
-  double weight_decay = 0.01;          // AdamW's decoupled weight decay (unused with Adam)
-  double gamma = 0.99;                 // γ
-  double tau = 0.005;                  // soft target update rate
-  int64_t policy_delay = 2;            // actor and targets step every this many critic updates
-  double policy_noise = 0.2;           // σ̃ of the target policy smoothing
-  double noise_clip = 0.5;             // c, clip of the smoothing noise
-  double exploration_noise = 0.1;      // σ of the Gaussian exploration noise (also the σ of the
-                                       // regularizer's reading of the policy)
+  double weight_decay = 0.01;      // AdamW's decoupled weight decay (unused with Adam)
+  double gamma = 0.99;             // γ
+  double tau = 0.005;              // soft target update rate
+  int64_t policy_delay = 2;        // actor and targets step every this many critic updates
+  double policy_noise = 0.2;       // σ̃ of the target policy smoothing
+  double noise_clip = 0.5;         // c, clip of the smoothing noise
+  double exploration_noise = 0.1;  // σ of the Gaussian exploration noise (also the σ of the
+                                   // regularizer's reading of the policy)
 };
 
 // Target policy smoothing: clip(mu_next + clip(policy_noise · eps, −c, c), −1, 1).
@@ -43,6 +43,17 @@ torch::Tensor Td3SmoothedAction(const torch::Tensor& mu_next, const torch::Tenso
 // y = r + γ · not_done · min_q_next.
 torch::Tensor Td3CriticTarget(const torch::Tensor& reward, const torch::Tensor& not_done,
                               const torch::Tensor& min_q_next, double gamma);
+// One TD3 critic step, shared with TD3+BC (td3bc.h): the smoothed target action ã′ from
+// `actor_target` with ε drawn from `gen`, y = r + γ · not_done · min_j Q̄_j(s′, ã′) without
+// gradient, then one step of `critic_opt` on L = Σ_j E[(Q_j(s, a) − y)²]. Returns L and Q_1(s, a).
+struct Td3CriticStepResult {
+  torch::Tensor loss;
+  torch::Tensor q1;
+};
+Td3CriticStepResult Td3CriticStep(const ReplayBatch& b, Mlp& actor_target, DoubleQCritic& critic,
+                                  DoubleQCritic& critic_target, torch::optim::Optimizer& critic_opt,
+                                  at::Generator& gen, double gamma, double policy_noise,
+                                  double noise_clip);
 // The SEER surrogate −(η/τ_reg) · E[q_xi] of Q_ξ at the noisy actions.
 torch::Tensor Td3RegularizerTerm(const torch::Tensor& q_xi, double eta, double tau_reg);
 

@@ -117,22 +117,10 @@ UpdateStats Td3BcAgent::Update(const ReplayBatch& b) {
   ++updates_;
   auto gen = at::detail::createCPUGenerator(noise_rng_.Next());
   // The critic toward the smoothed target (TD3).
-  torch::Tensor target;
-  {
-    torch::NoGradGuard ng;
-    const auto mu_next = actor_target_->forward(b.next_obs);
-    const auto eps = torch::empty_like(mu_next).normal_(0.0, 1.0, gen);
-    const auto a_next = Td3SmoothedAction(mu_next, eps, config_.policy_noise, config_.noise_clip);
-    const auto [t1, t2] = critic_target_->forward(b.next_obs, a_next);
-    target = Td3CriticTarget(b.reward, b.not_done, torch::min(t1, t2), config_.gamma);
-  }
-  const auto [q1, q2] = critic_->forward(b.obs, b.action);
-  const auto critic_loss = torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
-  DropGradients(*critic_opt_);
-  critic_loss.backward();
-  critic_opt_->step();
-  s["critic_loss"] = critic_loss.item<double>();
-  s["q"] = q1.mean().item<double>();
+  const auto critic = Td3CriticStep(b, actor_target_, critic_, critic_target_, *critic_opt_, gen,
+                                    config_.gamma, config_.policy_noise, config_.noise_clip);
+  s["critic_loss"] = critic.loss.item<double>();
+  s["q"] = critic.q1.mean().item<double>();
 
   // Every d-th update: the actor on −λ Q_1 + BC, then both targets.
   if (updates_ % config_.policy_delay == 0) {
