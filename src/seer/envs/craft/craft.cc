@@ -25,15 +25,24 @@ int Mod4(int v) { return ((v % 4) + 4) % 4; }
 // The world offset of a move action (ACTION_ARG), {0, 0} for the others.
 std::array<int, 2> MoveArg(A a) {
   switch (a) {
-    case A::kMoveForward: return {0, 1};
-    case A::kMoveBack: return {0, -1};
-    case A::kMoveLeft: return {-1, 0};
-    case A::kMoveRight: return {1, 0};
-    case A::kMoveForwardLeft: return {-1, 1};
-    case A::kMoveForwardRight: return {1, 1};
-    case A::kMoveBackLeft: return {-1, -1};
-    case A::kMoveBackRight: return {1, -1};
-    default: return {0, 0};
+    case A::kMoveForward:
+      return {0, 1};
+    case A::kMoveBack:
+      return {0, -1};
+    case A::kMoveLeft:
+      return {-1, 0};
+    case A::kMoveRight:
+      return {1, 0};
+    case A::kMoveForwardLeft:
+      return {-1, 1};
+    case A::kMoveForwardRight:
+      return {1, 1};
+    case A::kMoveBackLeft:
+      return {-1, -1};
+    case A::kMoveBackRight:
+      return {1, -1};
+    default:
+      return {0, 0};
   }
 }
 // The moves the action helper plans (utils.is_move_action: 6..9; the diagonals are not).
@@ -56,6 +65,26 @@ const CraftCell kOutside = Make(O::kWall);
 
 std::string Pos(int x, int y, int z) {
   return "(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) + ")";
+}
+
+// Smartcar.move_action's bookkeeping of slopes (0 free, 1 on a foot, 2 on a body), after a move
+// onto a cell of type `here` above one of type `below`: a foot here from 0 gives 1; a body here
+// from 1 gives 2, one level up; a body below from 0 gives 2; a foot below from 2 gives 1, one
+// level down; anything else gives 0.
+void SlopeAfterMove(O here, O below, int& z, int& moving_over_slope) {
+  if (here == O::kUnfoldedSlopeFoot && moving_over_slope == 0) {
+    moving_over_slope = 1;
+  } else if (here == O::kUnfoldedSlopeBody && moving_over_slope == 1) {
+    moving_over_slope = 2;
+    z += 1;
+  } else if (below == O::kUnfoldedSlopeBody && moving_over_slope == 0) {
+    moving_over_slope = 2;
+  } else if (below == O::kUnfoldedSlopeFoot && moving_over_slope == 2) {
+    moving_over_slope = 1;
+    z -= 1;
+  } else {
+    moving_over_slope = 0;
+  }
 }
 
 }  // namespace
@@ -82,11 +111,14 @@ const std::vector<CraftTask>& CraftTasks() {
     };
     const Variant variants[] = {
         {"", "2 cars, joint 225 actions, whole A* plan per step", {}},
-        {"-continue", "2 cars, joint 225 actions, CraftEnv's plan continuation",
+        {"-continue",
+         "2 cars, joint 225 actions, CraftEnv's plan continuation",
          {.plan = CraftPlan::kContinue}},
-        {"-alternate", "2 cars driven in turns, 15 actions, whole plan per step",
+        {"-alternate",
+         "2 cars driven in turns, 15 actions, whole plan per step",
          {.control = CraftControl::kAlternate}},
-        {"-single", "first car only, 15 actions, whole plan per step",
+        {"-single",
+         "first car only, 15 actions, whole plan per step",
          {.control = CraftControl::kSingle}},
     };
     std::vector<CraftTask> t;
@@ -420,8 +452,7 @@ bool CraftEnv::Valid(const Pose& p, int id, CraftAction a) const {
       const int nx = p.x + kDir[obj.yaw][0], ny = p.y + kDir[obj.yaw][1];
       const CraftCell& next_below = cell(nx, ny, p.z - 1);
       return AirOrGear(cell(nx, ny, p.z).type) && CanStand(next_below.type) &&
-             !next_below.near_unfold_slope_body &&
-             !cell(p.x, p.y, p.z - 1).near_unfold_slope_body;
+             !next_below.near_unfold_slope_body && !cell(p.x, p.y, p.z - 1).near_unfold_slope_body;
     }
     case A::kRotateLeft:
       return RotateMask(p, id, 1);
@@ -561,21 +592,8 @@ std::vector<CraftAction> CraftEnv::PlanTo(int id, int gx, int gy, int gz) const 
       if (!MoveMask(pose, id, m[0], m[1])) continue;
       Node s = n;
       s.x = mx, s.y = my;
-      // Smartcar.move_action's bookkeeping of slopes.
-      const O here = cell(s.x, s.y, s.z).type, below = cell(s.x, s.y, s.z - 1).type;
-      if (here == O::kUnfoldedSlopeFoot && s.moving_over_slope == 0) {
-        s.moving_over_slope = 1;
-      } else if (here == O::kUnfoldedSlopeBody && s.moving_over_slope == 1) {
-        s.moving_over_slope = 2;
-        s.z += 1;
-      } else if (below == O::kUnfoldedSlopeBody && s.moving_over_slope == 0) {
-        s.moving_over_slope = 2;
-      } else if (below == O::kUnfoldedSlopeFoot && s.moving_over_slope == 2) {
-        s.moving_over_slope = 1;
-        s.z -= 1;
-      } else {
-        s.moving_over_slope = 0;
-      }
+      SlopeAfterMove(cell(s.x, s.y, s.z).type, cell(s.x, s.y, s.z - 1).type, s.z,
+                     s.moving_over_slope);
       next.push_back(s);
     }
     for (int dir : {-1, 1}) {
@@ -731,20 +749,8 @@ void CraftEnv::Apply(int id, CraftAction a) {
       At(c.x, c.y, c.z - 1).obj_on_it = At(c.x, c.y, c.z).type == O::kAir ? -1 : -2;
       c.x += d[0];
       c.y += d[1];
-      const O here = cell(c.x, c.y, c.z).type, below = cell(c.x, c.y, c.z - 1).type;
-      if (here == O::kUnfoldedSlopeFoot && c.moving_over_slope == 0) {
-        c.moving_over_slope = 1;
-      } else if (here == O::kUnfoldedSlopeBody && c.moving_over_slope == 1) {
-        c.moving_over_slope = 2;
-        c.z += 1;
-      } else if (below == O::kUnfoldedSlopeBody && c.moving_over_slope == 0) {
-        c.moving_over_slope = 2;
-      } else if (below == O::kUnfoldedSlopeFoot && c.moving_over_slope == 2) {
-        c.moving_over_slope = 1;
-        c.z -= 1;
-      } else {
-        c.moving_over_slope = 0;
-      }
+      SlopeAfterMove(cell(c.x, c.y, c.z).type, cell(c.x, c.y, c.z - 1).type, c.z,
+                     c.moving_over_slope);
       At(c.x, c.y, c.z - 1).obj_on_it = self;
       break;
     }
@@ -1088,9 +1094,9 @@ TimeStep CraftEnv::DoRestore(std::span<const uint8_t> data) {
   const int steps = r.Get<int32_t>(), last_diff = r.Get<int32_t>(), turn = r.Get<int32_t>();
   const uint8_t truncated = r.Get<uint8_t>();
   r.ExpectEnd();
-  if (steps < 0 || steps > spec_.max_episode_steps || turn < 0 || turn >= cars_n ||
-      truncated > 1 || (truncated && steps != spec_.max_episode_steps) ||
-      last_diff < 0 || last_diff > max_return()) {
+  if (steps < 0 || steps > spec_.max_episode_steps || turn < 0 || turn >= cars_n || truncated > 1 ||
+      (truncated && steps != spec_.max_episode_steps) || last_diff < 0 ||
+      last_diff > max_return()) {
     throw Error(bad + "inconsistent counters");
   }
 
@@ -1117,22 +1123,32 @@ namespace {
 
 char ObjectChar(const CraftCell& c) {
   switch (c.type) {
-    case O::kAir: return '.';
-    case O::kGround: return '_';
-    case O::kWall: return '#';
-    case O::kBlock: return 'B';
-    case O::kFlag: return 'F';
-    case O::kFoldedSlope: return 'S';
-    case O::kFoldedSlopeGear: return 'g';
-    case O::kUnfoldedSlopeBody: return 'U';
-    case O::kUnfoldedSlopeFoot: return 'u';
+    case O::kAir:
+      return '.';
+    case O::kGround:
+      return '_';
+    case O::kWall:
+      return '#';
+    case O::kBlock:
+      return 'B';
+    case O::kFlag:
+      return 'F';
+    case O::kFoldedSlope:
+      return 'S';
+    case O::kFoldedSlopeGear:
+      return 'g';
+    case O::kUnfoldedSlopeBody:
+      return 'U';
+    case O::kUnfoldedSlopeFoot:
+      return 'u';
   }
   return '?';
 }
 
 constexpr char kHeading[4] = {'>', '^', '<', 'v'};
-constexpr const char* kObjectNames[] = {"air", "ground", "wall", "block", "flag", "folded slope",
-                                        "gear", "unfolded body", "unfolded foot"};
+constexpr const char* kObjectNames[] = {"air",   "ground",        "wall",
+                                        "block", "flag",          "folded slope",
+                                        "gear",  "unfolded body", "unfolded foot"};
 constexpr const char* kDesignNames[] = {"block", "folded slope", "unfolded body", "unfolded foot"};
 
 }  // namespace
@@ -1180,8 +1196,8 @@ std::string CraftEnv::ToText() const {
             Pos(t.at.x, t.at.y, t.at.z);
   }
   text += "\nstep " + std::to_string(steps_) + "/" + std::to_string(spec_.max_episode_steps) +
-          ", diff " + std::to_string(Diff()) + " of " +
-          std::to_string(max_return()) + (BlueprintComplete() ? ", blueprint complete" : "") + "\n";
+          ", diff " + std::to_string(Diff()) + " of " + std::to_string(max_return()) +
+          (BlueprintComplete() ? ", blueprint complete" : "") + "\n";
   return text;
 }
 
@@ -1189,21 +1205,36 @@ namespace {
 
 CraftAction ParseCraftCarAction(char ch, size_t pos) {
   switch (ch) {
-    case 'w': return A::kMoveForward;
-    case 's': return A::kMoveBack;
-    case 'a': return A::kMoveLeft;
-    case 'd': return A::kMoveRight;
-    case 'q': return A::kMoveForwardLeft;
-    case 'e': return A::kMoveForwardRight;
-    case 'z': return A::kMoveBackLeft;
-    case 'c': return A::kMoveBackRight;
-    case 'L': return A::kLift;
-    case 'D': return A::kDrop;
-    case 'F': return A::kFold;
-    case 'U': return A::kUnfold;
-    case '<': return A::kRotateLeft;
-    case '>': return A::kRotateRight;
-    case '.': return A::kStop;
+    case 'w':
+      return A::kMoveForward;
+    case 's':
+      return A::kMoveBack;
+    case 'a':
+      return A::kMoveLeft;
+    case 'd':
+      return A::kMoveRight;
+    case 'q':
+      return A::kMoveForwardLeft;
+    case 'e':
+      return A::kMoveForwardRight;
+    case 'z':
+      return A::kMoveBackLeft;
+    case 'c':
+      return A::kMoveBackRight;
+    case 'L':
+      return A::kLift;
+    case 'D':
+      return A::kDrop;
+    case 'F':
+      return A::kFold;
+    case 'U':
+      return A::kUnfold;
+    case '<':
+      return A::kRotateLeft;
+    case '>':
+      return A::kRotateRight;
+    case '.':
+      return A::kStop;
     default: {
       char buf[16];
       if (std::isprint(static_cast<unsigned char>(ch))) {
@@ -1270,13 +1301,20 @@ constexpr Rgb kHeadingColour = {20, 20, 20};
 
 Rgb ObjectColour(const CraftCell& c, int z) {
   switch (c.type) {
-    case CraftObject::kBlock: return kBlockColours[std::clamp(z - 1, 0, 2)];
-    case CraftObject::kFoldedSlope: return kFoldedColour;
-    case CraftObject::kFoldedSlopeGear: return kGearColour;
-    case CraftObject::kUnfoldedSlopeBody: return kBodyColour;
-    case CraftObject::kUnfoldedSlopeFoot: return kFootColour;
-    case CraftObject::kFlag: return kFlagColour;
-    default: return kGroundColour;
+    case CraftObject::kBlock:
+      return kBlockColours[std::clamp(z - 1, 0, 2)];
+    case CraftObject::kFoldedSlope:
+      return kFoldedColour;
+    case CraftObject::kFoldedSlopeGear:
+      return kGearColour;
+    case CraftObject::kUnfoldedSlopeBody:
+      return kBodyColour;
+    case CraftObject::kUnfoldedSlopeFoot:
+      return kFootColour;
+    case CraftObject::kFlag:
+      return kFlagColour;
+    default:
+      return kGroundColour;
   }
 }
 
