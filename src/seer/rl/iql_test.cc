@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "seer/core/archive.h"
+#include "seer/rl/testing/bandit.h"
 
 namespace seer {
 namespace {
@@ -62,26 +63,8 @@ TEST(Iql, CosineScheduleOnHandComputedNumbers) {
   EXPECT_NEAR(CosineLearningRate(1.0, 200, 90), 0.0, 1e-12);  // stays at 0 past T
 }
 
-// A one-state bandit: half the dataset plays a = +0.8 for reward 1, half a = −0.8 for reward 0;
-// every transition ends the episode.
-ReplayBatch BanditBatch(int64_t n) {
-  ReplayBatch b;
-  b.obs = torch::zeros({n, 2});
-  b.next_obs = torch::zeros({n, 2});
-  auto good = (torch::arange(n) % 2 == 0).to(torch::kFloat32);
-  b.action = (good * 1.6f - 0.8f).unsqueeze(1);
-  b.reward = good;
-  b.not_done = torch::zeros({n});
-  b.index = torch::arange(n);
-  return b;
-}
-
-double MeanAction(IqlAgent& agent) {
-  const std::vector<float> s(2, 0.0f);
-  Rng rng(0);
-  return agent.Act(ObsView{DType::kFloat32, s.data(), nullptr, 2}, ActMode::kEvaluate, rng)
-      .values[0];
-}
+using testing::BanditAction;
+using testing::BanditBatch;
 
 IqlConfig SmallConfig() {
   IqlConfig c;
@@ -106,8 +89,8 @@ TEST(Iql, AdvantageWeightingPrefersTheBetterDatasetAction) {
   }
   // V is the 0.7-expectile of Q ∈ {0, 1}: 0.7 (Q learns r exactly, not_done = 0).
   EXPECT_NEAR(s.at("v"), 0.7, 0.05);
-  EXPECT_GT(MeanAction(a), 0.6) << "IQL should move toward the rewarded action +0.8";
-  EXPECT_NEAR(MeanAction(b), 0.0, 0.15) << "cloning the mixture gives its mean, 0";
+  EXPECT_GT(BanditAction(a), 0.6) << "IQL should move toward the rewarded action +0.8";
+  EXPECT_NEAR(BanditAction(b), 0.0, 0.15) << "cloning the mixture gives its mean, 0";
   for (const char* k : {"value_loss", "critic_loss", "actor_loss", "weight", "log_std"}) {
     EXPECT_TRUE(std::isfinite(s.at(k))) << k;
   }
@@ -124,7 +107,7 @@ TEST(Iql, SaveLoadContinuesBitIdentically) {
   for (int i = 0; i < 7; ++i) a.Update(batch);
   ArchiveWriter w;
   a.Save(w, "agent/");
-  const std::string path = testing::TempDir() + "/iql_agent.ckpt";
+  const std::string path = ::testing::TempDir() + "/iql_agent.ckpt";
   w.Save(path);
   b.Load(ArchiveReader::Load(path), "agent/");
   EXPECT_EQ(b.updates(), 7);
@@ -132,7 +115,7 @@ TEST(Iql, SaveLoadContinuesBitIdentically) {
     const auto sa = a.Update(batch), sb = b.Update(batch);
     for (const auto& [k, v] : sa) EXPECT_EQ(v, sb.at(k)) << k << " at update " << i;
   }
-  EXPECT_EQ(MeanAction(a), MeanAction(b));
+  EXPECT_EQ(BanditAction(a), BanditAction(b));
 }
 
 }  // namespace

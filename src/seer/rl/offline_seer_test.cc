@@ -10,6 +10,7 @@
 
 #include "seer/core/archive.h"
 #include "seer/core/error.h"
+#include "seer/rl/testing/bandit.h"
 
 namespace seer {
 namespace {
@@ -80,26 +81,8 @@ TEST(OfflineSeer, ConfigErrorsNameTheKey) {
   CheckOfflineSeerConfig(c);
 }
 
-// A one-state bandit: half the dataset plays a = +0.8 for reward 1, half a = −0.8 for reward 0;
-// every transition ends the episode (so Q_ξ and Q_θ learn r exactly).
-ReplayBatch BanditBatch(int64_t n) {
-  ReplayBatch b;
-  b.obs = torch::zeros({n, 2});
-  b.next_obs = torch::zeros({n, 2});
-  auto good = (torch::arange(n) % 2 == 0).to(torch::kFloat32);
-  b.action = (good * 1.6f - 0.8f).unsqueeze(1);
-  b.reward = good;
-  b.not_done = torch::zeros({n});
-  b.index = torch::arange(n);
-  return b;
-}
-
-double MeanAction(Agent& agent) {
-  const std::vector<float> s(2, 0.0f);
-  Rng rng(0);
-  return agent.Act(ObsView{DType::kFloat32, s.data(), nullptr, 2}, ActMode::kEvaluate, rng)
-      .values[0];
-}
+using testing::BanditAction;
+using testing::BanditBatch;
 
 const StepLayout kLayout{.obs_size = 2, .obs_dtype = DType::kFloat32, .act_size = 1};
 
@@ -129,7 +112,7 @@ TEST(OfflineSeer, EtaZeroIsTheIqlBackboneBitForBit) {
     const auto a = iql.Update(batch), b = seer.Update(batch);
     for (const auto& [k, v] : a) EXPECT_EQ(v, b.at(k)) << k << " at update " << i;
   }
-  EXPECT_EQ(MeanAction(iql), MeanAction(seer));
+  EXPECT_EQ(BanditAction(iql), BanditAction(seer));
 }
 
 // The backbone clones (β = 0: every dataset action weighted 1), which gives the mixture's mean
@@ -149,7 +132,7 @@ TEST(OfflineSeer, RegularizerAlonePullsTowardTheActionQXiPrefers) {
       OfflineSeerAgent agent(kLayout, clone, c, r, xi);
       UpdateStats s;
       for (int i = 0; i < 600; ++i) s = agent.Update(batch);
-      mean[k] = MeanAction(agent);
+      mean[k] = BanditAction(agent);
       for (const auto& [key, v] : s) EXPECT_TRUE(std::isfinite(v)) << reg << " " << key;
       if (k == 1) {
         EXPECT_TRUE(s.count("reg_loss")) << reg;
@@ -174,7 +157,7 @@ TEST(OfflineSeer, SaveLoadContinuesBitIdentically) {
     for (int i = 0; i < 7; ++i) a.Update(batch);
     ArchiveWriter w;
     a.Save(w, "agent/");
-    const std::string path = testing::TempDir() + "/offline_seer_agent.ckpt";
+    const std::string path = ::testing::TempDir() + "/offline_seer_agent.ckpt";
     w.Save(path);
     b.Load(ArchiveReader::Load(path), "agent/");
     EXPECT_EQ(b.updates(), 7);
@@ -183,7 +166,7 @@ TEST(OfflineSeer, SaveLoadContinuesBitIdentically) {
       ASSERT_EQ(sa.size(), sb.size());
       for (const auto& [k, v] : sa) EXPECT_EQ(v, sb.at(k)) << reg << " " << k << " at " << i;
     }
-    EXPECT_EQ(MeanAction(a), MeanAction(b)) << reg;
+    EXPECT_EQ(BanditAction(a), BanditAction(b)) << reg;
   }
 }
 
