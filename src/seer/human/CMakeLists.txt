@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(seer_human label_store.cc clip.cc feedback_session.cc)
-target_link_libraries(seer_human PUBLIC seer_core PRIVATE SQLite::SQLite3 PNG::PNG)
+target_link_libraries(seer_human PUBLIC seer_core PRIVATE SQLite::SQLite3)
 
 # The trainer's teacher when a person gives the feedback: renders, publishes, reads back.
 add_library(seer_human_teacher human_teacher.cc)

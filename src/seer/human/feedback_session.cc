@@ -5,6 +5,16 @@
 
 namespace seer {
 
+Label ToLabel(Preference p) {
+  switch (p) {
+    case Preference::kFirst: return Label::kFirst;
+    case Preference::kSecond: return Label::kSecond;
+    case Preference::kEqual: return Label::kEqual;
+    case Preference::kSkip: return Label::kSkip;
+  }
+  return Label::kSkip;
+}
+
 double WallClock() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
       .count();

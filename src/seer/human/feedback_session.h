@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "seer/human/label_store.h"
+#include "seer/pref/label.h"
 
 namespace seer {
 
@@ -24,6 +25,9 @@ struct CollectedSession {
 // returns its labels; nullopt while it is still being answered. Never blocks.
 std::optional<CollectedSession> PollSession(LabelStore& store, int64_t session_id,
                                             double deadline);
+
+// A person's answer as the preference label the reward model learns from.
+Label ToLabel(Preference p);
 
 // Seconds since the epoch (the store's clock).
 double WallClock();

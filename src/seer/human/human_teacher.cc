@@ -19,16 +19,6 @@ namespace {
 
 constexpr const char* kSegmentFormat = "seer-segment-1";
 
-Label ToLabel(Preference p) {
-  switch (p) {
-    case Preference::kFirst: return Label::kFirst;
-    case Preference::kSecond: return Label::kSecond;
-    case Preference::kEqual: return Label::kEqual;
-    case Preference::kSkip: return Label::kSkip;
-  }
-  return Label::kSkip;
-}
-
 std::string Seconds(double s) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%g s", s);

@@ -21,16 +21,6 @@ namespace {
 // The one session of a dataset labelling, at "step" 0 of its store.
 constexpr int64_t kSessionStep = 0;
 
-Label ToLabel(Preference p) {
-  switch (p) {
-    case Preference::kFirst: return Label::kFirst;
-    case Preference::kSecond: return Label::kSecond;
-    case Preference::kEqual: return Label::kEqual;
-    case Preference::kSkip: return Label::kSkip;
-  }
-  return Label::kSkip;
-}
-
 }  // namespace
 
 std::vector<Image> RenderDatasetSegment(const data::D4rlDataset& dataset,

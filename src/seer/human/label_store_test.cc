@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "seer/core/error.h"
+#include "seer/human/feedback_session.h"
 
 namespace seer {
 namespace {
@@ -255,6 +256,14 @@ TEST_F(LabelStoreTest, GoldConsistencyModelAgreementAndClips) {
   EXPECT_EQ(s.AllLabels().size(), 4u);
   EXPECT_EQ(s.Unlabelled(first, 10).size(), 1u);
   EXPECT_EQ(s.Unlabelled(first, 10, 3).size(), 0u);
+}
+
+// The page's four answers become the reward model's four labels, each to its own.
+TEST(FeedbackSession, ToLabelMapsEachAnswerToItsLabel) {
+  EXPECT_EQ(ToLabel(Preference::kFirst), Label::kFirst);
+  EXPECT_EQ(ToLabel(Preference::kSecond), Label::kSecond);
+  EXPECT_EQ(ToLabel(Preference::kEqual), Label::kEqual);
+  EXPECT_EQ(ToLabel(Preference::kSkip), Label::kSkip);
 }
 
 }  // namespace
