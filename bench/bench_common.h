@@ -1,15 +1,22 @@
-// Shared by the benchmark programs: the `--threads=N` flag (default 1; torch and OpenBLAS
-// together, as `threads=` does for `seer train`), medians of repeated measurements, and the
+// Shared by the benchmark programs: their common start (StartBench: the process's kernels, the
+// `--threads=N` flag, default 1, torch and OpenBLAS together as `threads=` does for `seer train`,
+// and the BLAS/threads banner), medians of repeated measurements, and the
 // multiply-add counts of the continuous learners' updates (DMC-like shapes), so that every
 // program reports against the same arithmetic.
 #pragma once
 
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include "seer/core/process.h"
+#include "seer/nn/runtime.h"
 
 namespace seer::bench {
 
@@ -30,6 +37,17 @@ inline void ParseThreads(int* argc, char** argv) {
     }
   }
   *argc = out;
+}
+
+// The start of a benchmark program's main(): the process's kernels (ConfigureProcess), then
+// `--threads=N` taken off the command line and set for torch and OpenBLAS, the runtime banner
+// (BLAS, threads) printed, and Google Benchmark's own flags read.
+inline void StartBench(int* argc, char** argv) {
+  ConfigureProcess();
+  ParseThreads(argc, argv);
+  SetThreads(Threads());
+  std::printf("%s\n", RuntimeBanner().c_str());
+  benchmark::Initialize(argc, argv);
 }
 
 // The median (the mean of the middle two for an even count); 0 for none.

@@ -93,11 +93,7 @@ BENCHMARK(BM_DqnUpdateSokoban)
 }  // namespace
 
 int main(int argc, char** argv) {
-  seer::ConfigureProcess();
-  seer::bench::ParseThreads(&argc, argv);
-  seer::SetThreads(seer::bench::Threads());
-  std::printf("%s\n", seer::RuntimeBanner().c_str());
-  benchmark::Initialize(&argc, argv);
+  seer::bench::StartBench(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;
 }

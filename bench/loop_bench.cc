@@ -200,11 +200,7 @@ BENCHMARK(BM_Threads)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 }  // namespace
 
 int main(int argc, char** argv) {
-  seer::ConfigureProcess();
-  seer::bench::ParseThreads(&argc, argv);
-  seer::SetThreads(seer::bench::Threads());
-  std::printf("%s\n", seer::RuntimeBanner().c_str());
-  benchmark::Initialize(&argc, argv);
+  seer::bench::StartBench(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   std::printf("\nseconds per 1000 steps, median of %d repetitions, %d thread(s):\n",
               seer::bench::Reps(), seer::bench::Threads());

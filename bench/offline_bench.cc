@@ -173,14 +173,10 @@ BENCHMARK(BM_SampleBatch)->Arg(256)->Unit(benchmark::kMicrosecond)->UseRealTime(
 }  // namespace
 
 int main(int argc, char** argv) {
-  seer::ConfigureProcess();
-  seer::bench::ParseThreads(&argc, argv);
-  seer::SetThreads(seer::bench::Threads());
-  std::printf("%s\n", seer::RuntimeBanner().c_str());
+  seer::bench::StartBench(&argc, argv);
   std::printf("IQL update multiply-adds x2 (hopper, 256x2, batch 256): %.3f GFLOP; TD3+BC %.3f\n",
               2.0 * IqlUpdateMacsPerRow(256) * 256 / 1e9,
               2.0 * Td3BcUpdateMacsPerRow(256) * 256 / 1e9);
-  benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;
 }

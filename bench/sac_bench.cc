@@ -118,13 +118,9 @@ BENCHMARK(BM_AdamStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTi
 }  // namespace
 
 int main(int argc, char** argv) {
-  seer::ConfigureProcess();
-  seer::bench::ParseThreads(&argc, argv);
-  seer::SetThreads(seer::bench::Threads());
-  std::printf("%s\n", seer::RuntimeBanner().c_str());
+  seer::bench::StartBench(&argc, argv);
   std::printf("SAC update multiply-adds ×2: 256×2/batch 256 %.3f GFLOP, 1024×2/batch 1024 %.2f GFLOP\n",
               2.0 * SacUpdateMacsPerRow(256) * 256 / 1e9, 2.0 * SacUpdateMacsPerRow(1024) * 1024 / 1e9);
-  benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;
 }

@@ -96,11 +96,7 @@ BENCHMARK_CAPTURE(BM_Relabel, lstm, SequenceNet::kLstm, true)
 }  // namespace
 
 int main(int argc, char** argv) {
-  seer::bench::ParseThreads(&argc, argv);
-  seer::ConfigureProcess();
-  seer::SetThreads(seer::bench::Threads());
-  std::printf("%s\n", seer::RuntimeBanner().c_str());
-  benchmark::Initialize(&argc, argv);
+  seer::bench::StartBench(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;
 }
