@@ -10,6 +10,53 @@ namespace seer {
 
 namespace {
 
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+// The loss as one autograd node, in double precision over the batch (the composition is seven
+// tensor ops forward and as many backward on [B]): L = (1/B) Σ exp(z) − z − 1 and
+// ∂L/∂v = −(exp(z) − 1) / (β B) where (q − v)/β ≤ max_z, 0 where the clip holds (as clamp_max's
+// backward). Also counts the clipped rows (z_clipped).
+struct GumbelFunction : public torch::autograd::Function<GumbelFunction> {
+  static torch::Tensor forward(AutogradContext* ctx, torch::Tensor q, torch::Tensor v,
+                               double beta, double max_z, int64_t* clipped) {
+    SEER_CHECK(q.dim() == 1 && v.dim() == 1 && q.size(0) == v.size(0) &&
+               q.scalar_type() == torch::kFloat32 && v.scalar_type() == torch::kFloat32)
+        << "GumbelRegressionLoss: q and v must be float [B] of one size";
+    const auto qc = q.contiguous(), vc = v.contiguous();
+    const int64_t B = qc.size(0);
+    auto dv = torch::empty({B}, vc.options());  // ∂L/∂v, for the backward
+    const float* pq = qc.data_ptr<float>();
+    const float* pv = vc.data_ptr<float>();
+    float* pd = dv.data_ptr<float>();
+    double sum = 0;
+    int64_t n_clipped = 0;
+    for (int64_t i = 0; i < B; ++i) {
+      const double x = (static_cast<double>(pq[i]) - pv[i]) / beta;
+      const bool clip = x > max_z;
+      const double z = clip ? max_z : x;
+      const double ez = std::exp(z);
+      sum += ez - z - 1.0;
+      pd[i] = clip ? 0.0f : static_cast<float>(-(ez - 1.0) / (beta * static_cast<double>(B)));
+      n_clipped += x >= max_z;
+    }
+    if (clipped) *clipped = n_clipped;
+    ctx->save_for_backward({dv});
+    return torch::full({}, static_cast<float>(sum / static_cast<double>(B)), vc.options());
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grad_output) {
+    const auto dv = ctx->get_saved_variables()[0];
+    return {torch::Tensor(), dv * grad_output[0], torch::Tensor(), torch::Tensor(),
+            torch::Tensor()};
+  }
+};
+
+torch::Tensor Gumbel(const torch::Tensor& q, const torch::Tensor& v, double beta, double max_z,
+                     int64_t* clipped) {
+  return GumbelFunction::apply(q.detach(), v, beta, max_z, clipped);
+}
+
 double Mean(const torch::Tensor& t) {
   const auto c = t.contiguous();
   const float* p = c.data_ptr<float>();
@@ -20,12 +67,9 @@ double Mean(const torch::Tensor& t) {
 
 }  // namespace
 
-// The float composition, op by op. ad4105e's single autograd node in double precision (other
-// last bits) was undone with Q_ξ/V_ξ's vector outputs: results/learning-unchanged PLAN change 5.
 torch::Tensor GumbelRegressionLoss(const torch::Tensor& q, const torch::Tensor& v, double beta,
                                    double max_z) {
-  const auto z = ((q.detach() - v) / beta).clamp_max(max_z);
-  return (torch::exp(z) - z - 1.0).mean();
+  return Gumbel(q, v, beta, max_z, nullptr);
 }
 
 torch::Tensor LogMeanExp(const torch::Tensor& q, double beta) {
@@ -37,12 +81,10 @@ ConservativeCritic::ConservativeCritic(int64_t obs_size, int64_t act_size,
                                        const ModuleInit& init)
     : config_(config) {
   SEER_CHECK(config_.beta > 0) << "ConservativeCritic: β must be positive";
-  // One-output layers as GEMMs (not MlpOptions::vector_output, which SAC's critics use):
-  // results/learning-unchanged PLAN change 5.
-  q_ = Mlp(MlpOptions{
-      .input = obs_size + act_size, .output = 1, .hidden = config_.hidden, .depth = config_.depth});
-  const MlpOptions vo{
-      .input = obs_size, .output = 1, .hidden = config_.hidden, .depth = config_.depth};
+  q_ = Mlp(MlpOptions{.input = obs_size + act_size, .output = 1, .hidden = config_.hidden,
+                      .depth = config_.depth, .vector_output = true});
+  const MlpOptions vo{.input = obs_size, .output = 1, .hidden = config_.hidden,
+                      .depth = config_.depth, .vector_output = true};
   v_ = Mlp(vo);
   v_target_ = Mlp(vo);
   const ModuleInit& draw = init ? init : ModuleInit(InitFanInUniform);
@@ -72,7 +114,8 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
     const auto q_sa_fixed = q.detach();
     // V_ξ: Gumbel regression towards T^β Q_ξ on the stored (s, a).
     const auto v = v_->forward(b.obs).squeeze(1);
-    const auto v_loss = GumbelRegressionLoss(q_sa_fixed, v, config_.beta, config_.max_z);
+    int64_t clipped = 0;
+    const auto v_loss = Gumbel(q_sa_fixed, v, config_.beta, config_.max_z, &clipped);
     DropGradients(*v_opt_);  // V_ξ's and Q_ξ's losses reach every parameter
     v_loss.backward();
     v_opt_->step();
@@ -91,10 +134,7 @@ std::map<std::string, double> ConservativeCritic::Update(const ReplayBatch& b) {
     s["q_loss"] = q_loss.item<double>();
     s["q_mean"] = Mean(q_sa_fixed);
     s["v_mean"] = Mean(v.detach());
-    s["z_clipped"] = ((q_sa_fixed - v.detach()) / config_.beta >= config_.max_z)
-                         .to(torch::kFloat)
-                         .mean()
-                         .item<double>();
+    s["z_clipped"] = static_cast<double>(clipped) / static_cast<double>(q_sa_fixed.size(0));
   } catch (...) {
     SetTrainable(false);
     throw;
@@ -113,20 +153,17 @@ torch::Tensor ConservativeCritic::V(const torch::Tensor& obs) {
 }
 
 void ConservativeCritic::Save(ArchiveWriter& ar, const std::string& prefix) const {
-  ar.Put(prefix + "nets",
-         SaveModules(
-             {{"q", q_.ptr().get()}, {"v", v_.ptr().get()}, {"v_target", v_target_.ptr().get()}},
-             {{"q_opt", q_opt_.get()}, {"v_opt", v_opt_.get()}}));
+  ar.Put(prefix + "nets", SaveModules({{"q", q_.ptr().get()}, {"v", v_.ptr().get()},
+                                       {"v_target", v_target_.ptr().get()}},
+                                      {{"q_opt", q_opt_.get()}, {"v_opt", v_opt_.get()}}));
 }
 
 void ConservativeCritic::Load(const ArchiveReader& ar, const std::string& prefix) {
   LoadModules(ar.Get(prefix + "nets"), "conservative critic",
               {{"q", q_.ptr().get()}, {"v", v_.ptr().get()}, {"v_target", v_target_.ptr().get()}},
               {{"q_opt", q_opt_.get()}, {"v_opt", v_opt_.get()}});
-  for (auto& g : q_opt_->param_groups())
-    static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.q_lr);
-  for (auto& g : v_opt_->param_groups())
-    static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.v_lr);
+  for (auto& g : q_opt_->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.q_lr);
+  for (auto& g : v_opt_->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(config_.v_lr);
   SetTrainable(false);
   for (auto& p : v_target_->parameters()) p.requires_grad_(false);
 }

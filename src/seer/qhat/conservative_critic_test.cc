@@ -40,10 +40,10 @@ TEST(GumbelRegression, ClipBoundsTheLoss) {
   EXPECT_EQ(v.grad().item<float>(), 0.0f);
 }
 
-// The float loss against the same formula in double precision: L = mean(exp(z) − z − 1),
-// z = min((q − v)/β, max_z), q without gradient; the value and ∂L/∂v, including clipped rows
-// (gradient 0) and rows far below the clip.
-TEST(GumbelRegression, MatchesTheFormulaInDoublePrecision) {
+// The loss as one node against the op-by-op composition it replaced, in double precision:
+// L = mean(exp(z) − z − 1), z = min((q − v)/β, max_z), q without gradient; the value and ∂L/∂v,
+// including clipped rows (gradient 0) and rows far below the clip.
+TEST(GumbelRegression, OneNodeMatchesTheComposition) {
   torch::manual_seed(5);
   const double beta = 2.0, max_z = 3.0;
   const auto q = torch::randn({300}) * 4;
