@@ -40,47 +40,9 @@ for seed in $seeds; do
   done
 done
 
-run_one() {
-  local task=$1 method=$2 seed=$3
-  local dir=$root/$task/$method/seed$seed
-  if [ -f "$dir/eval.csv" ] && tail -n 1 "$dir/eval.csv" | grep -q "^$steps,"; then
-    return 0
-  fi
-  local args
-  if [ -f "$dir/checkpoints/LATEST" ]; then
-    args=(--resume "$dir")
-  else
-    rm -rf "$dir"
-    args=(task="$task" method="$method" seed="$seed" threads=1 train.steps=$steps
-          train.eval_episodes=50 train.checkpoint_keep=2 runs_dir=$root name="seed$seed"
-          train.progress_seconds=600)
-  fi
-  local t0 rc=0
-  t0=$(date +%s.%N)
-  nice -n 10 "$pin/build/seer" train "${args[@]}" >> "$root/driver.log" 2>&1 || rc=$?
-  # bash's `times`, second line: the children's user and system CPU time (getrusage). It must
-  # run in this shell, not in a pipeline's subshell (whose children are none).
-  local cpu tfile
-  tfile=$(mktemp)
-  times > "$tfile"
-  cpu=$(tail -n 1 "$tfile" | awk '{ split($1,u,"m"); split($2,s,"m");
-        printf "%.1f", u[1]*60 + u[2] + s[1]*60 + s[2] }')
-  rm -f "$tfile"
-  mkdir -p "$dir"
-  [ -f "$dir/cputime.csv" ] || echo "started_utc,wall_s,cpu_s,exit,commit" > "$dir/cputime.csv"
-  echo "$(date -u -d @"${t0%.*}" +%FT%TZ),$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'),$cpu,$rc,$COMMIT" >> "$dir/cputime.csv"
-  echo "$(date -u +%FT%TZ) exit $rc $task $method $seed" >> "$root/driver.log"
-  # A finished run is committed at once (its raw outputs only; checkpoints are ignored by git).
-  if [ "$rc" = 0 ] && tail -n 1 "$dir/eval.csv" | grep -q "^$steps,"; then
-    for _ in 1 2 3 4 5 6 7 8 9 10; do
-      if { git add -- "$dir" && git commit -q -m "sokoban-1m: finished $task $method seed$seed" -- "$dir"; } \
-           >> "$root/driver.log" 2>&1; then
-        break
-      fi
-      sleep 5
-    done
-  fi
-}
-export -f run_one
-export root steps pin COMMIT
-printf '%s\n' "${jobs[@]}" | xargs -r -P "${JOBS:-2}" -L 1 bash -c 'run_one $0 $1 $2'
+# One run: lib_runs.sh's run_one (resume from the last checkpoint, the wall and CPU time in
+# cputime.csv, a finished run committed at once), with 50 held-out rooms per evaluation.
+export ROOT=$root BIN=$pin/build/seer STEPS=$steps TAG=sokoban-1m PIN_COMMIT=$COMMIT
+# shellcheck disable=SC2016
+printf '%s\n' "${jobs[@]}" | xargs -r -P "${JOBS:-2}" -L 1 bash -c \
+  'source scripts/experiments/lib_runs.sh; run_one "$0" "$1" "$2" train.eval_episodes=50'
