@@ -14,11 +14,12 @@ start_driver results/craftenv/.driver.lock
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-craftenv)
 export BIN
 
-# Seed by seed, the long strip runs first within a seed; each line: steps task method seed.
-jobs=()
+# Seed by seed; within a seed the short strip runs, then the long ones (PLAN.md change 3); each
+# line: steps task method seed. The seer run of seed 1 started first, before change 3.
+jobs=("1000000 craft-strip seer 1")
 for seed in 1 2 3 4 5; do
-  jobs+=("1000000 craft-strip seer $seed" "1000000 craft-strip pebble $seed")
   jobs+=("300000 craft-strip pebble-dqn $seed" "300000 craft-strip sac $seed")
+  jobs+=("1000000 craft-strip seer $seed" "1000000 craft-strip pebble $seed")
   for task in craft-block craft-two-story; do
     for method in seer pebble-dqn pebble sac; do jobs+=("300000 $task $method $seed"); done
   done
