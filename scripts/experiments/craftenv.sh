@@ -19,7 +19,8 @@ export BIN
 jobs=("1000000 craft-strip seer 1")
 for seed in 1 2 3 4 5; do
   jobs+=("300000 craft-strip pebble-dqn $seed" "300000 craft-strip sac $seed")
-  jobs+=("1000000 craft-strip seer $seed" "1000000 craft-strip pebble $seed")
+  [ "$seed" = 1 ] || jobs+=("1000000 craft-strip seer $seed")  # seed 1's is the first job
+  jobs+=("1000000 craft-strip pebble $seed")
   for task in craft-block craft-two-story; do
     for method in seer pebble-dqn pebble sac; do jobs+=("300000 $task $method $seed"); done
   done
