@@ -12,31 +12,34 @@ runs=results/craftenv/runs
 out=results/craftenv
 seer=${SEER_BIN:-./build/seer}
 strip=$runs/craft-strip
+# A table or plot whose runs have not reached their budget yet is skipped, with the reason.
+try() { "$@" > /dev/null 2> /tmp/craftenv_summary.err || { echo "skipped: $(tail -n 1 /tmp/craftenv_summary.err)"; }; }
 if [ -d "$strip" ]; then
   long=()
   for m in seer pebble; do [ -d "$strip/$m" ] && long+=("$strip/$m"); done
   if [ ${#long[@]} -gt 0 ]; then
-    $seer report "${long[@]}" --finished-at 1000000 --out $out/strip_1m.md > /dev/null
-    $seer report "${long[@]}" --finished-at 1000000 --metric success_rate \
-      --out $out/strip_1m_success.md > /dev/null
-    $seer plot "${long[@]}" --finished-at 1000000 --out $out/strip_1m_curves.png > /dev/null
+    try $seer report "${long[@]}" --finished-at 1000000 --out $out/strip_1m.md
+    try $seer report "${long[@]}" --finished-at 1000000 --metric success_rate \
+      --out $out/strip_1m_success.md
+    try $seer plot "${long[@]}" --finished-at 1000000 --out $out/strip_1m_curves.png
   fi
   # Every strip run at 260k-300k: the 1M runs read at the short runs' last five evaluations.
-  $seer report "$strip" --finished-at 300000 --window 260000:300000 \
-    --out $out/strip_300k.md > /dev/null
-  $seer report "$strip" --finished-at 300000 --window 260000:300000 --metric success_rate \
-    --out $out/strip_300k_success.md > /dev/null
+  try $seer report "$strip" --finished-at 300000 --window 260000:300000 \
+    --out $out/strip_300k.md
+  try $seer report "$strip" --finished-at 300000 --window 260000:300000 --metric success_rate \
+    --out $out/strip_300k_success.md
 fi
 for task in craft-block craft-two-story; do
   [ -d "$runs/$task" ] || continue
   short=${task#craft-}
-  $seer report "$runs/$task" --finished-at 300000 --out $out/${short}.md > /dev/null
-  $seer report "$runs/$task" --finished-at 300000 --metric success_rate \
-    --out $out/${short}_success.md > /dev/null
-  $seer plot "$runs/$task" --finished-at 300000 --out $out/${short}_curves.png > /dev/null
+  try $seer report "$runs/$task" --finished-at 300000 --out $out/${short}.md
+  try $seer report "$runs/$task" --finished-at 300000 --metric success_rate \
+    --out $out/${short}_success.md
+  try $seer plot "$runs/$task" --finished-at 300000 --out $out/${short}_curves.png
 done
 if [ -d "$strip/seer" ] && [ -d "$strip/pebble" ]; then
   /usr/bin/python3 scripts/experiments/craftenv_fraction.py "$strip/seer" "$strip/pebble" 1000000 \
-    > $out/strip_30_percent.txt
+    > $out/strip_30_percent.txt.tmp && mv $out/strip_30_percent.txt.tmp $out/strip_30_percent.txt ||
+    { rm -f $out/strip_30_percent.txt.tmp; echo "skipped: the 30% test (no finished seer and pebble runs)"; }
 fi
 echo "wrote the tables (*.md), curves (*.png) and strip_30_percent.txt into $out"
