@@ -13,7 +13,9 @@ out=results/craftenv
 seer=${SEER_BIN:-./build/seer}
 strip=$runs/craft-strip
 # A table or plot whose runs have not reached their budget yet is skipped, with the reason.
-try() { "$@" > /dev/null 2> /tmp/craftenv_summary.err || { echo "skipped: $(tail -n 1 /tmp/craftenv_summary.err)"; }; }
+err=$(mktemp)
+trap 'rm -f "$err"' EXIT
+try() { "$@" > /dev/null 2> "$err" || echo "skipped: $(tail -n 1 "$err")"; }
 if [ -d "$strip" ]; then
   long=()
   for m in seer pebble; do [ -d "$strip/$m" ] && long+=("$strip/$m"); done
