@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The CraftEnv experiment of results/craftenv/PLAN.md (issue 22): seer, pebble-dqn, pebble and
-# sac on craft-strip, craft-block and craft-two-story, 5 seeds, 1000 labels; strip's seer and
-# pebble to 1M steps, every other run to 300k. A program pinned at a recorded commit
-# (pin_build.sh into build-craftenv/), two runs side by side (JOBS), nice 10, 1 thread, resumable
-# (see lib_runs.sh). Restart it at the start of every session. Only one driver runs at a time.
+# The CraftEnv experiment of results/craftenv/PLAN.md (issue 22): seer, pebble and pebble-dqn
+# with 1000 labels, and sac on the true reward, on craft-strip-alternate, craft-block-alternate
+# and craft-two-story-alternate (the cars in turns: PLAN.md change 5), 5 seeds, 1M steps each. A
+# program pinned at a recorded commit (pin_build.sh into build-craftenv/), two runs side by side
+# (JOBS), nice 10, 1 thread, resumable (see lib_runs.sh). Restart it at the start of every
+# session. Only one driver runs at a time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
@@ -14,15 +15,12 @@ start_driver results/craftenv/.driver.lock
 BIN=$(bash scripts/experiments/pin_build.sh "$PIN_COMMIT" build-craftenv)
 export BIN
 
-# Seed by seed; within a seed the short strip runs, then the long ones (PLAN.md change 3); each
-# line: steps task method seed. The seer run of seed 1 started first, before change 3.
-jobs=("1000000 craft-strip seer 1")
+# Seed by seed (seed 1's twelve runs first: change 5's cost check); each line: steps task method
+# seed.
+jobs=()
 for seed in 1 2 3 4 5; do
-  jobs+=("300000 craft-strip pebble-dqn $seed" "300000 craft-strip sac $seed")
-  [ "$seed" = 1 ] || jobs+=("1000000 craft-strip seer $seed")  # seed 1's is the first job
-  jobs+=("1000000 craft-strip pebble $seed")
-  for task in craft-block craft-two-story; do
-    for method in seer pebble-dqn pebble sac; do jobs+=("300000 $task $method $seed"); done
+  for task in craft-strip craft-block craft-two-story; do
+    for method in seer pebble pebble-dqn sac; do jobs+=("1000000 $task-alternate $method $seed"); done
   done
 done
 # shellcheck disable=SC2016
