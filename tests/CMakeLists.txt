@@ -18,6 +18,12 @@ if(SEER_BUILD_TESTS)
   set_tests_properties(human_standin_test PROPERTIES TIMEOUT 300)
 endif()
 
+# The experiment drivers record the CPU of a process killed with its session (lib_runs.sh).
+if(SEER_BUILD_TESTS)
+  add_test(NAME lib_runs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lib_runs_test.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lib_runs_test PROPERTIES TIMEOUT 120)
+endif()
+
 # kill -9 of the trainer with a person in the loop, 20 times under labelling: every answer is
 # applied exactly once (scripts/human_kill_campaign.sh; docs/human.md).
 if(SEER_BUILD_TESTS)

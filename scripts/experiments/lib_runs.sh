@@ -5,7 +5,9 @@
 # at STEPS) is skipped; one with a checkpoint resumes (bit-identical); one without starts again.
 # Each process's wall and CPU time (getrusage, through bash's `times`) is appended to
 # <run>/cputime.csv, and a finished run's raw outputs are committed at once (checkpoints are
-# ignored by git). A driver may define run_train DIR ARGS... before sourcing this file to run
+# ignored by git). A process killed with its session never reaches `times`: a sampler keeps
+# its wall and CPU so far in <run>/cputime.live (every CPU_SAMPLE_SECONDS, default 60), and the
+# next run_one of that run appends that last sample as a row with exit `killed`. A driver may define run_train DIR ARGS... before sourcing this file to run
 # the training process its own way (results/human's trainer, server and stand-in labeller).
 if ! declare -F run_train > /dev/null; then
   run_train() {
@@ -23,6 +25,32 @@ commit_paths() {
     sleep 5
   done
 }
+# ticks_of_tree PID: clock ticks of CPU used so far by PID and all its live descendants
+# (children it has waited for are in its own cutime and cstime), from /proc.
+ticks_of_tree() {
+  local ticks c
+  ticks=$(awk '{ sub(/.*\) /, ""); print $12 + $13 + $14 + $15 }' "/proc/$1/stat" 2> /dev/null) ||
+    ticks=0
+  for c in $(pgrep -P "$1" || true); do ticks=$((ticks + $(ticks_of_tree "$c"))); done
+  echo "${ticks:-0}"
+}
+# cpu_of_tree PID: the same in seconds.
+cpu_of_tree() {
+  awk -v t="$(ticks_of_tree "$1")" -v hz="$(getconf CLK_TCK)" 'BEGIN { printf "%.1f", t / hz }'
+}
+# sample_cpu PID DIR T0: while PID lives, "started_utc,wall_s,cpu_s" of PID's tree into
+# DIR/cputime.live (written whole: temp file, rename), once DIR exists.
+sample_cpu() {
+  local pid=$1 dir=$2 t0=$3 started
+  started=$(date -u -d @"${t0%.*}" +%FT%TZ)
+  while kill -0 "$pid" 2> /dev/null; do
+    if [ -d "$dir" ]; then
+      echo "$started,$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'),$(cpu_of_tree "$pid")" \
+        > "$dir/cputime.live.tmp" && mv "$dir/cputime.live.tmp" "$dir/cputime.live"
+    fi
+    sleep "${CPU_SAMPLE_SECONDS:-60}"
+  done
+}
 run_one() {
   local task=$1 method=$2 seed=$3
   shift 3
@@ -38,9 +66,22 @@ run_one() {
     args=(task="$task" method="$method" seed="$seed" threads=1 train.steps="$STEPS"
           train.checkpoint_keep=2 runs_dir="$ROOT" name="seed$seed" train.progress_seconds=600 "$@")
   fi
-  local t0 rc=0
+  # The last sample of a process killed with its session, kept as its row.
+  if [ -f "$dir/cputime.live" ]; then
+    [ -f "$dir/cputime.csv" ] || echo "started_utc,wall_s,cpu_s,exit,commit" > "$dir/cputime.csv"
+    echo "$(cat "$dir/cputime.live"),killed,$PIN_COMMIT" >> "$dir/cputime.csv"
+    rm -f "$dir/cputime.live"
+  fi
+  local t0 rc=0 train_pid sampler
   t0=$(date +%s.%N)
-  run_train "$dir" "${args[@]}" || rc=$?
+  run_train "$dir" "${args[@]}" &
+  train_pid=$!
+  sample_cpu "$train_pid" "$dir" "$t0" &
+  sampler=$!
+  wait "$train_pid" || rc=$?
+  kill "$sampler" 2> /dev/null || true
+  wait "$sampler" 2> /dev/null || true
+  rm -f "$dir/cputime.live" "$dir/cputime.live.tmp"
   # `times` must run in this shell, not in a pipeline's subshell (whose children are none).
   local cpu tfile
   tfile=$(mktemp)
