@@ -1,7 +1,7 @@
 # Learning curves written by seer plot; run: gnuplot results/human/curves.gp
-set terminal pngcairo size 640,420 font ',10'
+set terminal pngcairo size 1280,420 font ',10'
 set output 'results/human/curves.png'
-set multiplot layout 1,1
+set multiplot layout 1,2
 set key top left noenhanced
 set grid
 set xlabel 'step'
@@ -9,7 +9,16 @@ set ylabel 'true_episode_reward' noenhanced
 set style fill transparent solid 0.2 noborder
 set title 'dmc-cheetah-hind-legs' noenhanced
 plot \
-  0.9998772165287197 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (1.000)', \
+  1.0323657697733966 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (1.03)', \
   'results/human/curves.dat' index 0 using 1:3:4 with filledcurves lc 1 notitle, \
-  'results/human/curves.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'seer'
+  'results/human/curves.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
+  'results/human/curves.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/human/curves.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
+  'results/human/curves.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/human/curves.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
+set title 'dmc-cheetah-run' noenhanced
+plot \
+  3.319456656829922 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (3.32)', \
+  'results/human/curves.dat' index 3 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/human/curves.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'sac'
 unset multiplot

@@ -1,7 +1,7 @@
 # Learning curves written by seer plot; run: gnuplot results/human/fraction.gp
-set terminal pngcairo size 640,420 font ',10'
+set terminal pngcairo size 1280,420 font ',10'
 set output 'results/human/fraction.png'
-set multiplot layout 1,1
+set multiplot layout 1,2
 set key top left noenhanced
 set grid
 set xlabel 'step'
@@ -11,5 +11,14 @@ set title 'dmc-cheetah-hind-legs' noenhanced
 plot \
   0 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (0.00)', \
   'results/human/fraction.dat' index 0 using 1:3:4 with filledcurves lc 1 notitle, \
-  'results/human/fraction.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'seer'
+  'results/human/fraction.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
+  'results/human/fraction.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/human/fraction.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'sac', \
+  'results/human/fraction.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/human/fraction.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
+set title 'dmc-cheetah-run' noenhanced
+plot \
+  0 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (0.00)', \
+  'results/human/fraction.dat' index 3 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/human/fraction.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'sac'
 unset multiplot
