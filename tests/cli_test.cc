@@ -194,6 +194,37 @@ TEST(Cli, EnvVideoPlaysAnActorSave) {
   EXPECT_FALSE(fs::exists(root / "w.webp"));
 }
 
+// A discrete run's checkpoint plays in `seer env video --actor` too (its greedy policy), the same
+// clip every time; a room of the same size shares it; another observation size is refused.
+TEST(Cli, EnvVideoPlaysADiscreteRunsCheckpoint) {
+  const fs::path root = Temp("dqn_video");
+  Result r = RunSeer("train task=sokoban-push-5x5-1 method=dqn seed=1 train.steps=600 "
+                     "train.seed_steps=500 train.eval_every=600 train.eval_episodes=1 runs_dir=" +
+                     root.string() + " name=r");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path run = root / "sokoban-push-5x5-1" / "dqn" / "r";
+  const std::string latest = seer::ReadTextFile((run / "checkpoints" / "LATEST").string());
+  const std::string ckpt = (run / "checkpoints" / latest.substr(0, latest.find('\n'))).string();
+  ASSERT_TRUE(fs::exists(ckpt)) << ckpt;
+  auto video = [&](const std::string& task, const std::string& out) {
+    return RunSeer("env video --task " + task + " --actor " + ckpt +
+                   " --frames 8 --size 40 --out " + (root / out).string());
+  };
+  r = video("sokoban-push-5x5-1", "a.webp");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("| return"), std::string::npos) << r.out;
+  r = video("sokoban-push-5x5-1", "b.webp");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(seer::ReadTextFile((root / "a.webp").string()),
+            seer::ReadTextFile((root / "b.webp").string()));
+  r = video("sokoban-push-5x5-2", "c.webp");
+  EXPECT_EQ(r.code, 0) << r.out;
+  r = video("craft-strip-alternate", "d.webp");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("whose sizes are not craft-strip-alternate's"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(root / "d.webp"));
+}
+
 TEST(Cli, ReportFinishedAtLeavesOutUnfinishedRuns) {
   // Two runs of one method, one stopped at step 10 of 20: with --finished-at 20 only the
   // finished one counts, and the other is named on stderr and in the report.

@@ -239,7 +239,7 @@ int EnvVideo(const std::string& task, VideoOptions options, const std::string& s
   auto env = MakeEnv(task);
   std::unique_ptr<Agent> agent;
   if (!actor.empty()) {
-    // The saved policy's mean action (ActMode::kEvaluate), as every evaluation acts.
+    // The saved policy as every evaluation acts (ActMode::kEvaluate: greedy, or the mean action).
     agent = data::LoadActorSave(actor, env->spec());
     options.act = [&agent](const ObsView& obs, Rng& rng) {
       return agent->Act(obs, ActMode::kEvaluate, rng);
@@ -363,8 +363,9 @@ int Main(int argc, char** argv) {
   video->add_option("--policy", video_options.policy, "random or zero")->default_val("random");
   std::string video_actor;
   video->add_option("--actor", video_actor,
-                    "a run's actor save (RUN/actors/step_N.ckpt, train.actor_every) acting with "
-                    "its mean action, instead of --policy");
+                    "a run's actor save (RUN/actors/step_N.ckpt, train.actor_every) or "
+                    "checkpoint (RUN/checkpoints/step_N.ckpt), acting as evaluations do (greedy, "
+                    "or the mean action), instead of --policy");
   video->add_option("--out", video_out, "animated WebP file to write")->required();
   video->add_option("--frames", video_options.frames, "frames to record (0: the whole episode)")
       ->default_val(0);

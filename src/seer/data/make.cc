@@ -347,23 +347,27 @@ std::unique_ptr<Agent> LoadActorSave(const std::string& path, const EnvSpec& spe
                                      RunConfig* config) {
   const ArchiveReader archive = ArchiveReader::Load(path);
   const RunConfig cfg = ParseResolvedConfig(archive.GetText("config.yaml"), path + ": config.yaml");
-  if (cfg.agent.kind != "sac" || !std::holds_alternative<Box>(spec.action)) {
-    throw Error(path + ": not an actor save of continuous SAC (agent.kind " + cfg.agent.kind +
-                ", task " + spec.name + ")");
+  if (cfg.agent.kind == "random") {
+    throw Error(path + ": a run of the random agent (agent.kind random) saves no policy");
   }
   if (cfg.task != spec.name) {
-    // Tasks of one body (cheetah run, cheetah on its hind legs) share an actor's sizes.
+    // Tasks of one body (cheetah run, cheetah on its hind legs; Sokoban rooms of one size) share
+    // a policy's sizes.
     const EnvSpec own = MakeEnv(cfg.task)->spec();
+    const auto actions = [](const Space& s) {
+      return std::holds_alternative<Box>(s) ? std::get<Box>(s).size() : -std::get<Discrete>(s).n();
+    };
     if (own.observation.size() != spec.observation.size() ||
-        std::get<Box>(own.action).size() != std::get<Box>(spec.action).size()) {
-      throw Error(path + ": an actor of task " + cfg.task + ", whose sizes are not " + spec.name +
+        actions(own.action) != actions(spec.action)) {
+      throw Error(path + ": a policy of task " + cfg.task + ", whose sizes are not " + spec.name +
                   "'s");
     }
   }
-  auto sac = MakeSac(cfg, spec);
-  sac->Load(archive, "agent/");
+  Rng init(0);  // every weight is then loaded
+  std::unique_ptr<Agent> agent = MakeRunAgent(cfg, spec, init);
+  agent->Load(archive, "agent/");
   if (config) *config = cfg;
-  return sac;
+  return agent;
 }
 
 D4rlDataset Concatenate(const D4rlDataset& a, const D4rlDataset& b) {

@@ -62,9 +62,10 @@ D4rlDataset TransitionsToD4rl(int obs_dim, int act_dim, const std::vector<float>
                               const std::vector<float>& next_obs,
                               const std::vector<uint8_t>& terminals, int64_t max_episode_steps);
 
-// The policy of an actor save (RUN/actors/step_<N>.ckpt, written by `train.actor_every`) of a
-// SAC-backbone run (sac, pebble, seer): its agent and the run config it holds. Throws
-// seer::Error naming the file when it is not one, or its task's sizes differ from `spec`.
+// The policy of a run's actor save (RUN/actors/step_<N>.ckpt, written by `train.actor_every`)
+// or checkpoint (RUN/checkpoints/step_<N>.ckpt), of any learning agent (SAC, TD3, DQN,
+// SAC-discrete): its agent and the run config it holds. Throws seer::Error naming the file when
+// it is not one, or its task's sizes differ from `spec`.
 std::unique_ptr<Agent> LoadActorSave(const std::string& path, const EnvSpec& spec,
                                      RunConfig* config = nullptr);
 

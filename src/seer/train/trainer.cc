@@ -114,6 +114,64 @@ struct Trainer::Parts {
   int64_t last_meta_step = -1;
 };
 
+namespace {
+// SAC's settings of a run: the preset (agent.preset), then agent.hidden, agent.sac_lr, gamma
+// and batch.
+SacConfig RunSacConfig(const RunConfig& config) {
+  const auto& a = config.agent;
+  SacConfig s = a.preset == "paper" ? SacPaperPreset(config.task) : SacCpuPreset(config.task);
+  if (a.hidden > 0) s.hidden = a.hidden;
+  if (a.sac_lr > 0) s.actor_lr = s.critic_lr = a.sac_lr;
+  s.gamma = a.gamma;
+  s.batch = a.batch;
+  return s;
+}
+}  // namespace
+
+std::unique_ptr<Agent> MakeRunAgent(const RunConfig& config, const EnvSpec& spec, Rng& init) {
+  const auto& a = config.agent;
+  const StepLayout layout = StepLayout::FromSpec(spec);
+  if (a.kind == "random") return MakeAgent("random", spec);
+  if (a.kind == "sac" || a.kind == "td3") {
+    if (layout.num_actions > 0) {
+      throw Error("config key 'agent.kind': " + a.kind + " needs a continuous action space; task '" +
+                  config.task + "' is discrete");
+    }
+    const SacConfig s = RunSacConfig(config);
+    if (a.kind == "sac") return std::make_unique<SacAgent>(layout, s, init);
+    Td3Config t;
+    t.hidden = s.hidden;
+    t.depth = s.depth;
+    t.gamma = a.gamma;
+    if (a.sac_lr > 0) t.actor_lr = t.critic_lr = a.sac_lr;
+    return std::make_unique<Td3Agent>(layout, t, init);
+  }
+  if (layout.num_actions == 0) {
+    throw Error("config key 'agent.kind': " + a.kind + " needs a discrete action space; task '" +
+                config.task + "' is continuous");
+  }
+  const auto& shape = spec.observation.shape();
+  if (a.kind == "dqn") {
+    DqnConfig c;
+    c.lr = a.lr;
+    c.gamma = a.gamma;
+    c.target_update_every = a.target_update_every;
+    c.eps_start = a.eps_start;
+    c.eps_end = a.eps_end;
+    c.eps_fraction = a.eps_fraction;
+    c.total_steps = config.train.steps;
+    c.loss = a.td_loss == "huber" ? TdLoss::kHuber : TdLoss::kSquared;
+    return std::make_unique<DqnAgent>(layout, shape, c, init);
+  }
+  SacDiscreteConfig c;
+  c.lr = a.lr;
+  c.gamma = a.gamma;
+  c.target_update_every = a.target_update_every;
+  c.init_temperature = a.init_temperature;
+  c.target_entropy_scale = a.target_entropy_scale;
+  return std::make_unique<SacDiscreteAgent>(layout, shape, c, init);
+}
+
 EvalResult Evaluate(Env& env, Agent& agent, int episodes, Rng& rng, EvalTrace* trace,
                     const std::vector<uint64_t>* seeds) {
   EvalResult r;
@@ -169,38 +227,17 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
   for (int s = 0; s < kNumStreams; ++s) p.rng[s] = root.Derive(kStreamNames[s]);
   Rng init = root.Derive("init");
 
-  // The agent.
+  // The agent, then what learns beside it.
   const auto& a = config_.agent;
   const auto& shape = spec.observation.shape();
   p.random_agent = MakeAgent("random", spec);
-  const bool continuous_kind = a.kind == "sac" || a.kind == "td3";
-  if (a.kind == "random") {
-    p.agent = MakeAgent("random", spec);
-  } else if (continuous_kind) {
-    if (p.layout.num_actions > 0) {
-      throw Error("config key 'agent.kind': " + a.kind + " needs a continuous action space; task '" +
-                  config_.task + "' is discrete");
-    }
-    SacConfig s = a.preset == "paper" ? SacPaperPreset(config_.task) : SacCpuPreset(config_.task);
-    if (a.hidden > 0) s.hidden = a.hidden;
-    if (a.sac_lr > 0) s.actor_lr = s.critic_lr = a.sac_lr;
-    s.gamma = a.gamma;
-    s.batch = a.batch;
-    if (a.kind == "sac") {
-      auto sac = std::make_unique<SacAgent>(p.layout, s, init);
-      p.agent = std::move(sac);
-    } else {
-      Td3Config t;
-      t.hidden = s.hidden;
-      t.depth = s.depth;
-      t.gamma = a.gamma;
-      if (a.sac_lr > 0) t.actor_lr = t.critic_lr = a.sac_lr;
-      p.agent = std::make_unique<Td3Agent>(p.layout, t, init);
-    }
+  p.agent = MakeRunAgent(config_, spec, init);
+  if (a.kind == "sac" || a.kind == "td3") {
     p.learner = dynamic_cast<Learner*>(p.agent.get());
     p.replay = std::make_unique<ReplayBuffer>(p.layout, config_.train.replay_capacity);
     if (config_.seer.q_xi) {
       // SEER's conservative critic Q_ξ, V_ξ (a critic's shape), and the KL regulariser.
+      const SacConfig s = RunSacConfig(config_);
       ConservativeCriticConfig q;
       q.hidden = s.hidden;
       q.depth = s.depth;
@@ -225,31 +262,7 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
         }
       }
     }
-  } else {
-    if (p.layout.num_actions == 0) {
-      throw Error("config key 'agent.kind': " + a.kind + " needs a discrete action space; task '" +
-                  config_.task + "' is continuous");
-    }
-    if (a.kind == "dqn") {
-      DqnConfig c;
-      c.lr = a.lr;
-      c.gamma = a.gamma;
-      c.target_update_every = a.target_update_every;
-      c.eps_start = a.eps_start;
-      c.eps_end = a.eps_end;
-      c.eps_fraction = a.eps_fraction;
-      c.total_steps = config_.train.steps;
-      c.loss = a.td_loss == "huber" ? TdLoss::kHuber : TdLoss::kSquared;
-      p.agent = std::make_unique<DqnAgent>(p.layout, shape, c, init);
-    } else {
-      SacDiscreteConfig c;
-      c.lr = a.lr;
-      c.gamma = a.gamma;
-      c.target_update_every = a.target_update_every;
-      c.init_temperature = a.init_temperature;
-      c.target_entropy_scale = a.target_entropy_scale;
-      p.agent = std::make_unique<SacDiscreteAgent>(p.layout, shape, c, init);
-    }
+  } else if (a.kind != "random") {
     p.learner = dynamic_cast<Learner*>(p.agent.get());
     p.replay = std::make_unique<ReplayBuffer>(p.layout, config_.train.replay_capacity);
   }

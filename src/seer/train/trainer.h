@@ -56,6 +56,12 @@ struct EvalTrace {
   std::vector<uint8_t> final_obs;    // observation bytes after each episode's last step
 };
 
+// The acting agent of a run config (agent.kind with its preset and keys), its weights drawn
+// from `init` as the trainer draws them; a learning agent comes without its learner's
+// companions (replay, reward model, Q̂, Q_ξ). Throws seer::Error naming agent.kind when the kind
+// does not fit the task's action space.
+std::unique_ptr<Agent> MakeRunAgent(const RunConfig& config, const EnvSpec& spec, Rng& init);
+
 // Runs `episodes` held-out episodes (episode seeds EvalEpisodeSeed(0..episodes-1)) with
 // ActMode::kEvaluate; draws come from `rng`; `trace` (optional) records every step.
 // With `seeds`, runs exactly those episode seeds instead.
