@@ -223,6 +223,16 @@ TEST(Cli, EnvVideoPlaysADiscreteRunsCheckpoint) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("whose sizes are not craft-strip-alternate's"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(root / "d.webp"));
+  // `env play --actor` prints the greedy episode step by step, the same every time.
+  const std::string play = "env play --task sokoban-push-5x5-1 --seed 2 --actor " + ckpt;
+  r = RunSeer(play);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("step 1: action "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| return"), std::string::npos) << r.out;
+  EXPECT_EQ(RunSeer(play).out, r.out);
+  r = RunSeer(play + " --actions lurd");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("give exactly one of them"), std::string::npos) << r.out;
 }
 
 TEST(Cli, ReportFinishedAtLeavesOutUnfinishedRuns) {

@@ -192,27 +192,47 @@ int EnvShow(const std::string& task, uint64_t seed, const std::string& png, int 
 }
 
 int EnvPlay(const std::string& task, uint64_t seed, const std::string& actions,
-            const std::string& png, int size) {
+            const std::string& actor, const std::string& png, int size) {
   auto env = MakeEnv(task);
   // Sokoban takes LURD strings, CraftEnv its per-car notation (docs/envs/craftenv.md).
   const auto* craft = dynamic_cast<const CraftEnv*>(env.get());
   if (craft == nullptr && dynamic_cast<SokobanEnv*>(env.get()) == nullptr) {
-    throw Error("--actions: action strings apply to Sokoban and CraftEnv tasks only");
+    throw Error(std::string(actor.empty() ? "--actions" : "--actor") +
+                ": env play shows Sokoban and CraftEnv tasks only");
   }
-  const std::vector<int64_t> moves =
-      craft != nullptr ? ParseCraftActions(actions, *craft) : SokobanEnv::ParseLurd(actions);
+  if (actor.empty() == actions.empty()) {
+    throw Error("--actions, --actor: give exactly one of them");
+  }
   TimeStep ts = env->Reset(seed);
   double ret = 0;
-  size_t applied = 0;
-  for (int64_t a : moves) {
-    if (ts.done()) break;
-    ts = env->Step(Action::Discrete(a));
-    ret += ts.reward;
-    ++applied;
+  size_t applied = 0, ignored = 0;
+  if (!actor.empty()) {
+    // The saved policy as evaluations act (greedy), every step shown, to the episode's end.
+    const std::unique_ptr<Agent> agent = data::LoadActorSave(actor, env->spec());
+    Rng rng(seed);
+    PrintEnv(*env);
+    while (!ts.done()) {
+      const Action a = agent->Act(ts.observation, ActMode::kEvaluate, rng);
+      ts = env->Step(a);
+      ret += ts.reward;
+      ++applied;
+      std::printf("step %zu: action %ld, reward %+.2f\n", applied, a.index, ts.reward);
+      PrintEnv(*env);
+    }
+  } else {
+    const std::vector<int64_t> moves =
+        craft != nullptr ? ParseCraftActions(actions, *craft) : SokobanEnv::ParseLurd(actions);
+    for (int64_t a : moves) {
+      if (ts.done()) break;
+      ts = env->Step(Action::Discrete(a));
+      ret += ts.reward;
+      ++applied;
+    }
+    PrintEnv(*env);
+    ignored = moves.size() - applied;
   }
-  PrintEnv(*env);
   std::printf("steps %zu", applied);
-  if (applied < moves.size()) std::printf(" (episode ended; %zu actions ignored)", moves.size() - applied);
+  if (ignored > 0) std::printf(" (episode ended; %zu actions ignored)", ignored);
   std::printf(" | return %.1f | solved %s | terminated %s | truncated %s\n", ret,
               ts.info.success ? "yes" : "no", ts.terminated ? "yes" : "no",
               ts.truncated ? "yes" : "no");
@@ -350,10 +370,15 @@ int Main(int argc, char** argv) {
     c->add_option("--png", png, "write a rendered picture to this PNG file");
     c->add_option("--size", size, "picture size in pixels")->default_val(256)->check(CLI::Range(8, 4096));
   }
+  std::string play_actor;
   play->add_option("--actions", actions,
                    "Sokoban: LURD string, l/u/r/d move, L/U/R/D push (e.g. \"rrU\"); CraftEnv: "
                    "one character per car and step, w/s/a/d move, L D F U lift drop fold unfold, "
-                   "< > rotate, . stop (e.g. \"dd LL\")")->required();
+                   "< > rotate, . stop (e.g. \"dd LL\")");
+  play->add_option("--actor", play_actor,
+                   "instead of --actions: a run's actor save or checkpoint "
+                   "(RUN/checkpoints/step_N.ckpt) acting greedily to the episode's end, every "
+                   "step printed");
   VideoOptions video_options;
   std::string video_size = "480x480", video_out;
   auto* video = env->add_subcommand("video", "record an episode as an animated WebP clip");
@@ -578,7 +603,7 @@ int Main(int argc, char** argv) {
   if (env->parsed()) {
     if (env->get_subcommand("list")->parsed()) return EnvList();
     if (show->parsed()) return EnvShow(task, seed, png, size);
-    if (play->parsed()) return EnvPlay(task, seed, actions, png, size);
+    if (play->parsed()) return EnvPlay(task, seed, actions, play_actor, png, size);
     if (video->parsed()) return EnvVideo(task, video_options, video_size, video_out, video_actor);
   }
   return 0;
