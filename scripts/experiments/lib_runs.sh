@@ -7,8 +7,9 @@
 # <run>/cputime.csv, and a finished run's raw outputs are committed at once (checkpoints are
 # ignored by git). A process killed with its session never reaches `times`: a sampler keeps
 # its wall and CPU so far in <run>/cputime.live (every CPU_SAMPLE_SECONDS, default 60), and the
-# next run_one of that run appends that last sample as a row with exit `killed`. A driver may define run_train DIR ARGS... before sourcing this file to run
-# the training process its own way (results/human's trainer, server and stand-in labeller).
+# next run_one of that run appends that last sample as a row with exit `killed`. A driver may
+# define run_train DIR ARGS... before sourcing this file to run the training process its own
+# way (results/human's trainer, server and stand-in labeller).
 if ! declare -F run_train > /dev/null; then
   run_train() {
     shift

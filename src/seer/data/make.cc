@@ -51,16 +51,14 @@ std::map<int64_t, std::string> ListSaves(const std::string& run) {
   return saves;
 }
 
-// A SAC agent shaped as the trainer builds it for `cfg` (trainer.cc), weights to be loaded.
+// The SAC agent the trainer builds for `cfg` (MakeRunAgent; MakeDataset has checked that
+// agent.kind is sac), its weights to be loaded.
 std::unique_ptr<SacAgent> MakeSac(const RunConfig& cfg, const EnvSpec& spec) {
-  const auto& a = cfg.agent;
-  SacConfig s = a.preset == "paper" ? SacPaperPreset(cfg.task) : SacCpuPreset(cfg.task);
-  if (a.hidden > 0) s.hidden = a.hidden;
-  if (a.sac_lr > 0) s.actor_lr = s.critic_lr = a.sac_lr;
-  s.gamma = a.gamma;
-  s.batch = a.batch;
   Rng init(0);
-  return std::make_unique<SacAgent>(StepLayout::FromSpec(spec), s, init);
+  std::unique_ptr<Agent> agent = MakeRunAgent(cfg, spec, init);
+  SEER_CHECK(dynamic_cast<SacAgent*>(agent.get()) != nullptr)
+      << "MakeSac: agent.kind " << cfg.agent.kind << " is not sac";
+  return std::unique_ptr<SacAgent>(static_cast<SacAgent*>(agent.release()));
 }
 
 std::unique_ptr<SacAgent> LoadActor(const RunConfig& cfg, const EnvSpec& spec,

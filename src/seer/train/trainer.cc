@@ -232,39 +232,36 @@ Trainer::Trainer(RunConfig config, RunDir run_dir, std::string resolved_yaml)
   const auto& shape = spec.observation.shape();
   p.random_agent = MakeAgent("random", spec);
   p.agent = MakeRunAgent(config_, spec, init);
-  if (a.kind == "sac" || a.kind == "td3") {
+  if (a.kind != "random") {
     p.learner = dynamic_cast<Learner*>(p.agent.get());
     p.replay = std::make_unique<ReplayBuffer>(p.layout, config_.train.replay_capacity);
-    if (config_.seer.q_xi) {
-      // SEER's conservative critic Q_ξ, V_ξ (a critic's shape), and the KL regulariser.
-      const SacConfig s = RunSacConfig(config_);
-      ConservativeCriticConfig q;
-      q.hidden = s.hidden;
-      q.depth = s.depth;
-      q.gamma = a.gamma;
-      q.beta = config_.seer.beta;
-      p.q_xi = std::make_unique<ConservativeCritic>(p.layout.obs_size, p.layout.act_size, q, init);
-      if (config_.seer.eta > 0) {
-        ConservativeCritic* q_xi = p.q_xi.get();
-        const ContinuousQ fn = [q_xi](const torch::Tensor& o, const torch::Tensor& act) {
-          return q_xi->Q(o, act);
-        };
-        if (auto* sac = dynamic_cast<SacAgent*>(p.agent.get())) {
-          sac->SetRegularizer(fn, config_.seer.eta, config_.seer.tau_reg,
-                              config_.seer.tau_reg_alpha);
-        } else {
-          if (config_.seer.tau_reg_alpha) {
-            throw Error("config key 'seer.tau_reg_alpha': needs SAC's temperature α; " +
-                        std::string("agent.kind '") + a.kind + "' has none");
-          }
-          dynamic_cast<Td3Agent*>(p.agent.get())->SetRegularizer(fn, config_.seer.eta,
-                                                                  config_.seer.tau_reg);
+  }
+  if (config_.seer.q_xi && (a.kind == "sac" || a.kind == "td3")) {
+    // SEER's conservative critic Q_ξ, V_ξ (a critic's shape), and the KL regulariser.
+    const SacConfig s = RunSacConfig(config_);
+    ConservativeCriticConfig q;
+    q.hidden = s.hidden;
+    q.depth = s.depth;
+    q.gamma = a.gamma;
+    q.beta = config_.seer.beta;
+    p.q_xi = std::make_unique<ConservativeCritic>(p.layout.obs_size, p.layout.act_size, q, init);
+    if (config_.seer.eta > 0) {
+      ConservativeCritic* q_xi = p.q_xi.get();
+      const ContinuousQ fn = [q_xi](const torch::Tensor& o, const torch::Tensor& act) {
+        return q_xi->Q(o, act);
+      };
+      if (auto* sac = dynamic_cast<SacAgent*>(p.agent.get())) {
+        sac->SetRegularizer(fn, config_.seer.eta, config_.seer.tau_reg,
+                            config_.seer.tau_reg_alpha);
+      } else {
+        if (config_.seer.tau_reg_alpha) {
+          throw Error("config key 'seer.tau_reg_alpha': needs SAC's temperature α; " +
+                      std::string("agent.kind '") + a.kind + "' has none");
         }
+        dynamic_cast<Td3Agent*>(p.agent.get())->SetRegularizer(fn, config_.seer.eta,
+                                                                config_.seer.tau_reg);
       }
     }
-  } else if (a.kind != "random") {
-    p.learner = dynamic_cast<Learner*>(p.agent.get());
-    p.replay = std::make_unique<ReplayBuffer>(p.layout, config_.train.replay_capacity);
   }
 
   // Preference learning.
