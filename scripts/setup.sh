@@ -12,6 +12,7 @@ packages=(
   libmujoco-dev libqhull-dev libosmesa6-dev libwebp-dev
   libsqlite3-dev libcpp-httplib-dev chromium
   libhdf5-dev hdf5-tools python3-h5py python3-numpy
+  git procps
 )
 
 sudo=""
