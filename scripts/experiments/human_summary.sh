@@ -20,11 +20,12 @@ bin=${SEER:-./build/seer}
 "$bin" plot $runs --finished-at 100000 --out $out/curves.png > /dev/null
 
 # The rule, per arm, from each finished run's eval.csv.
-final_fraction() {  # eval.csv → mean on_hind_legs_fraction over steps 80000..100000
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "on_hind_legs_fraction") c = i; next }
+final_of() {  # COLUMN eval.csv → mean of COLUMN over steps 80000..100000
+  awk -F, -v col="$1" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == col) c = i; next }
            $1 >= 80000 && $1 <= 100000 { s += $c; n++ }
-           END { if (n == 3) printf "%.4f", s / n; else printf "nan" }' "$1"
+           END { if (n == 3) printf "%.4f", s / n; else printf "nan" }' "$2"
 }
+final_fraction() { final_of on_hind_legs_fraction "$1"; }
 consistency() {  # labels.csv → "agreed/gold" over the gold pairs (retractions left out)
   /usr/bin/python3 - "$1" <<'PY'
 import csv, sys
@@ -73,13 +74,14 @@ PY
 } > $out/verdict.md
 
 if [ "${CLIPS:-0}" = 1 ]; then
-  # The best and the median seer run by final fraction (the median: the lower middle one).
+  # The best and the median seer run by final fraction (the median: the lower middle one);
+  # equal fractions (all 0, say) are ranked by the final return of the same evaluations.
   mapfile -t ranked < <(for d in $runs/dmc-cheetah-hind-legs/seer/seed*; do
       [ -f "$d/actors/step_100000.ckpt" ] || continue
-      echo "$(final_fraction "$d/eval.csv") $d"
-    done | sort -g -r)
+      echo "$(final_fraction "$d/eval.csv") $(final_of true_episode_reward "$d/eval.csv") $d"
+    done | sort -k1,1gr -k2,2gr | cut -d' ' -f3-)
   if [ "${#ranked[@]}" -gt 0 ]; then
-    best=${ranked[0]#* } median=${ranked[$(( (${#ranked[@]} - 1) / 2 ))]#* }
+    best=${ranked[0]} median=${ranked[$(( (${#ranked[@]} - 1) / 2 ))]}
     for pick in "best:$best" "median:$median"; do
       name=${pick%%:*} d=${pick#*:}
       "$bin" env video --task dmc-cheetah-hind-legs --seed 0 --actor "$d/actors/step_100000.ckpt" --size 320x320 \
