@@ -1,13 +1,22 @@
 #include "seer/human/server.h"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <poll.h>
 #include <sys/random.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <condition_variable>
 #include <cstring>
 #include <cstdio>
+#include <deque>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -208,12 +217,178 @@ bool IsLoopbackHost(const std::string& host) {
 
 namespace {
 
-// httplib's server with its one-request entry made reachable, for HandleRaw.
+// Set on the accepting thread while it turns away a connection over the limit (BoundedPool).
+thread_local bool t_over_capacity = false;
+
+// The connection limit. httplib 0.11.4's ThreadPool queues accepted connections without bound,
+// so a flood of idle connections would pile up without end. This pool has `workers` threads
+// and admits at most workers + max_queued connections at once (in service, finishing, or
+// waiting for a worker); the accepting thread answers any further one itself, at once, with
+// 503 (HttpServer below).
+class BoundedPool : public httplib::TaskQueue {
+ public:
+  BoundedPool(int workers, int max_queued) : cap_(workers + max_queued) {
+    for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { Work(); });
+  }
+  void enqueue(std::function<void()> fn) override {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (admitted_ < cap_) {
+        ++admitted_;
+        jobs_.push_back(std::move(fn));
+        cv_.notify_one();
+        return;
+      }
+    }
+    t_over_capacity = true;  // fn is httplib's process_and_close_socket(sock): the 503 path
+    fn();
+    t_over_capacity = false;
+  }
+  void shutdown() override {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  void Work() {
+    for (;;) {
+      std::function<void()> fn;
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [this] { return stop_ || !jobs_.empty(); });
+        if (jobs_.empty()) return;  // stopping, and nothing left to serve
+        fn = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      fn();
+      std::lock_guard<std::mutex> lock(mu_);
+      --admitted_;
+    }
+  }
+
+  const int cap_;
+  int admitted_ = 0;
+  bool stop_ = false;
+  std::deque<std::function<void()>> jobs_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<std::thread> threads_;
+};
+
+// An accepted socket as httplib's Stream, with one deadline for everything the request sends:
+// the request line, headers and body must all arrive within read_timeout of the connection's
+// start. (httplib's own stream times each recv alone, so a client trickling a byte every few
+// seconds would hold a worker indefinitely.) Each write may wait write_timeout.
+class DeadlineStream : public httplib::Stream {
+ public:
+  DeadlineStream(int sock, double read_timeout_s, double write_timeout_s)
+      : sock_(sock),
+        deadline_(std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(read_timeout_s))),
+        write_timeout_ms_(static_cast<int>(write_timeout_s * 1000)) {}
+  bool is_readable() const override { return Wait(POLLIN, RemainingMs()); }
+  bool is_writable() const override { return Wait(POLLOUT, write_timeout_ms_); }
+  ssize_t read(char* ptr, size_t size) override {
+    if (!is_readable()) return -1;
+    for (;;) {
+      const ssize_t n = recv(sock_, ptr, size, 0);
+      if (n < 0 && errno == EINTR) continue;
+      return n;
+    }
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    if (!is_writable()) return -1;
+    for (;;) {
+      const ssize_t n = send(sock_, ptr, size, MSG_NOSIGNAL);
+      if (n < 0 && errno == EINTR) continue;
+      return n;
+    }
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage a{};
+    socklen_t len = sizeof(a);
+    if (getpeername(sock_, reinterpret_cast<sockaddr*>(&a), &len) == 0) Describe(a, ip, port);
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage a{};
+    socklen_t len = sizeof(a);
+    if (getsockname(sock_, reinterpret_cast<sockaddr*>(&a), &len) == 0) Describe(a, ip, port);
+  }
+  socket_t socket() const override { return sock_; }
+
+ private:
+  int RemainingMs() const {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline_ - std::chrono::steady_clock::now());
+    return std::max<int>(0, static_cast<int>(left.count()));
+  }
+  bool Wait(short events, int timeout_ms) const {
+    if (timeout_ms <= 0) return false;
+    pollfd p{sock_, events, 0};
+    for (;;) {
+      const int r = poll(&p, 1, timeout_ms);
+      if (r < 0 && errno == EINTR) continue;
+      return r > 0 && (p.revents & (events | POLLHUP | POLLERR)) != 0;
+    }
+  }
+  static void Describe(const sockaddr_storage& a, std::string& ip, int& port) {
+    char buf[INET6_ADDRSTRLEN] = {};
+    if (a.ss_family == AF_INET) {
+      const auto& v4 = reinterpret_cast<const sockaddr_in&>(a);
+      inet_ntop(AF_INET, &v4.sin_addr, buf, sizeof(buf));
+      port = ntohs(v4.sin_port);
+    } else if (a.ss_family == AF_INET6) {
+      const auto& v6 = reinterpret_cast<const sockaddr_in6&>(a);
+      inet_ntop(AF_INET6, &v6.sin6_addr, buf, sizeof(buf));
+      port = ntohs(v6.sin6_port);
+    }
+    ip = buf;
+  }
+
+  int sock_;
+  std::chrono::steady_clock::time_point deadline_;
+  int write_timeout_ms_;
+};
+
+// httplib's server with one request per connection served through a DeadlineStream, the
+// connections over the limit answered 503 (BoundedPool), and its one-request entry made
+// reachable for HandleRaw. (process_and_close_socket is private in httplib::Server; a derived
+// class may still override it, and httplib's accept loop calls it through the vtable.)
 class HttpServer : public httplib::Server {
  public:
+  double read_timeout_s = 5, write_timeout_s = 5;
+
   bool ProcessOne(httplib::Stream& stream) {
     bool closed = false;
     return process_request(stream, /*close_connection=*/true, closed, {});
+  }
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    bool ok = false;
+    if (t_over_capacity) {
+      static constexpr char kBusy[] =
+          "HTTP/1.1 503 Service Unavailable\r\nRetry-After: 1\r\nContent-Length: 0\r\n"
+          "X-Content-Type-Options: nosniff\r\nConnection: close\r\n\r\n";
+      // On the accepting thread: never wait. The request already received is drained so
+      // that the close sends a FIN after the answer, not a reset that could discard it.
+      (void)send(sock, kBusy, sizeof(kBusy) - 1, MSG_NOSIGNAL | MSG_DONTWAIT);
+      ::shutdown(sock, SHUT_WR);
+      char sink[4096];
+      while (recv(sock, sink, sizeof(sink), MSG_DONTWAIT) > 0) {
+      }
+    } else {
+      DeadlineStream stream(sock, read_timeout_s, write_timeout_s);
+      ok = ProcessOne(stream);
+      ::shutdown(sock, SHUT_RDWR);
+    }
+    ::close(sock);
+    return ok;
   }
 };
 
@@ -757,18 +932,22 @@ LabelServer::LabelServer(LabelServerOptions options) : impl_(std::make_unique<Im
     m.access.open(m.opt.access_log, std::ios::app);
     if (!m.access) throw Error("cannot open the access log '" + m.opt.access_log + "'");
   }
-  // Limits: bodies, timeouts, keep-alive, workers (= connections served at once).
+  // Limits: bodies, timeouts (a whole request within read_timeout_s: DeadlineStream),
+  // connections (max_connections served at once, max_queued more waiting, any further one
+  // answered 503: BoundedPool).
   m.http.set_payload_max_length(m.opt.max_body_bytes);
   m.http.set_read_timeout(m.opt.read_timeout_s, 0);
   m.http.set_write_timeout(m.opt.read_timeout_s, 0);
-  m.http.set_keep_alive_timeout(m.opt.read_timeout_s);
-  // One request per connection: a request refused before its body was read (Screen answers
-  // from the headers) must not leave those bytes to be parsed as the next request, and
-  // httplib 0.11.4 keeps a connection open whatever the reply's Connection header says.
+  m.http.read_timeout_s = m.opt.read_timeout_s;
+  m.http.write_timeout_s = m.opt.read_timeout_s;
+  // One request per connection (HttpServer::process_and_close_socket): a request refused
+  // before its body was read (Screen answers from the headers) must not leave those bytes to
+  // be parsed as the next request.
   m.http.set_keep_alive_max_count(1);
   m.http.set_tcp_nodelay(true);
   const int workers = std::max(1, m.opt.max_connections);
-  m.http.new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+  const int queued = std::max(0, m.opt.max_queued);
+  m.http.new_task_queue = [workers, queued] { return new BoundedPool(workers, queued); };
   m.Routes();
 }
 

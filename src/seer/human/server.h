@@ -6,7 +6,8 @@
 // Security (ecosystem.md §3.3): loopback by default; a 128-bit token from the kernel's CSPRNG,
 // printed once in a URL and exchanged for an HttpOnly SameSite=Strict session cookie (compared
 // in constant time, never logged); a Host allow-list; Origin and Content-Type checks on every
-// POST; CSP `default-src 'self'` and nosniff; body, header and connection limits, read timeouts,
+// POST; CSP `default-src 'self'` and nosniff; body, header and connection limits (503 beyond
+// them), a deadline for the whole request,
 // a per-address token-bucket rate limit (429); chunked request bodies refused; strict JSON.
 #pragma once
 
@@ -26,8 +27,9 @@ struct LabelServerOptions {
   std::string token;             // empty: drawn from the CSPRNG
   std::string access_log;        // empty: no access log (never holds the token or cookies)
   size_t max_body_bytes = 16 * 1024;
-  int read_timeout_s = 5;
+  int read_timeout_s = 5;        // a whole request must arrive within this of being served
   int max_connections = 16;      // connections served at once (worker threads)
+  int max_queued = 48;           // more connections waiting for a worker; beyond them: 503
   double rate_per_s = 50;        // requests per second per client address, sustained
   double rate_burst = 300;       // bucket size
   double lease_s = 120;          // a pair handed to one login is kept from others this long

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -141,8 +142,11 @@ class ServerTest : public testing::Test {
     return store.PublishSession(100, pairs, Now());
   }
 
-  void StartServer(double rate = 1e6, double burst = 1e6) {
+  void StartServer(double rate = 1e6, double burst = 1e6, int max_connections = 16,
+                   int max_queued = 48) {
     LabelServerOptions o;
+    o.max_connections = max_connections;
+    o.max_queued = max_queued;
     o.store_path = path_;
     o.token = kToken;
     o.access_log = log_;
@@ -263,9 +267,12 @@ TEST_F(ServerTest, LabelUndoRepeatAndExports) {
   EXPECT_EQ(StatusOf(Get("/app.css", c)), 200);
 
   // Next: the first pair and the prefetched second, never the swap or any return.
-  const json next = json::parse(BodyOf(Get("/api/next", c)));
+  const std::string next_body = BodyOf(Get("/api/next", c));
+  const json next = json::parse(next_body);
   ASSERT_EQ(next["pairs"].size(), 2u);
   EXPECT_FALSE(next["pairs"][0].contains("swapped"));
+  EXPECT_EQ(next_body.find("reward"), std::string::npos) << next_body;
+  EXPECT_EQ(next_body.find("return"), std::string::npos) << next_body;
   EXPECT_EQ(next["progress"]["instruction"], "stand on the hind legs");
   EXPECT_EQ(next["progress"]["session"]["asked"], 4);
   const int64_t p0 = next["pairs"][0]["pair_id"], p1 = next["pairs"][1]["pair_id"];
@@ -576,6 +583,52 @@ TEST_F(ServerTest, RateLimitAnswers429) {
   }
   EXPECT_LE(ok, 5);
   EXPECT_GE(limited, 7);
+}
+
+// The connection limit and the whole-request deadline (ecosystem.md §3.3): 4 workers and 1
+// place in the queue, taken by 5 connections that each trickle their headers a byte every
+// 50 ms. A sixth is answered 503 at once. Each trickler is cut off about read_timeout_s (1 s)
+// after a worker took it (the queued one ≈ 1 s later), long before its 10 s of headers end (a
+// per-recv timeout would never fire). Then the server answers as before.
+TEST_F(ServerTest, ConnectionLimitAndSlowClientsAreCutOff) {
+  StartServer(1e6, 1e6, /*max_connections=*/4, /*max_queued=*/1);
+  constexpr int kSlow = 5;
+  std::vector<double> held(kSlow, -1);
+  std::vector<std::thread> slow;
+  for (int i = 0; i < kSlow; ++i) {
+    slow.emplace_back([this, i, &held] {
+      const int fd = socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in addr{};
+      addr.sin_family = AF_INET;
+      addr.sin_port = htons(static_cast<uint16_t>(port_));
+      addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
+        close(fd);
+        return;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string request = "GET /api/progress HTTP/1.1\r\nHost: " + Host() +
+                                  "\r\nX-Slow: " + std::string(200, 'a') + "\r\n\r\n";
+      for (char byte : request) {
+        if (send(fd, &byte, 1, MSG_NOSIGNAL) != 1) break;
+        pollfd p{fd, POLLIN, 0};
+        if (poll(&p, 1, 50) > 0) break;  // the server answered or closed
+      }
+      held[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      close(fd);
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string busy = Raw(port_, "GET /login HTTP/1.1\r\nHost: " + Host() +
+                                          "\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(StatusOf(busy), 503) << busy;
+  EXPECT_EQ(HeaderOf(busy, "Retry-After"), "1");
+  for (auto& t : slow) t.join();
+  for (double h : held) {
+    EXPECT_GE(h, 0.8);  // held to the deadline...
+    EXPECT_LT(h, 5.0);  // ...and not to the end of its headers (≥ 10 s)
+  }
+  Login();  // the slots are free again: the server answers as before
 }
 
 // The publisher side as the trainer will drive it: publish, wait until every pair is answered
