@@ -4,10 +4,13 @@
 # while `seer train ... pref.teacher=human` is killed with SIGKILL at KILLS random moments and
 # resumed with `seer train --resume` each time; the last run goes to the end. Then every answer of
 # every closed session must be counted by the trainer exactly once: feedback.csv's queries and
-# labels and eval.csv's final totals equal the store's non-gold answers and decisive labels.
+# labels and eval.csv's final totals equal the store's non-gold answers and decisive labels, and
+# the finished run's preference dataset holds exactly the store's decisive answers, pair by pair
+# (segments and label), none twice (human_trainer_test's KillCampaignRunHoldsExactlyTheStoresLabels
+# reads the final checkpoint).
 #
 # Usage: scripts/human_kill_campaign.sh BUILD_DIR [KILLS] [WORK_DIR]
-#   BUILD_DIR  a build folder holding `seer` and `seer_label_fixture`
+#   BUILD_DIR  a build folder holding `seer`, `seer_label_fixture` and `human_trainer_test`
 #   KILLS      SIGKILLs of the trainer (default 20), each 0.2–2.5 s after its start
 #   WORK_DIR   scratch folder, emptied first (default /tmp/seer_human_kill_campaign)
 set -euo pipefail
@@ -17,7 +20,8 @@ kills=${2:-20}
 work=${3:-/tmp/seer_human_kill_campaign}
 seer=$build/seer
 fixture=$build/seer_label_fixture
-for b in "$seer" "$fixture"; do
+check=$build/human_trainer_test
+for b in "$seer" "$fixture" "$check"; do
   [[ -x $b ]] || { echo "error: $b is not built" >&2; exit 2; }
 done
 rm -rf "$work"
@@ -91,3 +95,9 @@ print("OK: every answer applied exactly once" if ok else
       f"FAILED (open sessions {open_sessions}, duplicate steps {len(steps) - len(set(steps))})")
 sys.exit(0 if ok else 1)
 EOF
+# Pair by pair: the final checkpoint's dataset against the store.
+SEER_KILL_CAMPAIGN_RUN=$run "$check" --gtest_filter=HumanTrainer.KillCampaignRunHoldsExactlyTheStoresLabels \
+  > "$work/check.log" 2>&1 || { cat "$work/check.log" >&2; echo "FAILED: the dataset is not the store's" >&2; exit 1; }
+grep -q "\[  PASSED  \] 1 test" "$work/check.log" ||
+  { cat "$work/check.log" >&2; echo "FAILED: the pair-by-pair check did not run" >&2; exit 1; }
+echo "OK: the trainer's dataset is the store's decisive answers, pair by pair"

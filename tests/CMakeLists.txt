@@ -25,7 +25,8 @@ if(SEER_BUILD_TESTS)
 endif()
 
 # kill -9 of the trainer with a person in the loop, 20 times under labelling: every answer is
-# applied exactly once (scripts/human_kill_campaign.sh; docs/human.md).
+# applied exactly once, and the trainer's dataset is the store's answers pair by pair
+# (scripts/human_kill_campaign.sh; docs/human.md).
 if(SEER_BUILD_TESTS)
   add_test(NAME human_kill_campaign_test
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/human_kill_campaign.sh ${PROJECT_BINARY_DIR} 20

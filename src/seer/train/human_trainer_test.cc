@@ -294,6 +294,17 @@ TEST_F(HumanTrainer, ResumeAfterAKillReadsTheClosedPublishedSession) {
   StopAndResume(Root("resume_kill_closed"), /*kill=*/true, /*close=*/true);
 }
 
+// The check behind scripts/human_kill_campaign.sh (ctest human_kill_campaign_test): after 20
+// SIGKILLs of `seer train` under labelling and a last run to the end, the finished run's
+// dataset holds exactly the store's decisive answers, pair by pair, none twice. The script
+// runs this test with SEER_KILL_CAMPAIGN_RUN set to its run; on its own it has no run to read.
+TEST_F(HumanTrainer, KillCampaignRunHoldsExactlyTheStoresLabels) {
+  const char* run = std::getenv("SEER_KILL_CAMPAIGN_RUN");
+  if (run == nullptr) GTEST_SKIP() << "run by scripts/human_kill_campaign.sh";
+  auto t = Trainer::Resume(RunDir::Open(run), std::nullopt);
+  ExpectDatasetIsTheStore(*t, run);
+}
+
 TEST_F(HumanTrainer, HumanFeedbackWithSurfIsRefused) {
   const auto root = Root("surf");
   try {
