@@ -6,9 +6,13 @@
 //      channel of each frame's top-left block);
 //   3. answer as a person would, with the keyboard, from a rule that looks only at the screen
 //      (the brighter clip is better; equal brightness: "about the same"); undo one answer and
-//      answer it again; a second session is published meanwhile and the page picks it up;
-//   4. the store then holds exactly the 30 labels given (the swap undone, checked against the
-//      fixture's hidden qualities) and one retraction; a screenshot is saved.
+//      answer it again; a second session is published meanwhile and the page picks it up; in
+//      it one pair is skipped with `s`, and four are answered with the buttons, one of them
+//      undone with the Undo button and answered again;
+//   4. the store then holds exactly the 30 answers given (the swap undone, checked against the
+//      fixture's hidden qualities) and two retractions; the page shows the instruction and the
+//      reward model's agreement with the decisive labels (the fixture's model probabilities),
+//      never a return; a screenshot is saved.
 //
 // node label_page.test.js --seer BIN --fixture BIN [--out PNG]
 'use strict';
@@ -74,6 +78,8 @@ async function main() {
     await page.goto(url);
     check(!page.url().includes('token='), 'the token leaves the address bar after login');
     await waitFor(page, () => document.body.dataset.ready === '1', null, 'the first pair');
+    const instruction = await page.textContent('#instruction');
+    check(instruction === 'pick the brighter clip', 'the instruction: ' + instruction);
 
     // Playback: ≥ 3 moments, pixels change, both sides always on the same frame.
     const seen = [];
@@ -100,18 +106,22 @@ async function main() {
     // Answers by the rule, from the screen only; alternate the two keys of each answer.
     const given = new Map();  // pair id → screen choice
     let presses = 0, undone = null, last = null;
-    // Answers the pair on screen (never the one just answered, unless `again`).
-    const answerOne = async (again) => {
+    // Answers the pair on screen (never the one just answered, unless `again`): by the keys,
+    // or (how = 'click') by the buttons, or (how = 'skip') skipped with `s`.
+    const answerOne = async (again, how = 'key') => {
       await waitFor(page, (not) => document.body.dataset.ready === '1' &&
                                    document.body.dataset.pair &&
                                    document.body.dataset.pair !== not,
                     again ? null : String(last), 'a pair to answer');
       const s = await sample(page);
-      const choice = s.left.bright > s.right.bright ? 'left'
+      const choice = how === 'skip' ? 'skip'
+                   : s.left.bright > s.right.bright ? 'left'
                    : s.left.bright < s.right.bright ? 'right' : 'equal';
-      const keys = { left: ['ArrowLeft', '1'], right: ['ArrowRight', '2'], equal: ['Space', '='] };
+      const keys = { left: ['ArrowLeft', '1'], right: ['ArrowRight', '2'], equal: ['Space', '='],
+                     skip: ['s', 's'] };
       const before = await page.evaluate(() => Number(document.body.dataset.given || 0));
-      await page.keyboard.press(keys[choice][presses++ % 2]);
+      if (how === 'click') await page.click('#btn-' + choice);
+      else await page.keyboard.press(keys[choice][presses++ % 2]);
       await waitFor(page, (n) => Number(document.body.dataset.given || 0) === n + 1, before,
                     'the answer to be acknowledged');
       given.set(Number(s.pair), choice);
@@ -137,13 +147,26 @@ async function main() {
     execFileSync(FIXTURE, ['publish', store, '--pairs', '10', '--seed', '2']);
     await waitFor(page, () => document.getElementById('progress').textContent
                                   .includes('Session 2 of 2'), null, 'session 2 to show');
+    let clickUndone = null;
     for (let i = 0; i < 10; ++i) {
       if (i === 5 && OUT) {
         await waitFor(page, () => document.body.dataset.ready === '1', null, 'the picture');
         await page.waitForTimeout(250);
         await page.screenshot({ path: OUT });
       }
-      await answerOne();
+      const how = i === 2 ? 'skip' : i >= 6 ? 'click' : 'key';
+      const id = await answerOne(false, how);
+      if (i === 7) {
+        // The Undo button does what `u` does.
+        await page.click('#btn-undo');
+        await waitFor(page, (n) => Number(document.body.dataset.given) === n - 1, given.size,
+                      'the undo by the button');
+        await waitFor(page, (p) => document.body.dataset.pair === String(p), id,
+                      'the pair undone by the button to come back');
+        given.delete(id);
+        clickUndone = id;
+        check((await answerOne(true, 'click')) === id, 'the pair undone by the button is answered again');
+      }
     }
     const progress = await page.textContent('#progress');
     check(progress.includes('10 of 10 answered'), 'progress: ' + progress);
@@ -154,19 +177,30 @@ async function main() {
     const truth = new Map(fs.readFileSync(store + '.truth.jsonl', 'utf8').trim().split('\n')
                             .map((l) => JSON.parse(l)).map((t) => [t.pair_id, t]));
     check(dump.labels.length === 30, 'the store holds 30 labels, not ' + dump.labels.length);
-    check(dump.retractions === 1, 'retractions: ' + dump.retractions);
+    check(dump.retractions === 2, 'retractions: ' + dump.retractions);
     check(dump.sessions === 2, 'two sessions');
-    check(undone !== null, 'one answer was undone');
+    check(undone !== null && clickUndone !== null, 'one answer undone by `u`, one by the button');
+    check(dump.labels.filter((l) => l.choice === 'skip').length === 1, 'one skip');
     for (const l of dump.labels) {
       check(given.get(l.pair_id) === l.choice, `pair ${l.pair_id}: stored ${l.choice}, ` +
                                                `pressed ${given.get(l.pair_id)}`);
       const t = truth.get(l.pair_id);
-      const want = t.q_first > t.q_second ? 'first' : t.q_first < t.q_second ? 'second' : 'equal';
+      const want = l.choice === 'skip' ? 'skip'
+                 : t.q_first > t.q_second ? 'first' : t.q_first < t.q_second ? 'second' : 'equal';
       check(l.preference === want, `pair ${l.pair_id}: preference ${l.preference}, truth ${want}`);
     }
     check(new Set(dump.labels.map((l) => l.labeller)).size === 1, 'one labeller: the login');
-    console.log(`label page: ok (30 labels, ${dump.labels.filter((l) => l.swapped).length} ` +
-                `of them on swapped pairs, 1 undo${OUT ? ', screenshot ' + OUT : ''})`);
+    // The reward model's agreement: the fixture's model prefers the better segment, so it
+    // agrees with every decisive (first / second) label; the page never shows a return.
+    const decisive = dump.labels.filter((l) => l.preference === 'first' ||
+                                               l.preference === 'second').length;
+    await waitFor(page, (n) => document.getElementById('quality').textContent ===
+                               `Reward model agrees with ${n} of ${n} labels`, decisive,
+                  `the model agreement line (${decisive} decisive labels)`);
+    const text = await page.textContent('body');
+    check(!/return/i.test(text), 'no return on the page: ' + text);
+    console.log(`label page: ok (30 answers, ${dump.labels.filter((l) => l.swapped).length} ` +
+                `of them on swapped pairs, 1 skip, 2 undos${OUT ? ', screenshot ' + OUT : ''})`);
   } finally {
     await browser.close();
     child.kill('SIGTERM');
