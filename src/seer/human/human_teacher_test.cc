@@ -1,9 +1,11 @@
 // Tests for human/human_teacher: segment records, rendering by replay, gold pairs, publishing a
-// session, reading its answers back, and reusing a session published before a restart.
+// session, reading its answers back, reusing a session published before a restart, and the
+// seeded left/right swap.
 #include "seer/human/human_teacher.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "seer/core/error.h"
@@ -200,6 +202,36 @@ TEST(HumanTeacher, PublishesCollectsAndReusesASessionAfterARestart) {
   const auto published = Queries(episodes, 6, 2);
   for (size_t i = 0; i < 6; ++i) EXPECT_EQ(a->pairs[i].first.obs, published[i].first.obs);
   EXPECT_GT(s.GoldConsistency().compared, 0);
+}
+
+// Left and right are randomised per pair from the run's seed and the swap is recorded: a
+// session of 64 pairs swaps about half (a fixed draw: 16..48 holds for any fair one but a
+// 1-in-15,000 one), and the same seed publishes the same pattern into another store.
+TEST(HumanTeacher, LeftAndRightAreRandomisedBySeedAndRecorded) {
+  const EpisodeStore episodes = SokobanEpisodes(6, 11);
+  const auto pattern = [&](const std::string& name, uint64_t seed) {
+    HumanTeacherConfig c;
+    c.store_path = TempStore(name).string();
+    c.task = "sokoban-push-5x5-1";
+    c.seed = seed;
+    c.timeout_s = 0;
+    c.gold_rate = 0;
+    HumanTeacher t(c, &episodes, [](const std::string&) {});
+    t.Ask(FeedbackQueries{100, Queries(episodes, 64, 5), {}});
+    std::vector<bool> swapped;
+    for (const auto& p : t.store().SessionPairs(*t.store().SessionAtStep(100))) {
+      swapped.push_back(p.spec.swapped);
+    }
+    return swapped;
+  };
+  const std::vector<bool> a = pattern("swap_a", 4), b = pattern("swap_b", 4);
+  const std::vector<bool> other = pattern("swap_c", 5);
+  ASSERT_EQ(a.size(), 64u);
+  const auto n = std::count(a.begin(), a.end(), true);
+  EXPECT_GE(n, 16);
+  EXPECT_LE(n, 48);
+  EXPECT_EQ(a, b);      // the run's seed decides
+  EXPECT_NE(a, other);  // and another seed decides otherwise
 }
 
 TEST(HumanTeacher, TimeoutWithdrawsAndAPendingSessionSurvivesACheckpoint) {
