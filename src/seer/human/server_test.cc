@@ -25,6 +25,7 @@
 #include <random>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "seer/human/clip.h"
@@ -237,6 +238,33 @@ TEST_F(ServerTest, HandleRawAnswersAsASocket) {
   // A wrong Host is refused as on a socket; garbage gets a 400, not a crash.
   EXPECT_EQ(StatusOf(server_->HandleRaw("GET / HTTP/1.1\r\nHost: evil.example\r\n\r\n")), 403);
   EXPECT_EQ(StatusOf(server_->HandleRaw("\x01\x02 nonsense\r\n\r\n")), 400);
+}
+
+// By default the server listens on 127.0.0.1 only (ecosystem.md §3.3): the kernel's table of
+// listening TCP sockets shows the bound port on the loopback address, and the printed URL
+// names it.
+TEST_F(ServerTest, ListensOnLoopbackByDefault) {
+  LabelServerOptions o;
+  o.store_path = path_;
+  LabelServer server(o);
+  const int port = server.Bind();
+  EXPECT_EQ(server.LoginUrl().rfind("http://127.0.0.1:" + std::to_string(port) + "/login?token=", 0),
+            0u)
+      << server.LoginUrl();
+  std::ifstream tcp("/proc/net/tcp");
+  ASSERT_TRUE(tcp) << "no /proc/net/tcp";
+  std::string line, address;
+  char port_hex[8];
+  std::snprintf(port_hex, sizeof(port_hex), "%04X", port);
+  while (std::getline(tcp, line)) {
+    std::istringstream in(line);
+    std::string slot, local, remote, state;
+    in >> slot >> local >> remote >> state;
+    if (state == "0A" && local.size() > 5 && local.substr(local.size() - 4) == port_hex) {
+      address = local.substr(0, local.size() - 5);
+    }
+  }
+  EXPECT_EQ(address, "0100007F");  // 127.0.0.1, little-endian hex: never 00000000 (any)
 }
 
 TEST_F(ServerTest, TokenAndComparison) {
