@@ -7,12 +7,14 @@
 //   3. answer as a person would, with the keyboard, from a rule that looks only at the screen
 //      (the brighter clip is better; equal brightness: "about the same"); undo one answer and
 //      answer it again; a second session is published meanwhile and the page picks it up; in
-//      it one pair is skipped with `s`, and four are answered with the buttons, one of them
-//      undone with the Undo button and answered again;
-//   4. the store then holds exactly the 30 answers given (the swap undone, checked against the
-//      fixture's hidden qualities) and two retractions; the page shows the instruction and the
-//      reward model's agreement with the decisive labels (the fixture's model probabilities),
-//      never a return; a screenshot is saved.
+//      it (10 pairs and 3 gold repeats of session 1's answers) one pair is skipped with `s`,
+//      and the last seven are answered with the buttons, one of them undone with the Undo
+//      button and answered again;
+//   4. the store then holds exactly the 33 answers given (the swap undone, checked against the
+//      fixture's hidden qualities) and two retractions; the page shows the instruction, the
+//      labeller's consistency on the gold pairs and the reward model's agreement with the
+//      decisive labels (the fixture's model probabilities), never a return; a screenshot is
+//      saved.
 //
 // node label_page.test.js --seer BIN --fixture BIN [--out PNG]
 'use strict';
@@ -144,11 +146,11 @@ async function main() {
     }
     // Session 1 is done: the page waits; a second session appears without a reload.
     await waitFor(page, () => !document.getElementById('waiting').hidden, null, 'the wait');
-    execFileSync(FIXTURE, ['publish', store, '--pairs', '10', '--seed', '2']);
+    execFileSync(FIXTURE, ['publish', store, '--pairs', '10', '--seed', '2', '--gold', '3']);
     await waitFor(page, () => document.getElementById('progress').textContent
                                   .includes('Session 2 of 2'), null, 'session 2 to show');
     let clickUndone = null;
-    for (let i = 0; i < 10; ++i) {
+    for (let i = 0; i < 13; ++i) {
       if (i === 5 && OUT) {
         await waitFor(page, () => document.body.dataset.ready === '1', null, 'the picture');
         await page.waitForTimeout(250);
@@ -169,14 +171,14 @@ async function main() {
       }
     }
     const progress = await page.textContent('#progress');
-    check(progress.includes('10 of 10 answered'), 'progress: ' + progress);
+    check(progress.includes('13 of 13 answered'), 'progress: ' + progress);
     check(errors.length === 0, 'no page errors: ' + errors.join('; '));
 
     // The store holds exactly these labels, each meaning what the screen showed.
     const dump = JSON.parse(execFileSync(FIXTURE, ['dump', store]).toString());
     const truth = new Map(fs.readFileSync(store + '.truth.jsonl', 'utf8').trim().split('\n')
                             .map((l) => JSON.parse(l)).map((t) => [t.pair_id, t]));
-    check(dump.labels.length === 30, 'the store holds 30 labels, not ' + dump.labels.length);
+    check(dump.labels.length === 33, 'the store holds 33 labels, not ' + dump.labels.length);
     check(dump.retractions === 2, 'retractions: ' + dump.retractions);
     check(dump.sessions === 2, 'two sessions');
     check(undone !== null && clickUndone !== null, 'one answer undone by `u`, one by the button');
@@ -190,16 +192,23 @@ async function main() {
       check(l.preference === want, `pair ${l.pair_id}: preference ${l.preference}, truth ${want}`);
     }
     check(new Set(dump.labels.map((l) => l.labeller)).size === 1, 'one labeller: the login');
+    // Consistency: the rule answers a gold pair as it answered the original (skips left out).
     // The reward model's agreement: the fixture's model prefers the better segment, so it
-    // agrees with every decisive (first / second) label; the page never shows a return.
+    // agrees with every decisive (first / second) label. The page never shows a return.
+    const byPair = new Map(dump.labels.map((l) => [l.pair_id, l]));
+    const gold = dump.labels.filter((l) => l.gold_of && l.preference !== 'skip' &&
+                                           byPair.get(l.gold_of).preference !== 'skip');
+    check(dump.labels.filter((l) => l.gold_of).length === 3, 'three gold pairs answered');
+    check(gold.length >= 2, 'gold pairs compared: ' + gold.length);
     const decisive = dump.labels.filter((l) => l.preference === 'first' ||
                                                l.preference === 'second').length;
-    await waitFor(page, (n) => document.getElementById('quality').textContent ===
-                               `Reward model agrees with ${n} of ${n} labels`, decisive,
-                  `the model agreement line (${decisive} decisive labels)`);
+    const want = `Consistency on repeated pairs: ${gold.length} of ${gold.length} · ` +
+                 `Reward model agrees with ${decisive} of ${decisive} labels`;
+    await waitFor(page, (w) => document.getElementById('quality').textContent === w, want,
+                  `the quality line "${want}"`);
     const text = await page.textContent('body');
     check(!/return/i.test(text), 'no return on the page: ' + text);
-    console.log(`label page: ok (30 answers, ${dump.labels.filter((l) => l.swapped).length} ` +
+    console.log(`label page: ok (33 answers, 3 gold, ${dump.labels.filter((l) => l.swapped).length} ` +
                 `of them on swapped pairs, 1 skip, 2 undos${OUT ? ', screenshot ' + OUT : ''})`);
   } finally {
     await browser.close();

@@ -1,10 +1,12 @@
 // seer_label_fixture: synthetic feedback sessions for the label page and its browser test.
 //
 //   seer_label_fixture publish STORE --pairs N [--seed S] [--frames F] [--size W] [--task T]
+//                              [--gold G]
 //       closes the open session (if any) and publishes a new one of N pairs; appends each pair's
 //       hidden quality to STORE.truth.jsonl (what a scripted rule should prefer). With --task,
 //       the frames are the task's own (random actions from episode seeds S, S+1, …; used for
-//       the docs' screenshot), not the synthetic ones below
+//       the docs' screenshot), not the synthetic ones below. With --gold, G more pairs repeat
+//       the first G decisive answers of earlier sessions (gold pairs, with a fresh swap)
 //   seer_label_fixture dump STORE
 //       prints the active labels, the retraction count and the sessions as JSON
 //   seer_label_fixture answer STORE [--delay-ms D] [--seconds S]
@@ -21,6 +23,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -96,7 +99,7 @@ Clip TaskSegment(const std::string& task, uint64_t seed, int frames, int size) {
 }
 
 int Publish(const std::string& path, int pairs, uint32_t seed, int frames, int size,
-            const std::string& task) {
+            const std::string& task, int gold) {
   SEER_CHECK(frames >= 1 && (frames <= 25 || !task.empty())) << "--frames must be in [1, 25]";
   LabelStore store = LabelStore::Open(path);
   if (auto open = store.OpenSession()) store.CloseSession(*open, Now());
@@ -118,6 +121,29 @@ int Publish(const std::string& path, int pairs, uint32_t seed, int frames, int s
                                  : TaskSegment(task, seed + 2 * i + 1, frames, size);
     specs.push_back(std::move(p));
     truth.emplace_back(q1, q2);
+  }
+  // Gold pairs: the earlier pair's segments, clips, model probability and hidden quality.
+  if (gold > 0) {
+    std::map<int64_t, std::pair<double, double>> known;
+    std::ifstream in(path + ".truth.jsonl");
+    for (std::string line; std::getline(in, line);) {
+      const auto j = nlohmann::json::parse(line);
+      known[j["pair_id"].get<int64_t>()] = {j["q_first"].get<double>(), j["q_second"].get<double>()};
+    }
+    int added = 0;
+    for (const auto& r : store.AllLabels()) {
+      if (added == gold) break;
+      if (r.pair.spec.gold_of || r.label.preference == Preference::kSkip) continue;
+      PairSpec g = r.pair.spec;
+      g.gold_of = r.pair.id;
+      g.swapped = rng() % 2 == 1;
+      g.first_clip = store.PairClip(r.pair.id, false);
+      g.second_clip = store.PairClip(r.pair.id, true);
+      specs.push_back(std::move(g));
+      truth.push_back(known.at(r.pair.id));
+      ++added;
+    }
+    SEER_CHECK(added == gold) << "--gold " << gold << ": only " << added << " earlier answers";
   }
   const int64_t session = store.PublishSession(0, specs, Now());
   std::ofstream out(path + ".truth.jsonl", std::ios::app);
@@ -142,7 +168,8 @@ int Dump(const std::string& path) {
                       {"labeller", r.label.labeller},
                       {"choice", ToString(r.label.choice)},
                       {"preference", ToString(r.label.preference)},
-                      {"swapped", r.pair.spec.swapped}});
+                      {"swapped", r.pair.spec.swapped},
+                      {"gold_of", r.pair.spec.gold_of ? *r.pair.spec.gold_of : 0}});
   }
   const auto c = store.CountLabels();
   nlohmann::json out = {{"labels", labels},
@@ -191,7 +218,7 @@ int Main(int argc, char** argv) {
     }
     return LabelServeCommand(argv[3], o);
   }
-  int pairs = 10, frames = 20, size = 32, delay_ms = 50, seconds = 0;
+  int pairs = 10, frames = 20, size = 32, delay_ms = 50, seconds = 0, gold = 0;
   uint32_t seed = 1;
   std::string task;
   for (int i = 3; i + 1 < argc; i += 2) {
@@ -207,9 +234,10 @@ int Main(int argc, char** argv) {
     else if (k == "--seed") seed = static_cast<uint32_t>(v);
     else if (k == "--delay-ms") delay_ms = v;
     else if (k == "--seconds") seconds = v;
+    else if (k == "--gold") gold = v;
     else throw Error("unknown option '" + k + "'");
   }
-  if (cmd == "publish") return Publish(path, pairs, seed, frames, size, task);
+  if (cmd == "publish") return Publish(path, pairs, seed, frames, size, task, gold);
   if (cmd == "dump") return Dump(path);
   if (cmd == "answer") return Answer(path, delay_ms, seconds);
   throw Error("unknown command '" + cmd + "'");
