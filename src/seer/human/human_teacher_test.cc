@@ -1,6 +1,6 @@
 // Tests for human/human_teacher: segment records, rendering by replay, gold pairs, publishing a
-// session, reading its answers back, reusing a session published before a restart, and the
-// seeded left/right swap.
+// session, reading its answers back, reusing a session published before a restart, the seeded
+// left/right swap, and MuJoCo clips rendered by replay.
 #include "seer/human/human_teacher.h"
 
 #include <gtest/gtest.h>
@@ -96,6 +96,45 @@ TEST(HumanTeacher, RendersSegmentsByReplayingTheEpisode) {
   }
   EXPECT_EQ(FrameSize(MakeEnv("debug-pointmass")->spec(), 0), std::make_pair(128, 128));
   EXPECT_EQ(FrameSize(MakeEnv("debug-pointmass")->spec(), 64), std::make_pair(64, 64));
+}
+
+// MuJoCo clips are rendered by replay too (DESIGN §1b; docs/human.md): a cheetah episode of
+// random actions, rendered live after every step, and its segment rendered later from the
+// stored start state and actions give the same pixels, frame by frame.
+TEST(HumanTeacher, RendersMujocoSegmentsByReplayingTheEpisode) {
+  auto env = MakeEnv("dmc-cheetah-run");
+  env->Seed(3);
+  EpisodeStore store(StepLayout::FromSpec(env->spec()), 100);
+  const int64_t n = std::get<Box>(env->spec().action).size();
+  Rng rng(3);
+  constexpr int kW = 48, kH = 48, kSteps = 30;
+  std::vector<Image> live;
+  TimeStep ts = env->Reset();
+  store.BeginEpisode(env->episode_seed(), env->State());
+  std::vector<float> obs, act(n);
+  for (int t = 0; t < kSteps; ++t) {
+    live.push_back(env->Render(kW, kH));  // the state before step t
+    const auto f = ts.observation.f32;
+    obs.assign(f, f + ts.observation.size);
+    for (auto& x : act) x = static_cast<float>(rng.Below(2001)) / 1000.f - 1.f;
+    const Action a = Action::Continuous(act);
+    ts = env->Step(a);
+    store.AddStep(ObsView{DType::kFloat32, obs.data(), nullptr, static_cast<int64_t>(obs.size())},
+                  a, ts.reward);
+  }
+  live.push_back(env->Render(kW, kH));
+  store.EndEpisode();
+  // Another instance of the task, as the trainer's renderer is.
+  auto other = MakeEnv("dmc-cheetah-run");
+  const Segment s = store.Extract(0, 12, 10);
+  const auto frames = RenderSegment(*other, store.episode(0), s, kW, kH);
+  ASSERT_EQ(static_cast<int64_t>(frames.size()), s.valid_steps() + 1);
+  bool moved = false;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    EXPECT_EQ(frames[k].rgb, live[12 + k].rgb) << "frame " << k;
+    moved = moved || frames[k].rgb != frames[0].rgb;
+  }
+  EXPECT_TRUE(moved) << "the clip shows motion";
 }
 
 TEST(HumanTeacher, GoldPairsAreTheirShareOfTheSession) {
