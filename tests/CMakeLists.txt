@@ -34,6 +34,15 @@ if(SEER_BUILD_TESTS)
   set_tests_properties(human_kill_campaign_test PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
+# `seer label dataset` → a scripted person at the store → the offline label file → `seer offline`
+# trains on exactly the store's decisive answers (tests/label_dataset_cli_test.sh; docs/human.md).
+if(SEER_BUILD_TESTS)
+  add_test(NAME label_dataset_cli_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/label_dataset_cli_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/label_dataset_cli)
+  set_tests_properties(label_dataset_cli_test PROPERTIES TIMEOUT 300)
+endif()
+
 # The label page in Debian's headless chromium (tests/browser; scripts/setup.sh runs npm ci).
 find_program(SEER_NODE node)
 if(SEER_BUILD_TESTS AND SEER_NODE)
