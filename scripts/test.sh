@@ -17,6 +17,10 @@ case "$mode" in
   "")
     bash scripts/build.sh
     cd build
+    # The browser tests are registered only where CMake found node (setup.sh installs it): a
+    # suite without them must not pass.
+    ctest -N -R '^label_(browser|trainer_browser)_test$' | grep -q '^Total Tests: 2$' ||
+      { echo "test.sh: the browser tests are not registered (no node at configure time?)" >&2; exit 1; }
     ctest --output-on-failure -j "$(nproc)" --timeout 900
     ;;
   --sanitize|--sanitize-subset)
