@@ -3,7 +3,8 @@
 //   1. a fixture store with a session of 20 synthetic pairs; `seer label serve` on a free port;
 //   2. log in through the printed URL (token → cookie), sample both canvases at 3+ moments: the
 //      pixels change, and left and right show the same frame (the frame number is in the red
-//      channel of each frame's top-left block);
+//      channel of each frame's top-left block); pause, single step; the timer plays 30 steps a
+//      second at 1× and about four times that at 4×;
 //   3. answer as a person would, with the keyboard, from a rule that looks only at the screen
 //      (the brighter clip is better; equal brightness: "about the same"); undo one answer and
 //      answer it again; a second session is published meanwhile and the page picks it up; in
@@ -104,6 +105,20 @@ async function main() {
     const b = await sample(page);
     check(b.step === a.step + 1 || b.step === 0, `single step (${a.step} → ${b.step})`);
     await page.keyboard.press('p');
+    // The timer plays label.fps (30) environment steps a second, times the speed chosen.
+    const rate = async (ms) => {
+      const p0 = await page.evaluate(() => [Number(document.body.dataset.played), performance.now()]);
+      await page.waitForTimeout(ms);
+      const p1 = await page.evaluate(() => [Number(document.body.dataset.played), performance.now()]);
+      return (p1[0] - p0[0]) / ((p1[1] - p0[1]) / 1000);
+    };
+    const normal = await rate(1200);
+    check(normal > 18 && normal < 42, `1× plays about 30 steps a second (${normal.toFixed(1)})`);
+    await page.selectOption('#speed', '4');
+    const fast = await rate(800);
+    await page.selectOption('#speed', '1');
+    check(fast / normal > 2.5 && fast / normal < 6,
+          `4× plays about four times as fast (${fast.toFixed(1)} against ${normal.toFixed(1)})`);
 
     // Answers by the rule, from the screen only; alternate the two keys of each answer.
     const given = new Map();  // pair id → screen choice
@@ -209,7 +224,8 @@ async function main() {
     const text = await page.textContent('body');
     check(!/return/i.test(text), 'no return on the page: ' + text);
     console.log(`label page: ok (33 answers, 3 gold, ${dump.labels.filter((l) => l.swapped).length} ` +
-                `of them on swapped pairs, 1 skip, 2 undos${OUT ? ', screenshot ' + OUT : ''})`);
+                `of them on swapped pairs, 1 skip, 2 undos, ${normal.toFixed(0)} steps/s at 1× and ` +
+                `${fast.toFixed(0)} at 4×${OUT ? ', screenshot ' + OUT : ''})`);
   } finally {
     await browser.close();
     child.kill('SIGTERM');

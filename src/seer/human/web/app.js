@@ -13,6 +13,7 @@
     speed: 1,
     playing: true,
     frame: 0,          // the environment step both canvases show
+    played: 0,         // steps the timer has advanced in all (the page's test reads the rate)
     queue: [],         // [current pair, prefetched pair]
     images: new Map(), // clip url → HTMLImageElement (loaded or loading)
     given: [],         // pair ids answered from this page, newest last (for undo)
@@ -70,6 +71,7 @@
   function draw() {
     const p = current();
     document.body.dataset.frame = String(state.frame);
+    document.body.dataset.played = String(state.played);
     $('frame').textContent = p ? 'step ' + (Math.min(state.frame, clipSteps(p) - 1) + 1) + ' / ' +
                                      clipSteps(p) : '';
     let ready = !!p;
@@ -114,6 +116,7 @@
       const steps = Math.floor(carry);
       carry -= steps;
       if (steps > 0) state.frame = (state.frame + steps) % (clipSteps(p) + HOLD_FRAMES);
+      state.played += steps;
     }
     draw();
     requestAnimationFrame(tick);
