@@ -3,8 +3,8 @@
 //   1. a fixture store with a session of 20 synthetic pairs; `seer label serve` on a free port;
 //   2. log in through the printed URL (token → cookie), sample both canvases at 3+ moments: the
 //      pixels change, and left and right show the same frame (the frame number is in the red
-//      channel of each frame's top-left block); pause, single step; the timer plays 30 steps a
-//      second at 1× and about four times that at 4×;
+//      channel of each frame's top-left block), scaled 10× without smoothing; pause, single
+//      step; the timer plays 30 steps a second at 1× and about four times that at 4×;
 //   3. answer as a person would, with the keyboard, from a rule that looks only at the screen
 //      (the brighter clip is better; equal brightness: "about the same"); undo one answer and
 //      answer it again; a second session is published meanwhile and the page picks it up; in
@@ -55,11 +55,14 @@ async function sample(page) {
       const c = document.getElementById(id);
       const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
       let sum = 0;
+      const colours = new Set();
       for (let i = 0; i < d.length; i += 4) {
         sum = (sum * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) % 1000000007;
+        colours.add(d[i] * 65536 + d[i + 1] * 256 + d[i + 2]);
       }
       const br = ((c.height - 2) * c.width + (c.width - 2)) * 4;  // bottom-right: the field
-      return { frame: Math.round(d[0] / 10), sum, bright: d[br + 1] };
+      return { frame: Math.round(d[0] / 10), sum, bright: d[br + 1], colours: colours.size,
+               scale: c.width / 32 };
     };
     return { left: one('left'), right: one('right'), pair: document.body.dataset.pair,
              step: Number(document.body.dataset.frame) };
@@ -94,6 +97,13 @@ async function main() {
       await page.waitForTimeout(170);
     }
     check(new Set(seen.map((s) => s.left.sum)).size >= 2, 'the left canvas changes');
+    // Scaled up by a whole factor without smoothing: a synthetic frame's three colours (field,
+    // square, frame-number block) and no blends between them.
+    for (const s of seen) {
+      check(s.left.scale === 10 && s.right.scale === 10, 'frames of 32 pixels drawn at 320');
+      check(s.left.colours <= 3 && s.right.colours <= 3,
+            `no smoothing (${s.left.colours} and ${s.right.colours} colours)`);
+    }
     check(new Set(seen.map((s) => s.right.sum)).size >= 2, 'the right canvas changes');
     // Pause and single-step: the step advances by exactly one.
     await page.keyboard.press('p');
