@@ -1,7 +1,8 @@
 // Browser test of a person labelling for a running trainer (issue 20), in Debian's chromium,
 // headless, driven by playwright-core (never a downloaded browser):
 //   1. `seer train ... pref.teacher=human` (a small chain task, 3 sessions of 10 pairs, no gold
-//      pairs) waits for its first session; `seer label serve` serves the run's store;
+//      pairs) waits for its first session; `seer label serve` serves the run's store, with the
+//      run's own instruction (pref.human_instruction from its config.yaml, no --instruction);
 //   2. the page answers as a person would, with the keyboard and a scripted rule (every third
 //      pair right, the others left, every seventh "about the same"), alternating the two keys
 //      of each answer; it undoes one answer and gives the opposite one;
@@ -56,7 +57,7 @@ async function main() {
     `pref.budget=${PAIRS_PER_SESSION * SESSIONS}`, `pref.sessions=${SESSIONS}`,
     'pref.segment=8', 'pref.reward_epochs=5', 'pref.heldout_pairs=0', 'agent.batch=32',
     'pref.teacher=human', 'pref.human_timeout=0', 'pref.human_gold_rate=0',
-    `runs_dir=${work}`, 'name=run'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    'pref.human_instruction=a scripted rule stands in for taste', `runs_dir=${work}`, 'name=run'], { stdio: ['ignore', 'pipe', 'pipe'] });
   let trainerLog = '', trainerExit = null;
   trainer.stdout.on('data', (d) => { trainerLog += d; });
   trainer.stderr.on('data', (d) => { trainerLog += d; });
@@ -65,8 +66,8 @@ async function main() {
   try {
     await until(() => fs.existsSync(store) || trainerExit !== null, 'the run\'s store');
     check(trainerExit === null, 'the trainer exited early: ' + trainerLog);
-    server = spawn(SEER, ['label', 'serve', run, '--port', '0', '--rate', '1000',
-                          '--instruction', 'a scripted rule stands in for taste'],
+    // No --instruction: the server reads the run's own (pref.human_instruction, config.yaml).
+    server = spawn(SEER, ['label', 'serve', run, '--port', '0', '--rate', '1000'],
                    { stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
     server.stdout.on('data', (d) => { out += d; });
@@ -78,6 +79,9 @@ async function main() {
     const errors = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     await page.goto(url);
+    await waitFor(page, () => document.getElementById('instruction').textContent ===
+                              'a scripted rule stands in for taste', null,
+                  "the run's instruction from its config.yaml");
 
     const given = new Map();  // pair id → screen choice
     const keys = { left: ['ArrowLeft', '1'], right: ['ArrowRight', '2'], equal: ['Space', '='] };
