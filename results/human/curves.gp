@@ -9,7 +9,7 @@ set ylabel 'true_episode_reward' noenhanced
 set style fill transparent solid 0.2 noborder
 set title 'dmc-cheetah-hind-legs' noenhanced
 plot \
-  1.0285751207026597 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (1.03)', \
+  1.0226917520838612 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (1.02)', \
   'results/human/curves.dat' index 0 using 1:3:4 with filledcurves lc 1 notitle, \
   'results/human/curves.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
   'results/human/curves.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
@@ -18,7 +18,7 @@ plot \
   'results/human/curves.dat' index 2 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'seer'
 set title 'dmc-cheetah-run' noenhanced
 plot \
-  3.7532639049383194 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (3.75)', \
+  3.610928576068441 with lines dt 2 lw 2 lc rgb 'black' title 'uniform random policy (3.61)', \
   'results/human/curves.dat' index 3 using 1:3:4 with filledcurves lc 1 notitle, \
   'results/human/curves.dat' index 3 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'sac'
 unset multiplot

@@ -18,6 +18,8 @@ bin=${SEER:-./build/seer}
 "$bin" report $runs --finished-at 100000 --window 80000:100000 --out $out/summary_return.md > /dev/null
 "$bin" plot $runs --finished-at 100000 --metric on_hind_legs_fraction --out $out/fraction.png > /dev/null
 "$bin" plot $runs --finished-at 100000 --out $out/curves.png > /dev/null
+"$bin" plot $runs --finished-at 100000 --table updates.csv --metric entropy --out $out/entropy.png \
+  > /dev/null
 
 # The rule, per arm, from each finished run's eval.csv.
 final_of() {  # COLUMN eval.csv → mean of COLUMN over steps 80000..100000
