@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs=results/craftenv/runs
-out=results/craftenv
+out=${OUT:-results/craftenv}
 seer=${SEER_BIN:-./build/seer}
 steps=1000000
 # A table or plot whose runs have not reached their budget yet is skipped, with the reason.
