@@ -45,8 +45,8 @@ double Now() {
       .count();
 }
 
-// One request over a fresh socket, bytes as given; returns the whole answer ("" on no answer).
-std::string Raw(int port, const std::string& request, int timeout_ms = 3000) {
+// A TCP connection to 127.0.0.1:port; -1 when it cannot connect.
+int Connect(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -54,8 +54,15 @@ std::string Raw(int port, const std::string& request, int timeout_ms = 3000) {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
     close(fd);
-    return "";
+    return -1;
   }
+  return fd;
+}
+
+// One request over a fresh socket, bytes as given; returns the whole answer ("" on no answer).
+std::string Raw(int port, const std::string& request, int timeout_ms = 3000) {
+  const int fd = Connect(port);
+  if (fd < 0) return "";
   timeval tv{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
   setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof(tv));
@@ -625,15 +632,8 @@ TEST_F(ServerTest, ConnectionLimitAndSlowClientsAreCutOff) {
   std::vector<std::thread> slow;
   for (int i = 0; i < kSlow; ++i) {
     slow.emplace_back([this, i, &held] {
-      const int fd = socket(AF_INET, SOCK_STREAM, 0);
-      sockaddr_in addr{};
-      addr.sin_family = AF_INET;
-      addr.sin_port = htons(static_cast<uint16_t>(port_));
-      addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-        close(fd);
-        return;
-      }
+      const int fd = Connect(port_);
+      if (fd < 0) return;
       const auto t0 = std::chrono::steady_clock::now();
       const std::string request = "GET /api/progress HTTP/1.1\r\nHost: " + Host() +
                                   "\r\nX-Slow: " + std::string(200, 'a') + "\r\n\r\n";
