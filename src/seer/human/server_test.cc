@@ -247,19 +247,10 @@ TEST_F(ServerTest, HandleRawAnswersAsASocket) {
   EXPECT_EQ(StatusOf(server_->HandleRaw("\x01\x02 nonsense\r\n\r\n")), 400);
 }
 
-// By default the server listens on 127.0.0.1 only (ecosystem.md §3.3): the kernel's table of
-// listening TCP sockets shows the bound port on the loopback address, and the printed URL
-// names it.
-TEST_F(ServerTest, ListensOnLoopbackByDefault) {
-  LabelServerOptions o;
-  o.store_path = path_;
-  LabelServer server(o);
-  const int port = server.Bind();
-  EXPECT_EQ(server.LoginUrl().rfind("http://127.0.0.1:" + std::to_string(port) + "/login?token=", 0),
-            0u)
-      << server.LoginUrl();
+// The address a listening TCP socket on `port` is bound to, from the kernel's table
+// (little-endian hex: 0100007F is 127.0.0.1, 00000000 any); "" when none listens there.
+std::string ListeningAddress(int port) {
   std::ifstream tcp("/proc/net/tcp");
-  ASSERT_TRUE(tcp) << "no /proc/net/tcp";
   std::string line, address;
   char port_hex[8];
   std::snprintf(port_hex, sizeof(port_hex), "%04X", port);
@@ -271,7 +262,34 @@ TEST_F(ServerTest, ListensOnLoopbackByDefault) {
       address = local.substr(0, local.size() - 5);
     }
   }
-  EXPECT_EQ(address, "0100007F");  // 127.0.0.1, little-endian hex: never 00000000 (any)
+  return address;
+}
+
+// By default the server listens on 127.0.0.1 only (ecosystem.md §3.3): the kernel's table of
+// listening TCP sockets shows the bound port on the loopback address, and the printed URL
+// names it. `host` (--host) moves it, and the Host allow-list takes the bound host.
+TEST_F(ServerTest, ListensOnLoopbackByDefault) {
+  ASSERT_TRUE(fs::exists("/proc/net/tcp"));
+  LabelServerOptions o;
+  o.store_path = path_;
+  {
+    LabelServer server(o);
+    const int port = server.Bind();
+    EXPECT_EQ(server.LoginUrl().rfind("http://127.0.0.1:" + std::to_string(port) + "/login?token=", 0),
+              0u)
+        << server.LoginUrl();
+    EXPECT_EQ(ListeningAddress(port), "0100007F");  // never 00000000 (any address)
+  }
+  o.host = "127.0.0.2";
+  o.token = kToken;
+  LabelServer other(o);
+  const int port = other.Bind();
+  EXPECT_EQ(ListeningAddress(port), "0200007F");
+  EXPECT_EQ(other.LoginUrl().rfind("http://127.0.0.2:", 0), 0u) << other.LoginUrl();
+  const std::string login = other.HandleRaw(std::string("GET /login?token=") + kToken +
+                                            " HTTP/1.1\r\nHost: 127.0.0.2:" +
+                                            std::to_string(port) + "\r\n\r\n");
+  EXPECT_EQ(StatusOf(login), 303) << login;
 }
 
 TEST_F(ServerTest, TokenAndComparison) {
