@@ -155,19 +155,22 @@ async function main() {
       last = Number(s.pair);
       return last;
     };
+    // Undoes the answer just given (`u`, or how = 'click': the Undo button): the same pair
+    // comes back and is answered again the same way.
+    const undoAndAnswerAgain = async (id, how) => {
+      if (how === 'click') await page.click('#btn-undo');
+      else await page.keyboard.press('u');
+      await waitFor(page, (n) => Number(document.body.dataset.given) === n - 1, given.size,
+                    `the undo (${how})`);
+      await waitFor(page, (p) => document.body.dataset.pair === String(p), id,
+                    `the pair undone (${how}) to come back`);
+      given.delete(id);
+      check((await answerOne(true, how)) === id, `the pair undone (${how}) is answered again`);
+      return id;
+    };
     for (let i = 0; i < 20; ++i) {
       const id = await answerOne();
-      if (i === 9) {
-        // Undo the tenth: the same pair comes back, and is answered again.
-        await page.keyboard.press('u');
-        await waitFor(page, (n) => Number(document.body.dataset.given) === n - 1, given.size,
-                      'the undo');
-        await waitFor(page, (p) => document.body.dataset.pair === String(p), id,
-                      'the undone pair to come back');
-        given.delete(id);
-        undone = id;
-        check((await answerOne(true)) === id, 'the undone pair is answered again');
-      }
+      if (i === 9) undone = await undoAndAnswerAgain(id, 'key');  // the tenth, with `u`
     }
     // Session 1 is done: the page waits; a second session appears without a reload.
     await waitFor(page, () => !document.getElementById('waiting').hidden, null, 'the wait');
@@ -183,17 +186,7 @@ async function main() {
       }
       const how = i === 2 ? 'skip' : i >= 6 ? 'click' : 'key';
       const id = await answerOne(false, how);
-      if (i === 7) {
-        // The Undo button does what `u` does.
-        await page.click('#btn-undo');
-        await waitFor(page, (n) => Number(document.body.dataset.given) === n - 1, given.size,
-                      'the undo by the button');
-        await waitFor(page, (p) => document.body.dataset.pair === String(p), id,
-                      'the pair undone by the button to come back');
-        given.delete(id);
-        clickUndone = id;
-        check((await answerOne(true, 'click')) === id, 'the pair undone by the button is answered again');
-      }
+      if (i === 7) clickUndone = await undoAndAnswerAgain(id, 'click');  // the Undo button
     }
     const progress = await page.textContent('#progress');
     check(progress.includes('13 of 13 answered'), 'progress: ' + progress);

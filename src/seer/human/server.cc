@@ -355,7 +355,8 @@ class DeadlineStream : public httplib::Stream {
   int write_timeout_ms_;
 };
 
-// httplib's server with one request per connection served through a DeadlineStream, the
+// httplib's server with one request per connection (a request refused before its body was read
+// must not leave those bytes to be parsed as the next one) served through a DeadlineStream, the
 // connections over the limit answered 503 (BoundedPool), and its one-request entry made
 // reachable for HandleRaw. (process_and_close_socket is private in httplib::Server; a derived
 // class may still override it, and httplib's accept loop calls it through the vtable.)
@@ -936,14 +937,12 @@ LabelServer::LabelServer(LabelServerOptions options) : impl_(std::make_unique<Im
   // connections (max_connections served at once, max_queued more waiting, any further one
   // answered 503: BoundedPool).
   m.http.set_payload_max_length(m.opt.max_body_bytes);
+  // httplib sets these as the accepted socket's kernel timeouts (a bound on a send that blocks
+  // after poll); DeadlineStream applies the request deadline itself.
   m.http.set_read_timeout(m.opt.read_timeout_s, 0);
   m.http.set_write_timeout(m.opt.read_timeout_s, 0);
   m.http.read_timeout_s = m.opt.read_timeout_s;
   m.http.write_timeout_s = m.opt.read_timeout_s;
-  // One request per connection (HttpServer::process_and_close_socket): a request refused
-  // before its body was read (Screen answers from the headers) must not leave those bytes to
-  // be parsed as the next request.
-  m.http.set_keep_alive_max_count(1);
   m.http.set_tcp_nodelay(true);
   const int workers = std::max(1, m.opt.max_connections);
   const int queued = std::max(0, m.opt.max_queued);
