@@ -24,6 +24,13 @@ if(SEER_BUILD_TESTS)
   set_tests_properties(lib_runs_test PROPERTIES TIMEOUT 120)
 endif()
 
+# The experiments' report scripts on hand-made run folders (tests/report_scripts_test.py).
+if(SEER_BUILD_TESTS)
+  add_test(NAME report_scripts_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_scripts_test.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_scripts_test PROPERTIES TIMEOUT 120)
+endif()
+
 # kill -9 of the trainer with a person in the loop, 20 times under labelling: every answer is
 # applied exactly once, and the trainer's dataset is the store's answers pair by pair
 # (scripts/human_kill_campaign.sh; docs/human.md).

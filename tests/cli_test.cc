@@ -88,6 +88,41 @@ TEST(Cli, EnvPlayAppliesLurd) {
   EXPECT_NE(bad.out.find("'x'"), std::string::npos) << bad.out;
 }
 
+TEST(Cli, CraftEnvShowPlayAndPng) {
+  const fs::path dir = Temp("craft");
+  // `env show`: the top view, the cars and the design's progress, and the picture.
+  const Result show =
+      RunSeer("env show --task craft-strip --seed 4 --png " + (dir / "s.png").string());
+  ASSERT_EQ(show.code, 0) << show.out;
+  EXPECT_NE(show.out.find("car 0 at (1, 1, 1) yaw 0"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("car 1 at (1, 3, 1) yaw 0"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("diff 0 of 12"), std::string::npos) << show.out;
+  ASSERT_TRUE(fs::exists(dir / "s.png"));
+  EXPECT_GT(fs::file_size(dir / "s.png"), 100u);
+  // `env play`: the strip built with one action per car per step, padded with stops to the
+  // episode's 50 steps, is solved at its maximum return.
+  std::string build = "dd LL dd DD aa ss aa LL dd dd DD";
+  for (int t = 11; t < 50; ++t) build += " ..";
+  const Result play = RunSeer("env play --task craft-strip --seed 4 --actions '" + build +
+                              "' --png " + (dir / "p.png").string());
+  ASSERT_EQ(play.code, 0) << play.out;
+  EXPECT_NE(play.out.find("steps 50 | return 12.0 | solved yes"), std::string::npos) << play.out;
+  EXPECT_NE(play.out.find("diff 12 of 12"), std::string::npos) << play.out;
+  EXPECT_TRUE(fs::exists(dir / "p.png"));
+  // Turns: one character per step; a bad character is named with its place.
+  const Result turns = RunSeer("env play --task craft-strip-alternate --seed 4 --actions dd");
+  ASSERT_EQ(turns.code, 0) << turns.out;
+  EXPECT_NE(turns.out.find("car 0 at (2, 1, 1)"), std::string::npos) << turns.out;
+  EXPECT_NE(turns.out.find("car 1 at (2, 3, 1)"), std::string::npos) << turns.out;
+  EXPECT_NE(turns.out.find("steps 2 "), std::string::npos) << turns.out;
+  const Result bad = RunSeer("env play --task craft-strip --seed 4 --actions 'dx'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("'x' at position 2"), std::string::npos) << bad.out;
+  const Result odd = RunSeer("env play --task craft-strip --seed 4 --actions 'd'");
+  EXPECT_EQ(odd.code, 2);
+  EXPECT_NE(odd.out.find("2 car actions per step"), std::string::npos) << odd.out;
+}
+
 TEST(Cli, UnknownTaskIsRejected) {
   const Result r = RunSeer("env show --task sokoban-push-5x5-9");
   EXPECT_EQ(r.code, 2);

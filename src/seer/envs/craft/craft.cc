@@ -120,6 +120,9 @@ const std::vector<CraftTask>& CraftTasks() {
         {"-single",
          "first car only, 15 actions, whole plan per step",
          {.control = CraftControl::kSingle}},
+        {"-short",
+         "2 cars, joint 225 actions, whole A* plan per step, CraftEnv's shipped max_steps 18",
+         {.max_steps = 18}},
     };
     std::vector<CraftTask> t;
     for (const Variant& v : variants) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <string>
 #include <vector>
@@ -212,6 +213,40 @@ TEST(CraftTest, BuildsDoNotDependOnTheCarOrder) {
   }
 }
 
+// The same builds with the cars driven in turns (the experiment's -alternate tasks): a joint step
+// "xy" becomes car 0's x, then car 1's y, so each build takes twice its joint steps.
+TEST(CraftTest, BuildsWithAlternatingControl) {
+  for (const Build& b : kBuilds) {
+    const std::string task = std::string(b.task) + "-alternate";
+    SCOPED_TRACE(task);
+    CraftEnv env(TaskNamed(task));
+    env.Reset(3);
+    TimeStep ts;
+    double ret = Play(env, b.actions, &ts);
+    EXPECT_TRUE(env.BlueprintComplete()) << env.ToText();
+    ret += PlayToEnd(env, &ts);
+    EXPECT_EQ(ret, b.max_return) << env.ToText();
+    EXPECT_EQ(env.num_env_steps(), 50);
+    EXPECT_TRUE(ts.info.success);
+  }
+}
+
+// CraftEnv's shipped max_steps 18 (the -short variant): 20-step episodes still hold each build.
+TEST(CraftTest, BuildsFitTheShippedEpisodeLength) {
+  for (const Build& b : kBuilds) {
+    const std::string task = std::string(b.task) + "-short";
+    SCOPED_TRACE(task);
+    CraftEnv env(TaskNamed(task));
+    env.Reset(1);
+    TimeStep ts;
+    const double ret = Play(env, b.actions, &ts) + PlayToEnd(env, &ts);
+    EXPECT_EQ(ret, b.max_return) << env.ToText();
+    EXPECT_EQ(env.num_env_steps(), 20);
+    EXPECT_TRUE(ts.truncated);
+    EXPECT_TRUE(ts.info.success);
+  }
+}
+
 TEST(CraftTest, LiftingAPlacedBlockCostsOne) {
   CraftEnv env(TaskNamed("craft-strip"));
   env.Reset(0);
@@ -331,6 +366,46 @@ TEST(CraftTest, NoEnteringABlockSideways) {
   EXPECT_TRUE(env.PrimitiveValid(0, A::kMoveRight));
   EXPECT_FALSE(env.PrimitiveValid(0, A::kDrop));
   EXPECT_FALSE(env.PrimitiveValid(0, A::kLift));
+}
+
+TEST(CraftTest, TheHelperPlansOnlyWithinItsDepthLimit) {
+  // Car 0 of craft-block at (1,0) faces +x: moving +y needs a rotation first (a plan of depth 2),
+  // moving +x does not (depth 1).
+  for (int depth : {0, 1, 20}) {
+    SCOPED_TRACE("search_depth " + std::to_string(depth));
+    CraftTask task = TaskNamed("craft-block");
+    task.options.search_depth = depth;
+    CraftEnv env(task);
+    env.Reset(0);
+    const auto mask = env.ActionMask(0);
+    EXPECT_TRUE(mask[static_cast<int>(A::kMoveRight)]);
+    EXPECT_EQ(mask[static_cast<int>(A::kMoveForward)], depth >= 1);
+    Play(env, "w.");
+    EXPECT_EQ(env.car(0).y, depth >= 1 ? 1 : 0) << env.ToText();
+  }
+}
+
+TEST(CraftTest, TheLowSidesAreWalls) {
+  CraftEnv env(TaskNamed("craft-strip"));
+  env.Reset(0);
+  const int L = env.blueprint().length, W = env.blueprint().width;
+  // Python's negative indices wrap onto the wall row x = L and the wall column y = W.
+  EXPECT_EQ(env.cell(-1, 1, 1).type, CraftObject::kWall);
+  EXPECT_EQ(&env.cell(-1, 1, 1), &env.cell(L, 1, 1));
+  EXPECT_EQ(env.cell(1, -1, 1).type, CraftObject::kWall);
+  EXPECT_EQ(&env.cell(1, -1, 1), &env.cell(1, W, 1));
+  // Car 0 at (1,1) drives to x = 0, then y = 0; beyond either edge it is stopped.
+  Play(env, "a.");
+  ASSERT_EQ(env.car(0).x, 0) << env.ToText();
+  EXPECT_FALSE(env.ActionMask(0)[static_cast<int>(A::kMoveLeft)]);
+  Play(env, "a.");
+  EXPECT_EQ(env.car(0).x, 0) << env.ToText();
+  Play(env, "s.");
+  ASSERT_EQ(env.car(0).y, 0) << env.ToText();
+  EXPECT_FALSE(env.ActionMask(0)[static_cast<int>(A::kMoveBack)]);
+  Play(env, "s.");
+  EXPECT_EQ(env.car(0).y, 0) << env.ToText();
+  EXPECT_EQ(env.car(0).x, 0);
 }
 
 // ---- Plan continuation ----------------------------------------------------------------------
@@ -465,6 +540,63 @@ TEST(CraftTest, TextAndRender) {
   EXPECT_NE(text.find("diff 1 of 13"), std::string::npos) << text;
   const Image image = env.Render(64, 64);
   EXPECT_EQ(image.rgb.size(), 64u * 64u * 3u);
+}
+
+// The top view shows heights, the cars' headings and what a car carries.
+TEST(CraftTest, RenderShowsHeightsHeadingsAndLoads) {
+  CraftEnv env(TaskNamed("craft-strip"));
+  env.Reset(0);
+  const int L = env.blueprint().length, W = env.blueprint().width;
+  constexpr int kCell = 40;
+  auto render = [&] { return env.Render(kCell * L, kCell * W); };
+  // The pixel at offset (du, dv) cell units from the centre of cell (x, y), north up.
+  auto pixel = [&](const Image& im, int x, int y, double du = 0.0, double dv = 0.0) {
+    const int px = static_cast<int>((x + 0.5 + du) * kCell);
+    const int py = static_cast<int>((W - (y + 0.5 + dv)) * kCell);
+    const uint8_t* p = im.pixel(px, py);
+    return std::vector<int>{p[0], p[1], p[2]};
+  };
+  const std::vector<CraftCell> cells = env.cells();
+  std::vector<CraftCar> cars = {env.car(0), env.car(1)};
+  // Heights: the block at (1,0) moved to (0,0), the one at (1,2) stacked on (2,1)'s; (2,2) bare.
+  const CraftCell block = cells[env.CellIndex(1, 0, 1)];
+  ASSERT_EQ(block.type, CraftObject::kBlock);
+  std::vector<CraftCell> stacked = cells;
+  std::swap(stacked[env.CellIndex(1, 0, 1)], stacked[env.CellIndex(0, 0, 1)]);
+  std::swap(stacked[env.CellIndex(1, 2, 1)], stacked[env.CellIndex(2, 1, 2)]);
+  env.SetScene(stacked, cars);
+  const Image heights = render();
+  EXPECT_NE(pixel(heights, 0, 0), pixel(heights, 2, 2)) << "a block looks like the ground";
+  EXPECT_NE(pixel(heights, 0, 0), pixel(heights, 2, 1)) << "two levels look like one";
+
+  // Headings: car 0 drawn in each of its four yaws gives four different pictures of its cell,
+  // differing outside the car's disc (the heading bar), and the same elsewhere.
+  std::set<std::vector<int>> bars;
+  for (int yaw = 0; yaw < 4; ++yaw) {
+    cars[0].yaw = yaw;
+    env.SetScene(cells, cars);
+    const Image im = render();
+    std::vector<int> ring;
+    for (double a : {0.0, 1.5707963, 3.1415927, 4.712389}) {
+      const std::vector<int> p =
+          pixel(im, cars[0].x, cars[0].y, 0.38 * std::cos(a), 0.38 * std::sin(a));
+      ring.insert(ring.end(), p.begin(), p.end());
+    }
+    bars.insert(ring);
+    EXPECT_EQ(pixel(im, 2, 2), pixel(heights, 2, 2));
+  }
+  EXPECT_EQ(bars.size(), 4u) << "the heading does not show";
+
+  // A load: the block of (1,0), carried, shows at the car's centre.
+  cars[0].yaw = 0;
+  std::vector<CraftCell> lifted = cells;
+  lifted[env.CellIndex(1, 0, 1)] = CraftCell{};
+  env.SetScene(lifted, cars);
+  const std::vector<int> empty = pixel(render(), cars[0].x, cars[0].y);
+  cars[0].is_lift = true;
+  cars[0].lift_obj = block;
+  env.SetScene(lifted, cars);
+  EXPECT_NE(pixel(render(), cars[0].x, cars[0].y), empty) << "the load does not show";
 }
 
 TEST(CraftTest, MalformedBlueprintsNameTheFileAndLine) {
