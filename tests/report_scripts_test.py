@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The experiments' report scripts on hand-made run folders whose answers are known:
-scripts/experiments/craftenv_fraction.py (the "30% of the samples" reading).
+scripts/experiments/craftenv_fraction.py (the "30% of the samples" reading) and
+offline_table.py (results/offline's table).
 
 Usage: report_scripts_test.py SOURCE_DIR (run by ctest; /usr/bin/python3 with python3-numpy).
 """
@@ -83,6 +84,110 @@ class CraftenvFraction(unittest.TestCase):
         rc, _, err = run("craftenv_fraction.py", f"{self.root}/seer", f"{self.root}/pebble", 100)
         self.assertNotEqual(rc, 0)
         self.assertIn("evaluation steps differ", err)
+
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def offline_run(folder, method, scores, extra_config="", reward_model=None, updates=None,
+                values=None, cpu_s=(3600.0,)):
+    """An offline run folder: config.yaml, eval.csv (d4rl_score per evaluation), and the
+    optional files the table reads."""
+    write(f"{folder}/config.yaml", f"task: gym-hopper\nmethod: {method}\n{extra_config}")
+    write(f"{folder}/eval.csv", "step,true_episode_reward,d4rl_score,success_rate\n" +
+          "".join(f"{4000 * (i + 1)},0,{x},0\n" for i, x in enumerate(scores)))
+    if reward_model:
+        write(f"{folder}/reward_model.csv", "step,heldout_accuracy,reward_correlation\n" +
+              "".join(f"0,{a},{c}\n" for a, c in reward_model))
+    if updates:
+        write(f"{folder}/updates.csv", "step,heldout_accuracy\n" +
+              "".join(f"{s},{a}\n" for s, a in updates))
+    if values:
+        write(f"{folder}/values.csv", "step,q_theta_relative_bias,q_xi_relative_bias\n" +
+              "".join(f"{4000 * (i + 1)},{t},{x}\n" for i, (t, x) in enumerate(values)))
+    write(f"{folder}/cputime.csv", "cpu_s\n" + "".join(f"{c}\n" for c in cpu_s))
+
+
+class OfflineTable(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = f"{self.tmp.name}/out"
+        self.runs = f"{self.tmp.name}/runs"
+        self.noisy = f"{self.tmp.name}/runs-noisy"
+        os.makedirs(self.out)
+        ds = "hopper-medium-replay"
+        base = f"{self.runs}/{ds}/gym-hopper"
+        for k in (1, 2):
+            # Final score = the mean of the last 5 evaluations: seer 60 + k, pt 40.
+            offline_run(f"{base}/seer/seed{k}", "seer", [0, 0] + [60 + k] * 5,
+                        reward_model=[(0.5, 0.1), (0.9, 0.8)],
+                        values=[(9, 9), (9, 9)] + [(0.1 * k, -0.2)] * 5, cpu_s=(1800.0, 1800.0))
+            offline_run(f"{base}/pt/seed{k}", "pt", [40] * 7, "pt:\n  weighted_sum: false\n",
+                        reward_model=[(0.7, 0.5)], values=[(0.5, "nan")] * 7)
+            offline_run(f"{base}/ipl/seed{k}", "ipl", [50] * 7,
+                        updates=[(4000, 0.6), (8000, ""), (12000, 0.8)])
+        # An unfinished run is left out.
+        offline_run(f"{base}/seer/seed3", "seer", [99] * 3)
+        write(f"{self.out}/{ds}.csv", "task,method,n,mean,std\n"
+              "gym-hopper,seer,2,62.5,0.7\ngym-hopper,pt,2,40,0\ngym-hopper,ipl,2,50,0\n")
+        write(f"{self.out}/{ds}_pairs.csv",
+              "task,method_a,method_b,n_a,n_b,diff,ci_low,ci_high,verdict\n"
+              "gym-hopper,ipl,seer,2,2,-12.5,-13,-12,seer beats ipl\n"
+              "gym-hopper,ipl,pt,2,2,10,10,10,ipl beats pt\n")
+        # The noisy arm: seed 1 of seer and pt under the mistake teacher.
+        arm = f"{self.noisy}/{ds}-mistake/gym-hopper"
+        offline_run(f"{arm}/seer/seed1", "seer", [55] * 7, reward_model=[(0.8, 0.7)])
+        offline_run(f"{arm}/pt/seed1", "pt", [30] * 7, reward_model=[(0.6, 0.4)])
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def table(self):
+        rc, _, err = run("offline_table.py", self.out, self.runs, 28000, self.noisy)
+        self.assertEqual(rc, 0, err)
+        with open(f"{self.out}/table.md") as f:
+            return f.read()
+
+    def test_scores_verdicts_and_the_paper(self):
+        t = self.table()
+        self.assertIn("| hopper-medium-replay | — [paper 83.1 ± 15.8]", t)
+        self.assertIn("62.5 ± 0.7 (2) [paper 85.3 ± 5.1]", t)
+        # seer − ipl, oriented from the pair ipl − seer; pairs without seer are left out.
+        self.assertIn("| hopper-medium-replay | seer − ipl | 12.5 | [12.0, 13.0] | seer beats ipl |",
+                      t)
+        self.assertNotIn("ipl beats pt", t)
+        # The paper's "locomotion-v2 total" is the mean of its four rows (SEER 91.52); ours
+        # needs all four datasets.
+        self.assertIn("— (1 of 4 datasets) [paper 91.52]", t)
+        self.assertIn("`pt.weighted_sum=false`", t)
+
+    def test_the_papers_totals_are_the_means_of_its_rows(self):
+        # A check of the transcription: each printed total is the mean of its four rows.
+        sys.path.insert(0, SCRIPTS)
+        import offline_table
+        for i, total in enumerate(offline_table.PAPER_TOTAL):
+            rows = [offline_table.PAPER[ds][i][0] for ds in offline_table.DATASETS]
+            self.assertAlmostEqual(sum(rows) / len(rows), total, delta=0.011)
+
+    def test_reward_models_values_and_cpu(self):
+        t = self.table()
+        self.assertIn("| hopper-medium-replay | seer | 2 | 0.900 ± 0.000 | 0.800 ± 0.000 | "
+                      "1.00 ± 0.00 |", t)
+        # IPL: the last logged held-out accuracy in updates.csv, no correlation.
+        self.assertIn("| hopper-medium-replay | ipl | 2 | 0.800 ± 0.000 | — | 1.00 ± 0.00 |", t)
+        # Value accuracy: the last 5 evaluations of each run, then over seeds (0.1 and 0.2).
+        self.assertIn("| hopper-medium-replay | seer | 2 | 0.150 ± 0.071 | -0.200 ± 0.000 |", t)
+        self.assertIn("| hopper-medium-replay | pt | 2 | 0.500 ± 0.000 | — |", t)
+
+    def test_the_noisy_arm_beside_its_oracle_seed(self):
+        t = self.table()
+        self.assertIn("| hopper-medium-replay | mistake | seer | 55.0 | 61.0 | -6.0 | 0.800 | "
+                      "0.700 | 1.00 |", t)
+        self.assertIn("| hopper-medium-replay | mistake | pt | 30.0 | 40.0 | -10.0 | 0.600 | "
+                      "0.400 | 1.00 |", t)
 
 
 if __name__ == "__main__":

@@ -5,9 +5,11 @@
 #   - per dataset: the D4RL-normalised final score (mean d4rl_score of the last 5 evaluations,
 #     24k–40k) of every method with the bootstrap comparisons (seer report), the raw returns,
 #     the curves;
-#   - the noisy-label arm (runs-noisy/, seed 1): the same tables;
-#   - table.md: the paper's shape with its numbers beside ours, seer against each method, the
-#     reward models' held-out accuracy and r̂–r correlation, CPU hours (offline_table.py).
+#   - the noisy-label arm (runs-noisy/<dataset>-<teacher>/, seed 1): the same tables, one per
+#     (dataset, teacher);
+#   - table.md: the paper's shape with its numbers beside ours (and the mean over the datasets),
+#     seer against each method, the reward models' held-out accuracy and r̂–r correlation, value
+#     accuracy, CPU hours, the noisy arm beside the oracle labels (offline_table.py).
 # RUNS, OUT and FINISHED_AT override the folders and the budget (a test on small runs).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -28,8 +30,15 @@ for ds in hopper-medium-replay hopper-medium-expert walker2d-medium-replay walke
   try "$seer" report "$dir" --finished-at "$finished" --out "$out/${ds}_return.md"
   try "$seer" plot "$dir" --finished-at "$finished" --metric d4rl_score --out "$out/${ds}_curves.png"
 done
+# The noisy arm, one report per (dataset, teacher): the teachers' runs share a task and a method,
+# so one report over runs-noisy/ would pool them.
 if [ -d "$noisy" ]; then
-  try "$seer" report "$noisy" --finished-at "$finished" --metric d4rl_score --out "$out/noisy.md"
+  for arm in "$noisy"/*/; do
+    [ -d "$arm" ] || continue
+    name=$(basename "$arm")
+    try "$seer" report "$arm" --finished-at "$finished" --metric d4rl_score \
+      --out "$out/noisy_$name.md"
+  done
 fi
-/usr/bin/python3 scripts/experiments/offline_table.py "$out" "$runs" "$finished"
+/usr/bin/python3 scripts/experiments/offline_table.py "$out" "$runs" "$finished" "$noisy"
 echo "wrote the tables (*.md, table.md) and curves (*_curves.png) into $out"

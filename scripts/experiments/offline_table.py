@@ -3,11 +3,16 @@
 
 Reads what scripts/experiments/offline_summary.sh wrote with `seer report` (OUT/<dataset>.csv
 and OUT/<dataset>_pairs.csv, D4RL-normalised final scores) and each finished run's own files
-(reward_model.csv, cputime.csv), and writes OUT/table.md: per dataset and method the mean ± std
-over seeds beside the paper's number, the verdict of seer against every other method, the reward
-models' held-out accuracy and r̂–r correlation, and the CPU time per run.
+(eval.csv, config.yaml, reward_model.csv or IPL's updates.csv, values.csv, cputime.csv), and
+writes OUT/table.md: per dataset and method the mean ± std over seeds beside the paper's number
+(and the mean over the datasets beside the paper's "locomotion-v2 total"), PT's
+`pt.weighted_sum`, the verdict of seer against every other method, the reward models' held-out
+accuracy and r̂–r correlation, the value accuracy (Q_θ, and seer's Q_ξ, against the discounted
+Monte-Carlo return of the method's own reward), the CPU time per run, and the noisy-label arm
+(NOISY/<dataset>-<teacher>/, one seed: each method's score beside its oracle-label run of the
+same seed).
 
-Usage: offline_table.py OUT RUNS FINISHED_AT
+Usage: offline_table.py OUT RUNS FINISHED_AT [NOISY]
 """
 import csv
 import os
@@ -31,6 +36,9 @@ PAPER = {
                                (110.13, 0.21), (108.51, 0.6), (110.12, 0.24)],
 }
 
+# Its "locomotion-v2 total" row, as printed (the mean of the four rows above, rounded).
+PAPER_TOTAL = [84.37, 90.31, 62.43, 70.98, 83.72, 79.13, 91.52]
+
 
 def read_csv(path):
     if not os.path.exists(path):
@@ -51,12 +59,54 @@ def finished_runs(root, finished_at):
     return sorted(runs)
 
 
-def method_of(run):
+def config_value(run, dotted):
+    """A key of the run's resolved config.yaml (`a.b`: key b in the top-level block a)."""
+    parts = dotted.split(".")
+    block = None
     with open(os.path.join(run, "config.yaml")) as f:
         for line in f:
-            if line.startswith("method:"):
-                return line.split(":", 1)[1].strip().strip('"')
-    return "?"
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            key, _, value = line.strip().partition(":")
+            if not line.startswith(" "):
+                block = key
+                if len(parts) == 1 and key == parts[0]:
+                    return value.strip().strip('"')
+            elif len(parts) == 2 and block == parts[0] and key == parts[1]:
+                return value.strip().strip('"')
+    return None
+
+
+def method_of(run):
+    return config_value(run, "method") or "?"
+
+
+def final_of(rows, column, last=5):
+    """The mean of `column` over the last `last` rows that have a number in it (seer report's
+    final score); None when none has."""
+    xs = []
+    for r in reversed(rows):
+        v = r.get(column, "")
+        if v not in ("", "nan"):
+            xs.append(float(v))
+        if len(xs) == last:
+            break
+    return sum(xs) / len(xs) if xs else None
+
+
+def heldout_accuracy(run):
+    """The reward model's held-out accuracy and r̂–r correlation (reward_model.csv, the last
+    row); IPL has no reward model and logs its held-out accuracy in updates.csv."""
+    rm = read_csv(os.path.join(run, "reward_model.csv"))
+    if rm:
+        return float(rm[-1]["heldout_accuracy"]), float(rm[-1]["reward_correlation"])
+    acc = final_of(read_csv(os.path.join(run, "updates.csv")), "heldout_accuracy", last=1)
+    return acc, None
+
+
+def cpu_hours(run):
+    ct = read_csv(os.path.join(run, "cputime.csv"))
+    return sum(float(r["cpu_s"]) for r in ct) / 3600 if ct else None
 
 
 def mean_std(xs):
@@ -75,8 +125,45 @@ def fmt(ms, digits=1):
     return f"{m:.{digits}f}" if s != s else f"{m:.{digits}f} ± {s:.{digits}f}"
 
 
+def noisy_section(noisy_root, by_dataset, finished_at):
+    """The noisy-label arm: NOISY/<dataset>-<teacher>/ holds seed 1 of mr, pt and seer under that
+    teacher's labels; each is set beside the same method's oracle-label run of seed 1."""
+    lines = ["", "## The noisy-label arm (seed 1)", "",
+             "Labels from B-Pref's `mistake` teacher (ε = 0.1) or the oracle with a calibrated "
+             "share of equal labels (`equal`: PT's human files' shares), on the medium-replay "
+             "datasets; one seed (PLAN.md), so no confidence interval and no verdict: the "
+             "differences below are single runs. Final D4RL-normalised score (last 5 "
+             "evaluations); the oracle column is the main arm's seed 1; held-out accuracy is "
+             "against the teacher's own (noisy) held-out labels, the r̂–r correlation against "
+             "the true reward.", "",
+             "| dataset | teacher | method | score | oracle labels, seed 1 | difference | "
+             "held-out accuracy | r̂–r correlation | CPU hours |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+    for arm in sorted(os.listdir(noisy_root)):
+        ds, _, teacher = arm.rpartition("-")
+        if ds not in by_dataset:
+            continue
+        runs = finished_runs(os.path.join(noisy_root, arm), finished_at)
+        for m in METHODS:
+            for run in (r for r in runs if method_of(r) == m):
+                score = final_of(read_csv(os.path.join(run, "eval.csv")), "d4rl_score")
+                oracle = [final_of(read_csv(os.path.join(r, "eval.csv")), "d4rl_score")
+                          for r in by_dataset[ds].get(m, [])
+                          if os.path.basename(r) == os.path.basename(run)]
+                ref = oracle[0] if oracle else None
+                acc, cor = heldout_accuracy(run)
+                h = cpu_hours(run)
+                num = lambda x, d=1: "—" if x is None else f"{x:.{d}f}"
+                diff = None if score is None or ref is None else score - ref
+                lines.append(f"| {ds} | {teacher} | {m} | {num(score)} | {num(ref)} | "
+                             f"{'—' if diff is None else f'{diff:+.1f}'} | {num(acc, 3)} | "
+                             f"{num(cor, 3)} | {num(h, 2)} |")
+    return lines
+
+
 def main():
     out, runs_root, finished_at = sys.argv[1], sys.argv[2], float(sys.argv[3])
+    noisy_root = sys.argv[4] if len(sys.argv) > 4 else None
     lines = ["# The offline table: D4RL-normalised final scores", "",
              "Written by scripts/experiments/offline_table.py (through offline_summary.sh) from "
              "the `seer report` tables beside it and the finished runs' own files. A run's score "
@@ -86,6 +173,7 @@ def main():
              "| dataset | " + " | ".join(HEADERS[m] for m in METHODS) + " |",
              "|---|" + "---:|" * len(METHODS)]
     verdicts = []
+    means = {m: [] for m in METHODS}  # per method, its mean score on each dataset that has it
     for ds in DATASETS:
         groups = {r["method"]: r for r in read_csv(os.path.join(out, ds + ".csv"))}
         if not groups:
@@ -96,6 +184,8 @@ def main():
             r = groups.get(m)
             ours = "—" if r is None else (
                 f"{float(r['mean']):.1f} ± {float(r['std']):.1f} ({r['n']})")
+            if r is not None:
+                means[m].append(float(r["mean"]))
             cells.append(f"{ours} [paper {paper[0]:.1f} ± {paper[1]:.1f}]")
         lines.append(f"| {ds} | " + " | ".join(cells) + " |")
         for p in read_csv(os.path.join(out, ds + "_pairs.csv")):
@@ -112,6 +202,22 @@ def main():
             else:
                 ci = "—"
             verdicts.append(f"| {ds} | seer − {other} | {diff:.1f} | {ci} | {p['verdict']} |")
+    # The paper's "locomotion-v2 total" is the mean of its four rows.
+    cells = []
+    for i, m in enumerate(METHODS):
+        total = PAPER_TOTAL[i]
+        ours = (f"{sum(means[m]) / len(means[m]):.1f}" if len(means[m]) == len(DATASETS)
+                else f"— ({len(means[m])} of {len(DATASETS)} datasets)")
+        cells.append(f"{ours} [paper {total:.2f}]")
+    lines.append("| mean over the datasets | " + " | ".join(cells) + " |")
+    pt_settings = sorted({config_value(r, "pt.weighted_sum") or "?"
+                          for ds in DATASETS
+                          for r in finished_runs(os.path.join(runs_root, ds), finished_at)
+                          if method_of(r) == "pt"})
+    if pt_settings:
+        lines += ["", "PT's runs in this table: `pt.weighted_sum=" + ", ".join(pt_settings) +
+                  "` (false: the segment score is the mean of the per-step rewards, PT's README "
+                  "run; true: the preference attention's weighted sum, the paper's description)."]
     lines += ["", "## SEER against each method", "",
               "95% percentile bootstrap CI of the difference of the means over seeds "
               "(`seer report`'s rule, PLAN.md \"Protocol\").", "",
@@ -124,25 +230,58 @@ def main():
               "sessions). Mean ± std over seeds.", "",
               "| dataset | method | runs | held-out accuracy | r̂–r correlation | CPU hours |",
               "|---|---|---:|---:|---:|---:|"]
+    by_dataset = {}
     for ds in DATASETS:
         by = {}
         for run in finished_runs(os.path.join(runs_root, ds), finished_at):
             by.setdefault(method_of(run), []).append(run)
+        by_dataset[ds] = by
         for m in METHODS:
             rs = by.get(m, [])
             if not rs:
                 continue
             acc, cor, cpu = [], [], []
             for run in rs:
-                rm = read_csv(os.path.join(run, "reward_model.csv"))
-                if rm:
-                    acc.append(float(rm[-1]["heldout_accuracy"]))
-                    cor.append(float(rm[-1]["reward_correlation"]))
-                ct = read_csv(os.path.join(run, "cputime.csv"))
-                if ct:
-                    cpu.append(sum(float(r["cpu_s"]) for r in ct) / 3600)
+                a, c = heldout_accuracy(run)
+                if a is not None:
+                    acc.append(a)
+                if c is not None:
+                    cor.append(c)
+                h = cpu_hours(run)
+                if h is not None:
+                    cpu.append(h)
             lines.append(f"| {ds} | {m} | {len(rs)} | {fmt(mean_std(acc), 3)} | "
                          f"{fmt(mean_std(cor), 3)} | {fmt(mean_std(cpu), 2)} |")
+    lines += ["", "IPL has no reward model: its held-out accuracy is that of its implied "
+              "segment returns (updates.csv), and it has no r̂–r correlation."]
+
+    # Value accuracy (values.csv): (mean Q − mean MC return) / |mean MC return| on each
+    # evaluation's episodes, averaged over the last 5 evaluations, then over seeds.
+    lines += ["", "## Value accuracy", "",
+              "Relative bias of Q against the discounted Monte-Carlo return of the method's own "
+              "training reward (the dataset's reward transform applied; IPL's r = Q − γV(s′)) on "
+              "the evaluation episodes under the mean action (values.csv; the last 5 "
+              "evaluations, then mean ± std over seeds). 0 is exact, +0.1 overestimates by 10%. "
+              "For seer both its critic Q_θ and its conservative Q_ξ.", "",
+              "| dataset | method | runs | Q_θ relative bias | Q_ξ relative bias |",
+              "|---|---|---:|---:|---:|"]
+    for ds in DATASETS:
+        for m in METHODS:
+            rs = by_dataset[ds].get(m, [])
+            if not rs:
+                continue
+            qt, qx = [], []
+            for run in rs:
+                rows = read_csv(os.path.join(run, "values.csv"))
+                for col, xs in (("q_theta_relative_bias", qt), ("q_xi_relative_bias", qx)):
+                    v = final_of(rows, col)
+                    if v is not None:
+                        xs.append(v)
+            lines.append(f"| {ds} | {m} | {len(rs)} | {fmt(mean_std(qt), 3)} | "
+                         f"{fmt(mean_std(qx), 3) if qx else '—'} |")
+
+    if noisy_root and os.path.isdir(noisy_root):
+        lines += noisy_section(noisy_root, by_dataset, finished_at)
     tmp = os.path.join(out, "table.md.tmp")
     with open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
