@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The experiments' report scripts on hand-made run folders whose answers are known:
-scripts/experiments/craftenv_fraction.py (the "30% of the samples" reading) and
-offline_table.py (results/offline's table).
+scripts/experiments/craftenv_fraction.py (the "30% of the samples" reading),
+offline_table.py (results/offline's table) and baselines_table.py (results/baselines').
 
 Usage: report_scripts_test.py SOURCE_DIR (run by ctest; /usr/bin/python3 with python3-numpy).
 """
@@ -188,6 +188,70 @@ class OfflineTable(unittest.TestCase):
                       "0.700 | 1.00 |", t)
         self.assertIn("| hopper-medium-replay | mistake | pt | 30.0 | 40.0 | -10.0 | 0.600 | "
                       "0.400 | 1.00 |", t)
+
+
+def online_run(folder, returns, values=(), cpu_s=(), sessions=1):
+    """An online run folder: eval.csv every 10k steps to 100k, values.csv rows
+    (step, q_min, soft_mc_return), cputime.csv rows and a log.txt with `sessions` sessions."""
+    write(f"{folder}/eval.csv", "step,true_episode_reward\n" +
+          "".join(f"{10000 * (i + 1)},{r}\n" for i, r in enumerate(returns)))
+    write(f"{folder}/values.csv", "step,q_min,soft_mc_return\n" +
+          "".join(f"{a},{b},{c}\n" for a, b, c in values))
+    if cpu_s:
+        write(f"{folder}/cputime.csv", "started_utc,wall_s,cpu_s,exit,commit\n" +
+              "".join(f"t,0,{c},0,x\n" for c in cpu_s))
+    write(f"{folder}/log.txt", "".join(f"train task with m: steps 0..100000, seed 1\nstep 5\n"
+                                       for _ in range(sessions)))
+
+
+class BaselinesTable(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        root = self.tmp.name
+        self.out = f"{root}/out"
+        os.makedirs(self.out)
+        levels = {"dmc-cheetah-run": {"sac": 100, "pebble": 50, "seer": 80, "seer6": 1},
+                  "dmc-walker-walk": {"sac": 200, "pebble": 100, "seer": 100, "seer6": 2}}
+        lines = []
+        for task, by in levels.items():
+            for m, level in by.items():
+                for k in (1, 2):
+                    # Final score = the mean of the last 5 of 10 evaluations.
+                    online_run(f"{root}/{task}/{m}/seed{k}", [0] * 5 + [level + k - 1.5] * 5,
+                               values=[(10000, 99, 1), (20000, 11, 10), (30000, 11, 10)],
+                               cpu_s=(1800, 1800), sessions=2 if k == 1 else 3)
+                label = "seer (η = 6)" if m == "seer6" else m
+                lines.append(f"{task}\t{label}\t{root}/{task}/{m}")
+        # An unfinished run is left out.
+        online_run(f"{root}/dmc-cheetah-run/pebble/seed3", [1000] * 4)
+        self.groups = f"{root}/groups.tsv"
+        write(self.groups, "\n".join(lines) + "\n")
+        write(f"{self.out}/summary_dmc_pairs.csv",
+              "task,method_a,method_b,n_a,n_b,diff,ci_low,ci_high,verdict\n"
+              "dmc-cheetah-run,pebble,seer,2,2,-30,-31,-29,seer beats pebble\n"
+              "dmc-cheetah-run,pebble,sac,2,2,-50,-51,-49,sac beats pebble\n")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_tables(self):
+        rc, _, err = run("baselines_table.py", self.out, self.groups)
+        self.assertEqual(rc, 0, err)
+        with open(f"{self.out}/table.md") as f:
+            t = f.read()
+        self.assertIn("| dmc-cheetah-run | 100.0 ± 0.7 (2), 1.000 of sac | 50.0 ± 0.7 (2), 0.500 "
+                      "of sac | 80.0 ± 0.7 (2), 0.800 of sac | 1.0 ± 0.7 (2), 0.010 of sac |", t)
+        # The mean over the two tasks of the score over sac, beside the later version's.
+        self.assertIn("| mean over cheetah and walker, of sac | 1.000 | 0.500 [later version "
+                      "0.704] | 0.650 [later version 0.881] | 0.010 |", t)
+        # seer − pebble from the pair pebble − seer; pairs without seer are left out.
+        self.assertIn("| dmc-cheetah-run | pebble | 30.0 | [29.0, 31.0] | seer beats pebble |", t)
+        self.assertNotIn("sac beats pebble", t)
+        # Value bias: (22 − 20) / 20 over the evaluations from 20k.
+        self.assertIn("| dmc-cheetah-run | seer | 2 | +10.0% ± 0.0% | +7% |", t)
+        # CPU: 1 hour a run; seed 2's log has a third session without a row.
+        self.assertIn("| dmc-walker-walk | pebble | 2 | 1.00 ± 0.00 | 1 of 2 |", t)
+        self.assertIn("dmc-walker-walk/pebble/seed2: 2 of 3 sessions recorded, ≥ 1.00 CPU", t)
 
 
 if __name__ == "__main__":

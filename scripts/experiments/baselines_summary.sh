@@ -31,4 +31,24 @@ if [ -d "$runs/dmc-quadruped-walk" ]; then
     --normalize-by sac --out $out/summary_quadruped.md > /dev/null
   "$bin" plot "$runs/dmc-quadruped-walk" --finished-at 100000 --out $out/curves_quadruped.png > /dev/null
 fi
+# table.md (baselines_table.py): score over SAC and its mean beside the later version's Table 1,
+# the η = 6 seer runs labelled, seer against each method, value bias, CPU time per run.
+groups=$(mktemp)
+trap 'rm -f "$groups"' EXIT
+for task in dmc-cheetah-run dmc-walker-walk; do
+  for m in pebble surf mrn; do
+    [ -d "$runs/$task/$m" ] && printf '%s\t%s\t%s\n' "$task" "$m" "$runs/$task/$m"
+  done
+  lu=results/learning-unchanged/runs/$task/pebble
+  [ "$task" = dmc-cheetah-run ] && [ -d "$lu" ] && printf '%s\tpebble\t%s\n' "$task" "$lu"
+  printf '%s\tsac\t%s\n' "$task" "results/dmc/runs/$task/sac"
+  printf '%s\tseer\t%s\n' "$task" "results/dmc/eta/eta0.1/$task/seer"
+  printf '%s\tseer (η = 6)\t%s\n' "$task" "results/dmc/runs/$task/seer"
+done > "$groups"
+if [ -d "$runs/dmc-quadruped-walk" ]; then
+  for d in "$runs"/dmc-quadruped-walk/*/; do
+    printf 'dmc-quadruped-walk\t%s\t%s\n' "$(basename "$d")" "${d%/}"
+  done >> "$groups"
+fi
+/usr/bin/python3 scripts/experiments/baselines_table.py "$out" "$groups"
 echo "wrote the tables and plots under $out/"
