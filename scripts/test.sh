@@ -22,6 +22,16 @@ case "$mode" in
     ctest -N -R '^label_(browser|trainer_browser)_test$' | grep -q '^Total Tests: 2$' ||
       { echo "test.sh: the browser tests are not registered (no node at configure time?)" >&2; exit 1; }
     ctest --output-on-failure -j "$(nproc)" --timeout 900
+    # A test that skips for want of something setup.sh installs (numpy for the PT converter,
+    # gnuplot, script) passes without testing anything: only the kill campaign's inner test may
+    # skip here (human_kill_campaign_test runs it).
+    skipped=$(grep -hoE '^\[  SKIPPED \] [A-Za-z0-9_/]+\.[A-Za-z0-9_/]+' Testing/Temporary/LastTest.log |
+      grep -v 'HumanTrainer[.]KillCampaignRunHoldsExactlyTheStoresLabels$' | sort -u || true)
+    if [ -n "$skipped" ]; then
+      echo "test.sh: these tests were skipped, so the suite did not test them:" >&2
+      echo "$skipped" >&2
+      exit 1
+    fi
     ;;
   --sanitize|--sanitize-subset)
     cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEER_SANITIZE=ON \

@@ -87,6 +87,14 @@ method_args() {  # METHOD LABELS
   esac
 }
 
+# The second normalisation (own_score): the mean return of the SAC expert that made the task's
+# datasets, the last save's row of its committed actors/returns.csv.
+expert_return() {
+  local f=$data/artefacts/$1/actors/returns.csv
+  [ -f "$f" ] && awk -F, 'NR > 1 { r = $2 } END { if (r != "") print "score.expert_return=" r }' "$f"
+  return 0
+}
+
 jobs=()
 add() {  # ROOT NAME TASK METHOD SEED LABELS
   local root=$1 name=$2 task=$3 method=$4 seed=$5 labels=$6
@@ -94,7 +102,7 @@ add() {  # ROOT NAME TASK METHOD SEED LABELS
   # (No value may hold a space: the job line is split on them. No trailing blank either: xargs
   # would continue the line onto the next.)
   local line="$root $task $method $seed preset=$name dataset=$data/$name-seer.hdf5 \
-train.eval_every=4000 $(method_args "$method" "$labels")"
+train.eval_every=4000 $(expert_return "$task") $(method_args "$method" "$labels")"
   jobs+=("${line% }")
 }
 

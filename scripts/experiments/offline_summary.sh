@@ -28,6 +28,8 @@ for ds in hopper-medium-replay hopper-medium-expert walker2d-medium-replay walke
   [ -d "$dir" ] || continue
   try "$seer" report "$dir" --finished-at "$finished" --metric d4rl_score --out "$out/$ds.md"
   try "$seer" report "$dir" --finished-at "$finished" --out "$out/${ds}_return.md"
+  # The second normalisation, by seer's own uniform random policy and SAC expert.
+  try "$seer" report "$dir" --finished-at "$finished" --metric own_score --out "$out/${ds}_own.md"
   try "$seer" plot "$dir" --finished-at "$finished" --metric d4rl_score --out "$out/${ds}_curves.png"
 done
 # The noisy arm, one report per (dataset, teacher): the teachers' runs share a task and a method,

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -188,8 +189,35 @@ TEST_F(DatasetMake, EveryKindOnATinyRun) {
     }
   }
   EXPECT_EQ(matched, 3);  // steps 1000, 2000, 3000 (no evaluation at step 0)
+  // The online run's evaluations carry D4RL's score beside the return (hopper: gym's random
+  // -20.272305 and expert 3234.3).
+  ASSERT_GE(evals.Column("d4rl_score"), 0);
+  for (const auto& er : evals.rows) {
+    EXPECT_NEAR(er[evals.Column("d4rl_score")],
+                100 * (er[evals.Column("true_episode_reward")] + 20.272305) / 3254.572305, 1e-9);
+  }
   const int64_t medium_step = medium.FindMetadata("iteration")->ints[0];
   EXPECT_GT(medium_step, 0);
+  // The medium rule: the first save after step 0 whose mean return reaches a third of the
+  // expert's (the final save's).
+  double final_return = NAN;
+  for (const auto& row : returns.rows) {
+    if (row[returns.Column("step")] == 3000) final_return = row[returns.Column("mean_return")];
+  }
+  ASSERT_TRUE(std::isfinite(final_return));
+  for (const auto& row : returns.rows) {
+    const double step = row[returns.Column("step")], r = row[returns.Column("mean_return")];
+    if (step == 0) continue;
+    if (step < medium_step) EXPECT_LT(r, final_return / 3) << "an earlier save qualifies: " << step;
+    if (step == medium_step) EXPECT_GE(r, final_return / 3);
+  }
+  // Rollouts record the simulator state and the sampled actions' log-probabilities.
+  ASSERT_EQ(medium.qpos.size(), 300u * 6);
+  ASSERT_EQ(medium.qvel.size(), 300u * 6);
+  ASSERT_EQ(medium.action_log_probs.size(), 300u);
+  for (int64_t i : {0, 1, 150}) {
+    EXPECT_FLOAT_EQ(medium.qpos[i * 6 + 1], medium.observations[i * 11]) << i;  // qpos[1:]
+  }
 
   // medium-expert = medium ‖ expert with the same seed.
   const D4rlDataset ex = Make("expert", 300, 5, "expert3.hdf5");
@@ -200,10 +228,17 @@ TEST_F(DatasetMake, EveryKindOnATinyRun) {
   EXPECT_EQ(Structure((root_ / "medium_expert.hdf5").string()),
             Structure(SourceDir() + "/src/seer/data/testdata/hopper_tiny.hdf5"));
 
-  // random: the step-0 actor sampling.
+  // random: the step-0 actor sampling, not uniform actions: a uniform policy on [-1, 1]^3 has
+  // the one log-density -3 log 2 everywhere; the untrained tanh-Gaussian's varies.
   const D4rlDataset random = Make("random", 200, 6, "random.hdf5");
   EXPECT_EQ(random.rows, 200);
   EXPECT_TRUE(random.metadata.empty());
+  ASSERT_EQ(random.action_log_probs.size(), 200u);
+  ASSERT_EQ(random.qpos.size(), 200u * 6);
+  const auto [lp_min, lp_max] =
+      std::minmax_element(random.action_log_probs.begin(), random.action_log_probs.end());
+  for (float lp : random.action_log_probs) ASSERT_TRUE(std::isfinite(lp));
+  EXPECT_GT(*lp_max - *lp_min, 0.1f) << "every action has the same log-probability";
 
   // medium-replay: every training transition up to the medium step, float64; its episodes
   // are train.csv's (lengths and true returns), then the unfinished one with a timeout.
@@ -237,6 +272,62 @@ TEST_F(DatasetMake, EveryKindOnATinyRun) {
   lo.segment = 10;
   const OfflineLabels labels = MakeScriptedLabels(mr, view, "medium_replay.hdf5", lo);
   EXPECT_EQ(labels.stats.oracle_agreement(), 1.0);
+}
+
+// A fresh checkout has only the committed artefacts (results/offline/data/artefacts/<task>/):
+// config.yaml, eval.csv, actors/returns.csv and the saves at step 0, at the medium step and at
+// the end. From them make rebuilds every kind without training, the same bytes as from the
+// whole run, and refuses a medium save that its deterministic rerun does not reproduce.
+TEST_F(DatasetMake, RebuildsFromTheCommittedArtefacts) {
+  const D4rlDataset medium = Make("medium", 300, 5, "whole_medium.hdf5");
+  const D4rlDataset expert = Make("expert", 300, 5, "whole_expert.hdf5");
+  const D4rlDataset random = Make("random", 100, 6, "whole_random.hdf5");
+  const D4rlDataset replay = Make("medium-replay", 1, 0, "whole_mr.hdf5");
+  const int64_t medium_step = medium.FindMetadata("iteration")->ints[0];
+
+  const fs::path art = root_ / "artefacts";
+  fs::remove_all(art);
+  fs::create_directories(art / "actors");
+  for (const char* f : {"config.yaml", "eval.csv", "actors/returns.csv"}) {
+    fs::copy_file(fs::path(run_) / f, art / f);
+  }
+  for (int64_t s : {int64_t{0}, medium_step, int64_t{3000}}) {
+    const std::string name = "actors/step_" + std::to_string(s) + ".ckpt";
+    fs::copy_file(fs::path(run_) / name, art / name);
+  }
+  MakeOptions m;
+  m.run = art.string();
+  m.task = "gym-hopper";
+  m.eval_episodes = 2;
+  auto make = [&](const std::string& kind, int64_t rows, uint64_t seed) {
+    m.kind = kind;
+    m.rows = rows;
+    m.seed = seed;
+    m.out = (root_ / ("art_" + kind + ".hdf5")).string();
+    return DatasetChecksum(MakeDataset(m, [](const std::string&) {}));
+  };
+  EXPECT_EQ(make("medium", 300, 5), DatasetChecksum(medium));
+  EXPECT_EQ(make("expert", 300, 5), DatasetChecksum(expert));
+  EXPECT_EQ(make("random", 100, 6), DatasetChecksum(random));
+  EXPECT_FALSE(fs::exists(art / "checkpoints")) << "make trained the artefacts' run";
+  // medium-replay: the rerun to the medium step, checked against the committed save.
+  EXPECT_EQ(make("medium-replay", 1, 0), DatasetChecksum(replay));
+  EXPECT_TRUE(fs::exists(art / "rerun"));
+
+  // A committed medium save that the rerun does not reproduce is refused, naming both files.
+  fs::remove_all(art / "rerun");
+  const std::string save =
+      (art / ("actors/step_" + std::to_string(medium_step) + ".ckpt")).string();
+  fs::copy_file(art / "actors/step_0.ckpt", save, fs::copy_options::overwrite_existing);
+  m.kind = "medium-replay";
+  m.out = (root_ / "art_bad.hdf5").string();
+  try {
+    MakeDataset(m, [](const std::string&) {});
+    FAIL() << "a medium save that the rerun does not reproduce was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("differs from " + save), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(m.out)) << "a refused dataset was written";
 }
 
 TEST(DatasetMakeArguments, BadArguments) {

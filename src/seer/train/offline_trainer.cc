@@ -52,14 +52,6 @@ Rng OfflineEvalRng(int64_t seed, int64_t step) {
   return Rng(static_cast<uint64_t>(seed)).Derive("eval@" + std::to_string(step));
 }
 
-// D4RL's normalised score where the task has D4RL's references (gym-MuJoCo), else NaN.
-double D4rlScore(const std::string& task, double episode_return) {
-  for (const GymMujocoTask& g : GymMujocoTasks()) {
-    if (g.name == task) return D4rlNormalizedScore(g, episode_return);
-  }
-  return NAN;
-}
-
 OfflinePreprocessing Preprocessing(const OfflineDataConfig& d) {
   OfflinePreprocessing p;
   p.normalize_reward = d.normalize_reward;
@@ -450,7 +442,7 @@ void BuildLearner(const OfflineConfig& config, StepLayout* layout, std::unique_p
 OfflineEval EvaluatePolicy(Env& env, Agent& agent, const std::string& task, int episodes, Rng& rng,
                            EvalTrace* trace = nullptr) {
   const EvalResult r = Evaluate(env, agent, episodes, rng, trace);
-  return OfflineEval{r.mean_return, r.success_rate, D4rlScore(task, r.mean_return)};
+  return OfflineEval{r.mean_return, r.success_rate, D4rlNormalizedScore(task, r.mean_return)};
 }
 
 // The uniform random policy on the run's held-out episodes (random_baseline.csv's return and

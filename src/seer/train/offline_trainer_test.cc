@@ -483,6 +483,32 @@ TEST(OfflineTrainer, MrBadInputNamesTheKeyAndWritesNothing) {
     EXPECT_NE(e.find("config key 'reward.queries'"), std::string::npos) << m << ": " << e;
     EXPECT_NE(e.find("holds 20"), std::string::npos) << m << ": " << e;
   }
+  // A pair whose segment runs past the data, or crosses a trajectory end: the file is
+  // well-formed (seer's writer, its own checksum), the dataset refuses it.
+  {
+    const data::D4rlDataset d = data::ReadD4rl(a);
+    const data::TransitionStore view = data::QLearningView(d);
+    data::OfflineLabels l = data::ParseLabels(labels_a);
+    const int64_t past = view.size - 3;
+    int64_t crossing = -1;
+    for (int64_t s = 0; s + 10 <= view.size && crossing < 0; ++s) {
+      if (!data::CheckSegment(view, s, 10).empty()) crossing = s;
+    }
+    ASSERT_GE(crossing, 0);
+    for (const int64_t bad : {past, crossing}) {
+      SCOPED_TRACE("segment start " + std::to_string(bad));
+      l.pairs[7].start_2 = bad;
+      const std::string path = (root / ("bad_" + std::to_string(bad) + ".labels")).string();
+      data::WriteLabels(path, l);
+      for (const char* m : {"mr", "seer", "ipl"}) {
+        e = ErrorOf(With(base, {std::string("method=") + m, "dataset=" + a, "labels=" + path,
+                                "ipl.feedback_steps=10"}));
+        EXPECT_NE(e.find("'labels'"), std::string::npos) << m << ": " << e;
+        EXPECT_NE(e.find(path), std::string::npos) << m << ": " << e;
+        EXPECT_NE(e.find(std::to_string(bad)), std::string::npos) << m << ": " << e;
+      }
+    }
+  }
   // The labels fit their own dataset.
   EXPECT_EQ(ErrorOf(With(base, {"method=mr", "dataset=" + a, "labels=" + labels_a})), "");
   EXPECT_FALSE(fs::exists(root / "runs"));

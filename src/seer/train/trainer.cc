@@ -13,6 +13,7 @@
 #include "seer/core/error.h"
 #include "seer/core/fs.h"
 #include "seer/core/progress.h"
+#include "seer/envs/mujoco/gym_mujoco.h"
 #include "seer/envs/registry.h"
 #include "seer/human/human_teacher.h"
 #include "seer/pref/preference_loss.h"
@@ -396,6 +397,8 @@ void Trainer::OpenMetrics(std::optional<int64_t> keep_through_step) {
   std::vector<std::string> eval_columns = kEvalColumns;
   const std::string& predicate = env_->spec().predicate;
   if (!predicate.empty()) eval_columns.push_back(predicate + "_fraction");
+  // gym-MuJoCo tasks: D4RL's normalised score beside the raw return.
+  if (HasD4rlScore(config_.task)) eval_columns.push_back("d4rl_score");
   eval_csv_.Open(run_dir_.File("eval.csv"), eval_columns, keep_through_step);
   if (config_.pref.enabled) {
     feedback_csv_.Open(run_dir_.File("feedback.csv"), kFeedbackColumns, keep_through_step);
@@ -1018,11 +1021,18 @@ void Trainer::EvaluateNow() {
                              static_cast<double>(parts_->labeled_feedback)};
   const std::string& predicate = eval_env_->spec().predicate;
   if (!predicate.empty()) row.push_back(r.predicate_fraction);
+  const bool d4rl = HasD4rlScore(config_.task);
+  if (d4rl) row.push_back(D4rlNormalizedScore(config_.task, r.mean_return));
   eval_csv_.Write(row);
   char buf[200];
   std::snprintf(buf, sizeof(buf), "eval step %ld: return %.3f, success %.2f (%d held-out episodes)",
                 step_, r.mean_return, r.success_rate, config_.train.eval_episodes);
   std::string line = buf;
+  if (d4rl) {
+    std::snprintf(buf, sizeof(buf), ", D4RL score %.2f",
+                  D4rlNormalizedScore(config_.task, r.mean_return));
+    line += buf;
+  }
   if (!predicate.empty()) {
     std::snprintf(buf, sizeof(buf), ", %s %.3f of the steps", predicate.c_str(),
                   r.predicate_fraction);

@@ -79,6 +79,20 @@ double D4rlNormalizedScore(const GymMujocoTask& task, double episode_return) {
   return 100.0 * (episode_return - task.d4rl_ref_min) / (task.d4rl_ref_max - task.d4rl_ref_min);
 }
 
+double D4rlNormalizedScore(std::string_view task, double episode_return) {
+  for (const GymMujocoTask& g : GymMujocoTasks()) {
+    if (g.name == task) return D4rlNormalizedScore(g, episode_return);
+  }
+  return NAN;
+}
+
+bool HasD4rlScore(std::string_view task) {
+  for (const GymMujocoTask& g : GymMujocoTasks()) {
+    if (g.name == task) return true;
+  }
+  return false;
+}
+
 // ---- Construction -----------------------------------------------------------------------------
 
 std::unique_ptr<GymMujocoEnv> GymMujocoEnv::Make(const GymMujocoTask& task) {

@@ -60,6 +60,10 @@ const GymMujocoTask& GymMujocoTaskByName(std::string_view name);
 
 // D4RL's normalised score, 100 · (return − ref_min) / (ref_max − ref_min).
 double D4rlNormalizedScore(const GymMujocoTask& task, double episode_return);
+// The same for a task name: NaN where the task has no D4RL references (not a gym-MuJoCo task).
+double D4rlNormalizedScore(std::string_view task, double episode_return);
+// Whether the task has D4RL's references (a gym-MuJoCo task).
+bool HasD4rlScore(std::string_view task);
 
 // The episode machinery, rendering and State / Restore come from MujocoEnv (mujoco_env.h).
 class GymMujocoEnv : public MujocoEnv {

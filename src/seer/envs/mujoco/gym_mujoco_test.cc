@@ -303,6 +303,11 @@ TEST(GymMujocoTest, D4rlNormalisedScoreUsesD4rlsReferenceReturns) {
   EXPECT_NEAR(D4rlNormalizedScore(walker, 4592.3), 100.0, 1e-12);
   EXPECT_NEAR(D4rlNormalizedScore(walker, 1000.0), 100.0 * (1000.0 - 1.629008) / 4590.670992,
               1e-9);
+  // By name: the gym tasks have it, the others do not.
+  EXPECT_NEAR(D4rlNormalizedScore("gym-hopper", 3234.3), 100.0, 1e-12);
+  EXPECT_TRUE(HasD4rlScore("gym-walker2d"));
+  EXPECT_FALSE(HasD4rlScore("dmc-cheetah-run"));
+  EXPECT_TRUE(std::isnan(D4rlNormalizedScore("dmc-cheetah-run", 100.0)));
 }
 
 TEST(GymMujocoTest, RegisteredAndRecordable) {
