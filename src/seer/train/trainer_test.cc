@@ -481,23 +481,34 @@ TEST(Trainer, MrnWithZeroOuterWeightIsPebble) {
 
 // SURF and MRN with an oracle teacher drive the point mass to its goal with at most 100 labels;
 // with each session's labels shuffled they do not.
-void ExpectSolvesPointMass(const std::string& method) {
+// Learns the point mass with oracle labels at every seed, and fails with shuffled labels: the
+// target reached in at most half the final evaluation's episodes, on average over the seeds.
+void ExpectSolvesPointMass(const std::string& method, const std::vector<int>& seeds) {
   const auto root = Root("pointmass_" + method);
-  NewRun(root, "oracle", PointMass(method, {"pref.shuffle_labels=false"}))->Run();
-  NewRun(root, "shuffled", PointMass(method, {"pref.shuffle_labels=true"}))->Run();
-  const fs::path base = root / "debug-pointmass" / method;
-  const CsvTable good = ReadCsv((base / "oracle/eval.csv").string());
-  const CsvTable bad = ReadCsv((base / "shuffled/eval.csv").string());
-  const int sr = good.Column("success_rate"), fb = good.Column("labeled_feedback");
-  std::printf("pointmass %s: oracle success %.2f, shuffled success %.2f\n", method.c_str(),
-              good.rows.back()[sr], bad.rows.back()[sr]);
-  EXPECT_LE(good.rows.back()[fb], 100);
-  EXPECT_EQ(good.rows.back()[sr], 1.0);
-  EXPECT_LT(bad.rows.back()[sr], 1.0);
+  double shuffled = 0;
+  for (int seed : seeds) {
+    const std::string s = "seed=" + std::to_string(seed), tag = "_s" + std::to_string(seed);
+    NewRun(root, "oracle" + tag, PointMass(method, {"pref.shuffle_labels=false", s}))->Run();
+    NewRun(root, "shuffled" + tag, PointMass(method, {"pref.shuffle_labels=true", s}))->Run();
+    const fs::path base = root / "debug-pointmass" / method;
+    const CsvTable good = ReadCsv((base / ("oracle" + tag) / "eval.csv").string());
+    const CsvTable bad = ReadCsv((base / ("shuffled" + tag) / "eval.csv").string());
+    const int sr = good.Column("success_rate"), fb = good.Column("labeled_feedback");
+    std::printf("pointmass %s seed %d: oracle success %.2f, shuffled success %.2f\n",
+                method.c_str(), seed, good.rows.back()[sr], bad.rows.back()[sr]);
+    EXPECT_LE(good.rows.back()[fb], 100);
+    EXPECT_EQ(good.rows.back()[sr], 1.0) << "seed " << seed;
+    shuffled += bad.rows.back()[sr] / static_cast<double>(seeds.size());
+  }
+  EXPECT_LE(shuffled, 0.5);
 }
 
-TEST(Trainer, SurfSolvesPointMassWithOracleLabels) { ExpectSolvesPointMass("surf"); }
-TEST(Trainer, MrnSolvesPointMassWithOracleLabels) { ExpectSolvesPointMass("mrn"); }
+// SURF over three seeds: its pseudo-labels amplify whatever direction the reward model takes,
+// so with shuffled labels r̂ ends up for or against the true reward by chance (held-out
+// accuracy 0.18–0.80 over seeds 1–6), and at seed 5 the shuffled run reached the target in 4 of
+// 5 episodes (docs/algorithms/surf.md). One seed would test that draw, not the method.
+TEST(Trainer, SurfSolvesPointMassWithOracleLabels) { ExpectSolvesPointMass("surf", {4, 5, 6}); }
+TEST(Trainer, MrnSolvesPointMassWithOracleLabels) { ExpectSolvesPointMass("mrn", {5}); }
 
 void ExpectResumeEqualsUninterrupted(const std::string& method) {
   const auto root = Root("resume_" + method);
@@ -540,6 +551,60 @@ TEST(Trainer, DiscreteMrnWithZeroOuterWeightIsPebble) {
   const CsvTable u = ReadCsv((b / "updates.csv").string());
   ASSERT_GE(u.Column("mrn_meta_loss"), 0);
   EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("mrn_meta_loss")]));
+}
+
+// SURF on the discrete backbone (SAC-discrete, Sokoban rooms): with λ_u = 0 and no crop it is
+// pebble bit for bit, and a run cut mid-way resumes to the same files.
+const std::vector<std::string> kDiscreteSurf = {"train.steps=1600",     "train.seed_steps=200",
+                                                "pref.budget=40",       "pref.feedback_every=400",
+                                                "pref.reward_epochs=5", "train.eval_every=800"};
+
+TEST(Trainer, DiscreteSurfWithoutUnlabeledLossOrCropIsPebble) {
+  const auto root = Root("surf_discrete_is_pebble");
+  auto pebble = kDiscreteSurf, surf = kDiscreteSurf;
+  pebble.push_back("method=pebble");
+  for (const char* k : {"method=surf", "surf.lambda_u=0", "surf.window=0", "surf.crop=0",
+                        "surf.fixed_iterations=false"}) {
+    surf.push_back(k);
+  }
+  NewRun(root, "pebble", pebble)->Run();
+  NewRun(root, "surf", surf)->Run();
+  const fs::path a = root / "sokoban-push-5x5-1/pebble/pebble";
+  const fs::path b = root / "sokoban-push-5x5-1/surf/surf";
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
+    EXPECT_EQ(Read(a / f), Read(b / f)) << f;
+  }
+  ExpectSameColumns(a / "updates.csv", b / "updates.csv");
+  const CsvTable u = ReadCsv((b / "updates.csv").string());
+  ASSERT_GE(u.Column("surf_pseudo_accept"), 0);
+  EXPECT_TRUE(std::isfinite(u.rows.back()[u.Column("surf_pseudo_accept")]));
+}
+
+TEST(Trainer, DiscreteSurfResumeEqualsUninterrupted) {
+  const auto root = Root("surf_discrete_resume");
+  auto cfg = kDiscreteSurf;
+  cfg.push_back("method=surf");
+  NewRun(root, "full", cfg)->Run();
+  {
+    auto t = NewRun(root, "cut", cfg);
+    t->set_stop_at_step(1001);  // after two sessions, before the third
+    ASSERT_EQ(t->Run(), Trainer::Outcome::kInterrupted);
+  }
+  const fs::path base = root / "sokoban-push-5x5-1/surf";
+  auto r = Trainer::Resume(RunDir::Open((base / "cut").string()), std::nullopt);
+  ASSERT_EQ(r->Run(), Trainer::Outcome::kFinished);
+  for (const char* f : {"train.csv", "eval.csv", "feedback.csv", "updates.csv"}) {
+    EXPECT_EQ(Read(base / "full" / f), Read(base / "cut" / f)) << f;
+  }
+  // SURF's own statistics were written: pseudo-labels were drawn from its unlabelled pairs.
+  const CsvTable u = ReadCsv((base / "full/updates.csv").string());
+  double pairs = 0;
+  for (const auto& row : u.rows) {
+    if (std::isfinite(row[u.Column("surf_unlabeled_pairs")])) {
+      pairs = std::max(pairs, row[u.Column("surf_unlabeled_pairs")]);
+    }
+  }
+  EXPECT_GT(pairs, 0);
 }
 
 TEST(Trainer, MrnNeedsSac) {
