@@ -77,12 +77,17 @@ labels() {
 }
 
 # The per-method settings (PLAN.md, "Methods").
-method_args() {  # METHOD LABELS
+method_args() {  # METHOD LABELS DATASET
   case "$1" in
     iql | td3bc) ;;
     mr | ipl) echo "labels=$2" ;;
     lstm) echo "labels=$2 lstm.epochs=100 lstm.patience=10" ;;
-    pt) echo "labels=$2 pt.epochs=10 pt.patience=5" ;;
+    # PLAN change 4: minibatches of 16 pairs and 4500 pair-passes a model (10 epochs of 450
+    # training pairs, 50 of medium-expert's 90, there without early stopping).
+    pt) case "$3" in
+          *-medium-expert) echo "labels=$2 pt.batch=16 pt.epochs=50 pt.patience=50" ;;
+          *) echo "labels=$2 pt.batch=16 pt.epochs=10 pt.patience=5" ;;
+        esac ;;
     seer) echo "labels=$2 $seer_args" ;;
   esac
 }
@@ -102,7 +107,7 @@ add() {  # ROOT NAME TASK METHOD SEED LABELS
   # (No value may hold a space: the job line is split on them. No trailing blank either: xargs
   # would continue the line onto the next.)
   local line="$root $task $method $seed preset=$name dataset=$data/$name-seer.hdf5 \
-train.eval_every=4000 $(expert_return "$task") $(method_args "$method" "$labels")"
+train.eval_every=4000 $(expert_return "$task") $(method_args "$method" "$labels" "$name")"
   jobs+=("${line% }")
 }
 
