@@ -530,59 +530,52 @@ void ExpectResumeEqualsUninterrupted(const std::string& method) {
 TEST(Trainer, SurfResumeEqualsUninterrupted) { ExpectResumeEqualsUninterrupted("surf"); }
 TEST(Trainer, MrnResumeEqualsUninterrupted) { ExpectResumeEqualsUninterrupted("mrn"); }
 
-TEST(Trainer, DiscreteMrnWithZeroOuterWeightIsPebble) {
-  // SAC-discrete on Sokoban rooms (the conv QNetwork): the discrete virtual critic runs every
-  // 200 env steps while the budget lasts, and with outer weight 0 changes nothing.
-  const auto root = Root("mrn_discrete_is_pebble");
-  const std::vector<std::string> common = {"train.steps=1600", "train.seed_steps=200",
-                                           "pref.budget=40", "pref.feedback_every=400",
-                                           "pref.reward_epochs=5", "train.eval_every=800"};
-  auto pebble = common, mrn = common;
+// A small SAC-discrete run on Sokoban rooms (the conv QNetwork), a session every 400 steps.
+const std::vector<std::string> kDiscreteSmall = {"train.steps=1600",     "train.seed_steps=200",
+                                                 "pref.budget=40",       "pref.feedback_every=400",
+                                                 "pref.reward_epochs=5", "train.eval_every=800"};
+
+// `method` with its own term switched off (`off`) runs pebble bit for bit: train/eval/feedback
+// CSVs byte for byte, every pebble column of updates.csv, and its own statistic `column` written.
+void ExpectDiscreteIsPebble(const std::string& method, const std::vector<std::string>& off,
+                            const std::string& column) {
+  const auto root = Root(method + "_discrete_is_pebble");
+  auto pebble = kDiscreteSmall, other = kDiscreteSmall;
   pebble.push_back("method=pebble");
-  for (const char* k : {"method=mrn", "mrn.meta_steps=200", "mrn.outer_weight=0"}) mrn.push_back(k);
+  other.push_back("method=" + method);
+  other.insert(other.end(), off.begin(), off.end());
   NewRun(root, "pebble", pebble)->Run();
-  NewRun(root, "mrn", mrn)->Run();
+  NewRun(root, method, other)->Run();
   const fs::path a = root / "sokoban-push-5x5-1/pebble/pebble";
-  const fs::path b = root / "sokoban-push-5x5-1/mrn/mrn";
+  const fs::path b = root / "sokoban-push-5x5-1" / method / method;
   for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
     EXPECT_EQ(Read(a / f), Read(b / f)) << f;
   }
   ExpectSameColumns(a / "updates.csv", b / "updates.csv");
   const CsvTable u = ReadCsv((b / "updates.csv").string());
-  ASSERT_GE(u.Column("mrn_meta_loss"), 0);
-  EXPECT_TRUE(std::isfinite(u.rows[0][u.Column("mrn_meta_loss")]));
+  ASSERT_GE(u.Column(column), 0) << column;
+  bool written = false;
+  for (const auto& row : u.rows) written = written || std::isfinite(row[u.Column(column)]);
+  EXPECT_TRUE(written) << column;
 }
 
-// SURF on the discrete backbone (SAC-discrete, Sokoban rooms): with λ_u = 0 and no crop it is
-// pebble bit for bit, and a run cut mid-way resumes to the same files.
-const std::vector<std::string> kDiscreteSurf = {"train.steps=1600",     "train.seed_steps=200",
-                                                "pref.budget=40",       "pref.feedback_every=400",
-                                                "pref.reward_epochs=5", "train.eval_every=800"};
+// The discrete virtual critic runs every 200 env steps while the budget lasts, and with outer
+// weight 0 changes nothing.
+TEST(Trainer, DiscreteMrnWithZeroOuterWeightIsPebble) {
+  ExpectDiscreteIsPebble("mrn", {"mrn.meta_steps=200", "mrn.outer_weight=0"}, "mrn_meta_loss");
+}
 
+// SURF on the discrete backbone: with λ_u = 0 and no crop it is pebble bit for bit (and resumes
+// bit for bit, below).
 TEST(Trainer, DiscreteSurfWithoutUnlabeledLossOrCropIsPebble) {
-  const auto root = Root("surf_discrete_is_pebble");
-  auto pebble = kDiscreteSurf, surf = kDiscreteSurf;
-  pebble.push_back("method=pebble");
-  for (const char* k : {"method=surf", "surf.lambda_u=0", "surf.window=0", "surf.crop=0",
-                        "surf.fixed_iterations=false"}) {
-    surf.push_back(k);
-  }
-  NewRun(root, "pebble", pebble)->Run();
-  NewRun(root, "surf", surf)->Run();
-  const fs::path a = root / "sokoban-push-5x5-1/pebble/pebble";
-  const fs::path b = root / "sokoban-push-5x5-1/surf/surf";
-  for (const char* f : {"train.csv", "eval.csv", "feedback.csv"}) {
-    EXPECT_EQ(Read(a / f), Read(b / f)) << f;
-  }
-  ExpectSameColumns(a / "updates.csv", b / "updates.csv");
-  const CsvTable u = ReadCsv((b / "updates.csv").string());
-  ASSERT_GE(u.Column("surf_pseudo_accept"), 0);
-  EXPECT_TRUE(std::isfinite(u.rows.back()[u.Column("surf_pseudo_accept")]));
+  ExpectDiscreteIsPebble(
+      "surf", {"surf.lambda_u=0", "surf.window=0", "surf.crop=0", "surf.fixed_iterations=false"},
+      "surf_pseudo_accept");
 }
 
 TEST(Trainer, DiscreteSurfResumeEqualsUninterrupted) {
   const auto root = Root("surf_discrete_resume");
-  auto cfg = kDiscreteSurf;
+  auto cfg = kDiscreteSmall;
   cfg.push_back("method=surf");
   NewRun(root, "full", cfg)->Run();
   {
