@@ -154,6 +154,111 @@ void BM_ContinuousWindows(benchmark::State& state) {
 }
 BENCHMARK(BM_ContinuousWindows)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
+// The paper's training-time table (issue 21): the cost of a whole run of pebble, pebble-dqn,
+// surf, mrn and seer on Push-7x7-2 and cheetah run, as ratios to pebble. Each method trains
+// through the task's whole feedback schedule here, every session timed on its own (so SURF's
+// late sessions, whose reward training grows with the labels, are in), the stretches between
+// sessions timed (MRN's meta steps come there, one per 1000 steps while the budget lasts), and
+// 1000 steps after the last session (the rest of the run's rate). A run's cost is then
+//   before-rate × before-steps + Σ sessions + between-rate × between-steps + after-rate ×
+//   after-steps
+// at the protocol's step counts (results/sokoban-1m and results/baselines):
+//   - Push-7x7-2: 1000 labels in 10 sessions at steps 1000, 3000, …, 19000 (the real schedule,
+//     run as is), 1M steps. SURF's sessions run at pref.reward_epochs 8 instead of 200 and are
+//     scaled by 200 / 8: its reward training is ceil(reward_epochs × labels / 128) equal
+//     minibatch steps (surf.md item 4), and the real ones would take ≈ 3.5 hours.
+//   - cheetah run: 100 labels in 10 sessions, here every 2000 steps from step 2500 (unsupervised
+//     1000–2499) instead of every 8000 from 10,000; the protocol's 100k steps are 9000
+//     unsupervised, 72,000 between sessions and 18,000 after them. Sessions at odd multiples of
+//     500 leave MRN's meta steps (every 1000 steps) between them at the protocol's density. The
+//     replay holds fewer transitions here than at the protocol's late sessions (a relabel's cost
+//     grows with it).
+struct CostParts {
+  double before = 0, between = 0, after = 0;  // seconds per 1000 steps
+  std::vector<double> sessions;               // seconds each (SURF's scaled, see above)
+};
+std::map<std::string, std::map<std::string, CostParts>> g_cost;
+
+struct CostSchedule {
+  std::string task;
+  std::vector<std::string> overrides;
+  int64_t start, first, every;  // the first stop (untimed run to it), the first session, period
+  int sessions;
+  std::vector<std::string> methods;
+  double surf_scale;  // SURF's sessions × this (its pref.reward_epochs set accordingly)
+  std::string surf_epochs;
+};
+
+void CostTable(benchmark::State& state, const CostSchedule& c) {
+  for (auto _ : state) {
+    state.SetIterationTime(Interleaved(c.methods, [&](const std::string& method) {
+      std::vector<std::string> o = c.overrides;
+      o.push_back("task=" + c.task);
+      o.push_back("method=" + method);
+      if (method == "surf" && !c.surf_epochs.empty()) o.push_back(c.surf_epochs);
+      // Stops: the start, before the first session, then around each session and up to the
+      // next, then 1000 steps after the last.
+      std::vector<int64_t> stops = {c.start};
+      if (c.first - 1 > c.start) stops.push_back(c.first - 1);
+      for (int k = 0; k < c.sessions; ++k) {
+        const int64_t at = c.first + k * c.every;
+        stops.push_back(at + 1);
+        stops.push_back(k + 1 < c.sessions ? at + c.every - 1 : at + 1001);
+      }
+      const auto seg = Segments(o, stops, "cost");
+      CostParts parts;
+      size_t i = 0;
+      double between = 0;
+      int64_t between_steps = 0;
+      if (c.first - 1 > c.start) {
+        parts.before = seg[i++] / ((c.first - 1 - c.start) / 1000.0);
+      }
+      for (int k = 0; k < c.sessions; ++k) {
+        parts.sessions.push_back(seg[i++] * (method == "surf" ? c.surf_scale : 1.0));
+        if (k + 1 < c.sessions) {
+          between += seg[i++];
+          between_steps += c.every - 2;
+        } else {
+          parts.after = seg[i++];
+        }
+      }
+      parts.between = between_steps > 0 ? between / (between_steps / 1000.0) : 0;
+      g_cost[c.task][method] = parts;
+      double total = 0;
+      for (double x : seg) total += x;
+      return total;
+    }));
+  }
+}
+
+void BM_CostTableSokoban(benchmark::State& state) {
+  CostTable(state,
+            {"sokoban-push-7x7-2",
+             {"train.steps=1000000", "train.eval_every=10000000", "train.replay_capacity=100000"},
+             /*start=*/999,
+             /*first=*/1000,
+             /*every=*/2000,
+             /*sessions=*/10,
+             {"pebble", "pebble-dqn", "seer", "surf", "mrn"},
+             200.0 / 8.0,
+             "pref.reward_epochs=8"});
+}
+BENCHMARK(BM_CostTableSokoban)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_CostTableCheetah(benchmark::State& state) {
+  CostTable(state, {"dmc-cheetah-run",
+                    {"train.steps=100000", "train.unsup_steps=1500", "train.eval_every=10000000",
+                     "pref.budget=100", "pref.sessions=10", "pref.feedback_every=2000"},
+                    /*start=*/1000,
+                    /*first=*/2500,
+                    /*every=*/2000,
+                    /*sessions=*/10,
+                    {"pebble", "seer", "surf", "mrn"},
+                    1.0,
+                    ""});
+}
+BENCHMARK(BM_CostTableCheetah)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
 // Whole `seer train` windows at threads=1 and threads=2, interleaved, $SEER_BENCH_REPS
 // repetitions (5 or more for a reliable median): cheetah run with SAC at the cpu preset (256×2,
 // batch 256; 1000 updated steps) and the paper's (1024×2, batch 1024 as B_Pref's; 100 updated steps), and
@@ -215,6 +320,41 @@ int main(int argc, char** argv) {
       if (pebble > 0 && m != "pebble") std::printf("   %+6.1f%% vs pebble", 100 * (s / pebble - 1));
       if (dqn > 0 && m == "seer") std::printf("   %+6.1f%% vs pebble-dqn", 100 * (s / dqn - 1));
       std::printf("\n");
+    }
+  }
+  // The whole-run projection of each CostTable task (protocol step counts above).
+  struct Protocol {
+    double before, between, after;  // steps
+    const char* what;
+  };
+  const std::map<std::string, Protocol> protocols = {
+      {"sokoban-push-7x7-2", {0, 18000, 981000, "1M steps, 1000 labels, sessions 1000..19000"}},
+      {"dmc-cheetah-run", {9000, 72000, 18000, "100k steps, 100 labels, sessions 10k..82k"}}};
+  for (const auto& [task, methods] : g_cost) {
+    const Protocol& p = protocols.at(task);
+    std::printf("\nwhole-run cost, %s (%s), one thread, the last of %d repetition(s):\n",
+                task.c_str(), p.what, seer::bench::Reps());
+    std::printf("  %-11s %10s %10s %12s %12s %12s %12s %10s\n", "method", "s/1k steps", "vs pebble",
+                "sessions s", "first, last", "between s/1k", "after s/1k", "before s/1k");
+    std::map<std::string, double> per_k;
+    for (const auto& [m, c] : methods) {
+      double sessions = 0;
+      for (double x : c.sessions) sessions += x;
+      const double total = c.before * p.before / 1000 + sessions + c.between * p.between / 1000 +
+                           c.after * p.after / 1000;
+      per_k[m] = total / ((p.before + p.between + p.after) / 1000);
+    }
+    for (const auto& [m, c] : methods) {
+      double sessions = 0;
+      for (double x : c.sessions) sessions += x;
+      std::printf("  %-11s %10.3f", m.c_str(), per_k[m]);
+      if (per_k.count("pebble") && m != "pebble") {
+        std::printf(" %+9.1f%%", 100 * (per_k[m] / per_k["pebble"] - 1));
+      } else {
+        std::printf(" %10s", "");
+      }
+      std::printf(" %12.1f %5.1f, %5.1f %12.3f %12.3f %10.3f\n", sessions, c.sessions.front(),
+                  c.sessions.back(), c.between, c.after, c.before);
     }
   }
   if (!g_thread_seconds.empty()) {
