@@ -336,17 +336,16 @@ int main(int argc, char** argv) {
                 task.c_str(), p.what, seer::bench::Reps());
     std::printf("  %-11s %10s %10s %12s %12s %12s %12s %10s\n", "method", "s/1k steps", "vs pebble",
                 "sessions s", "first, last", "between s/1k", "after s/1k", "before s/1k");
-    std::map<std::string, double> per_k;
+    std::map<std::string, double> per_k, sessions_of;
     for (const auto& [m, c] : methods) {
-      double sessions = 0;
+      double& sessions = sessions_of[m];
       for (double x : c.sessions) sessions += x;
       const double total = c.before * p.before / 1000 + sessions + c.between * p.between / 1000 +
                            c.after * p.after / 1000;
       per_k[m] = total / ((p.before + p.between + p.after) / 1000);
     }
     for (const auto& [m, c] : methods) {
-      double sessions = 0;
-      for (double x : c.sessions) sessions += x;
+      const double sessions = sessions_of[m];
       std::printf("  %-11s %10.3f", m.c_str(), per_k[m]);
       if (per_k.count("pebble") && m != "pebble") {
         std::printf(" %+9.1f%%", 100 * (per_k[m] / per_k["pebble"] - 1));

@@ -1021,16 +1021,16 @@ void Trainer::EvaluateNow() {
                              static_cast<double>(parts_->labeled_feedback)};
   const std::string& predicate = eval_env_->spec().predicate;
   if (!predicate.empty()) row.push_back(r.predicate_fraction);
-  const bool d4rl = HasD4rlScore(config_.task);
-  if (d4rl) row.push_back(D4rlNormalizedScore(config_.task, r.mean_return));
+  // NaN for a task without D4RL's references (no such column then).
+  const double d4rl = D4rlNormalizedScore(config_.task, r.mean_return);
+  if (!std::isnan(d4rl)) row.push_back(d4rl);
   eval_csv_.Write(row);
   char buf[200];
   std::snprintf(buf, sizeof(buf), "eval step %ld: return %.3f, success %.2f (%d held-out episodes)",
                 step_, r.mean_return, r.success_rate, config_.train.eval_episodes);
   std::string line = buf;
-  if (d4rl) {
-    std::snprintf(buf, sizeof(buf), ", D4RL score %.2f",
-                  D4rlNormalizedScore(config_.task, r.mean_return));
+  if (!std::isnan(d4rl)) {
+    std::snprintf(buf, sizeof(buf), ", D4RL score %.2f", d4rl);
     line += buf;
   }
   if (!predicate.empty()) {

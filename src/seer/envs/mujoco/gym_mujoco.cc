@@ -68,10 +68,18 @@ const std::vector<GymMujocoTask>& GymMujocoTasks() {
   return tasks;
 }
 
-const GymMujocoTask& GymMujocoTaskByName(std::string_view name) {
+namespace {
+// The task named `name`, or nullptr.
+const GymMujocoTask* FindGymMujocoTask(std::string_view name) {
   for (const GymMujocoTask& t : GymMujocoTasks()) {
-    if (t.name == name) return t;
+    if (t.name == name) return &t;
   }
+  return nullptr;
+}
+}  // namespace
+
+const GymMujocoTask& GymMujocoTaskByName(std::string_view name) {
+  if (const GymMujocoTask* t = FindGymMujocoTask(name)) return *t;
   throw Error("no gym-MuJoCo task named '" + std::string(name) + "'");
 }
 
@@ -80,18 +88,11 @@ double D4rlNormalizedScore(const GymMujocoTask& task, double episode_return) {
 }
 
 double D4rlNormalizedScore(std::string_view task, double episode_return) {
-  for (const GymMujocoTask& g : GymMujocoTasks()) {
-    if (g.name == task) return D4rlNormalizedScore(g, episode_return);
-  }
-  return NAN;
+  const GymMujocoTask* t = FindGymMujocoTask(task);
+  return t != nullptr ? D4rlNormalizedScore(*t, episode_return) : NAN;
 }
 
-bool HasD4rlScore(std::string_view task) {
-  for (const GymMujocoTask& g : GymMujocoTasks()) {
-    if (g.name == task) return true;
-  }
-  return false;
-}
+bool HasD4rlScore(std::string_view task) { return FindGymMujocoTask(task) != nullptr; }
 
 // ---- Construction -----------------------------------------------------------------------------
 
