@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The experiments' report scripts on hand-made run folders whose answers are known:
 scripts/experiments/craftenv_fraction.py (the "30% of the samples" reading),
-offline_table.py (results/offline's table) and baselines_table.py (results/baselines').
+offline_table.py (results/offline's table), baselines_table.py (results/baselines') and
+sokoban_1m_cost.py (results/sokoban-1m's cost table).
 
 Usage: report_scripts_test.py SOURCE_DIR (run by ctest; /usr/bin/python3 with python3-numpy).
 """
@@ -252,6 +253,46 @@ class BaselinesTable(unittest.TestCase):
         # CPU: 1 hour a run; seed 2's log has a third session without a row.
         self.assertIn("| dmc-walker-walk | pebble | 2 | 1.00 ± 0.00 | 1 of 2 |", t)
         self.assertIn("dmc-walker-walk/pebble/seed2: 2 of 3 sessions recorded, ≥ 1.00 CPU", t)
+
+
+class Sokoban1mCost(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.runs = f"{self.tmp.name}/runs"
+        self.out = f"{self.tmp.name}/out"
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_folder(self, method, seed, cpu_s, sessions, last_step=1000000):
+        d = f"{self.runs}/sokoban-push-7x7-2/{method}/seed{seed}"
+        write(f"{d}/eval.csv", f"step,true_episode_reward\n500000,0\n{last_step},0\n")
+        write(f"{d}/cputime.csv", "started_utc,wall_s,cpu_s,exit,commit\n" +
+              "".join(f"t,{2 * c},{c},0,x\n" for c in cpu_s))
+        write(f"{d}/log.txt", "".join(f"train sokoban-push-7x7-2 with {method}: steps 0..1000000\n"
+                                      for _ in range(sessions)))
+
+    def test_ratios_per_seed_and_lost_records(self):
+        self.run_folder("seer", 1, [3600, 1800], 2)           # 1.5 h
+        self.run_folder("pebble-dqn", 1, [3600], 1)           # 1.0 h
+        self.run_folder("pebble", 1, [5400], 1)               # 1.5 h
+        self.run_folder("seer", 2, [2400], 1)                 # 0.667 h
+        self.run_folder("pebble-dqn", 2, [1800], 1)           # 0.5 h
+        self.run_folder("pebble", 2, [3600], 2)               # lost a session: no ratio
+        self.run_folder("pebble-dqn", 3, [3600], 1, 990000)   # unfinished: left out
+        rc, _, err = run("sokoban_1m_cost.py", self.runs, self.out)
+        self.assertEqual(rc, 0, err)
+        with open(f"{self.out}/cost.md") as f:
+            t = f.read()
+        self.assertIn("| sokoban-push-7x7-2 | 1 | 1.50 | +50.0% | +0.0% |", t)
+        self.assertIn("| sokoban-push-7x7-2 | 2 | 0.67 | +33.3% | — |", t)
+        # Means over seeds 1-2: (50 + 33.3) / 2; pebble's only complete pair is seed 1.
+        self.assertIn("| sokoban-push-7x7-2 | +41.7% ± 11.8% | +0.0% |", t)
+        # CPU and wall hours over the complete records; the lost one is named, not averaged.
+        self.assertIn("| sokoban-push-7x7-2 | pebble-dqn | 2 | 0.75 ± 0.35 | 1.50 ± 0.71 | 2 of 2 |", t)
+        self.assertIn("| sokoban-push-7x7-2 | pebble | 2 | 1.50 | 3.00 | 1 of 2 |", t)
+        self.assertIn("sokoban-push-7x7-2/pebble/seed2: 1 of 2 sessions recorded, ≥ 1.00 CPU", t)
+        self.assertNotIn("seed3", t)
 
 
 if __name__ == "__main__":

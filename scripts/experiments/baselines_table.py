@@ -15,11 +15,12 @@ its _pairs.csv: final scores and the bootstrap comparisons) and the runs' own fi
 Usage: baselines_table.py OUT GROUPS_FILE
 GROUPS_FILE: one line per group, `task<TAB>label<TAB>folder` (folder holds seed*/ run folders).
 """
-import csv
 import glob
 import math
 import os
 import sys
+
+from report_lib import cpu_record, read_csv, write_whole
 
 FINISHED_AT = 100000
 VALUES_FROM = 20000
@@ -29,13 +30,6 @@ ORDER = ["sac", "pebble", "surf", "mrn", "seer", "seer (η = 6)"]
 # figure on cheetah run: quoted as the later version's, not targets.
 TABLE1 = {"pebble": 0.704, "surf": 0.55, "mrn": 0.781, "seer": 0.881}
 PAPER_BIAS = {"surf": 0.32, "mrn": 0.25, "seer": 0.07}
-
-
-def read_csv(path):
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def finished(folder):
@@ -66,18 +60,6 @@ def relative_bias(run):
             continue
         sq, sg, n = sq + q, sg + g, n + 1
     return (sq - sg) / abs(sg) if n and sg else None
-
-
-def cpu_record(run):
-    """CPU hours in cputime.csv, and whether every training session of log.txt has its row."""
-    rows = read_csv(os.path.join(run, "cputime.csv"))
-    hours = sum(float(r["cpu_s"]) for r in rows) / 3600
-    sessions = 0
-    log = os.path.join(run, "log.txt")
-    if os.path.exists(log):
-        with open(log, errors="replace") as f:
-            sessions = sum(1 for line in f if line.startswith("train ") and " steps " in line)
-    return hours, len(rows), sessions
 
 
 def mean_std(xs):
@@ -199,7 +181,7 @@ def main():
                 continue
             hours, complete = [], 0
             for r in runs:
-                h, rows, sessions = cpu_record(r)
+                h, _, rows, sessions = cpu_record(r)
                 if rows == 0:
                     continue
                 hours.append(h)
@@ -215,10 +197,7 @@ def main():
     if partial:
         lines += ["", "Runs with a lost session record:", ""] + [f"- {p}" for p in partial]
 
-    tmp = os.path.join(out, "table.md.tmp")
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, os.path.join(out, "table.md"))
+    write_whole(os.path.join(out, "table.md"), lines)
 
 
 if __name__ == "__main__":

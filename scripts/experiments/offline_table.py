@@ -14,9 +14,10 @@ same seed).
 
 Usage: offline_table.py OUT RUNS FINISHED_AT [NOISY]
 """
-import csv
 import os
 import sys
+
+from report_lib import cpu_record, read_csv, write_whole
 
 DATASETS = ["hopper-medium-replay", "hopper-medium-expert", "walker2d-medium-replay",
             "walker2d-medium-expert"]
@@ -38,13 +39,6 @@ PAPER = {
 
 # Its "locomotion-v2 total" row, as printed (the mean of the four rows above, rounded).
 PAPER_TOTAL = [84.37, 90.31, 62.43, 70.98, 83.72, 79.13, 91.52]
-
-
-def read_csv(path):
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def finished_runs(root, finished_at):
@@ -105,8 +99,8 @@ def heldout_accuracy(run):
 
 
 def cpu_hours(run):
-    ct = read_csv(os.path.join(run, "cputime.csv"))
-    return sum(float(r["cpu_s"]) for r in ct) / 3600 if ct else None
+    cpu, _, rows, _ = cpu_record(run)
+    return cpu if rows else None
 
 
 def mean_std(xs):
@@ -282,10 +276,7 @@ def main():
 
     if noisy_root and os.path.isdir(noisy_root):
         lines += noisy_section(noisy_root, by_dataset, finished_at)
-    tmp = os.path.join(out, "table.md.tmp")
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, os.path.join(out, "table.md"))
+    write_whole(os.path.join(out, "table.md"), lines)
 
 
 if __name__ == "__main__":
