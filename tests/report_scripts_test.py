@@ -100,9 +100,14 @@ def offline_run(folder, method, scores, extra_config="", reward_model=None, upda
     write(f"{folder}/config.yaml", f"task: gym-hopper\nmethod: {method}\n{extra_config}")
     write(f"{folder}/eval.csv", "step,true_episode_reward,d4rl_score,success_rate\n" +
           "".join(f"{4000 * (i + 1)},0,{x},0\n" for i, x in enumerate(scores)))
-    if reward_model:
-        write(f"{folder}/reward_model.csv", "step,heldout_accuracy,reward_correlation\n" +
-              "".join(f"0,{a},{c}\n" for a, c in reward_model))
+    if reward_model:  # rows (accuracy, correlation) or (accuracy, correlation, epochs, kept)
+        if len(reward_model[0]) == 4:
+            write(f"{folder}/reward_model.csv",
+                  "step,heldout_accuracy,reward_correlation,epochs,best_epoch\n" +
+                  "".join(f"0,{a},{c},{e},{k}\n" for a, c, e, k in reward_model))
+        else:
+            write(f"{folder}/reward_model.csv", "step,heldout_accuracy,reward_correlation\n" +
+                  "".join(f"0,{a},{c}\n" for a, c in reward_model))
     if updates:
         write(f"{folder}/updates.csv", "step,heldout_accuracy\n" +
               "".join(f"{s},{a}\n" for s, a in updates))
@@ -127,7 +132,7 @@ class OfflineTable(unittest.TestCase):
                         reward_model=[(0.5, 0.1), (0.9, 0.8)],
                         values=[(9, 9), (9, 9)] + [(0.1 * k, -0.2)] * 5, cpu_s=(1800.0, 1800.0))
             offline_run(f"{base}/pt/seed{k}", "pt", [40] * 7, "pt:\n  weighted_sum: false\n",
-                        reward_model=[(0.7, 0.5)], values=[(0.5, "nan")] * 7)
+                        reward_model=[(0.7, 0.5, 10, 3 + k)], values=[(0.5, "nan")] * 7)
             offline_run(f"{base}/ipl/seed{k}", "ipl", [50] * 7,
                         updates=[(4000, 0.6), (8000, ""), (12000, 0.8)])
         # An unfinished run is left out.
@@ -175,10 +180,14 @@ class OfflineTable(unittest.TestCase):
 
     def test_reward_models_values_and_cpu(self):
         t = self.table()
-        self.assertIn("| hopper-medium-replay | seer | 2 | 0.900 ± 0.000 | 0.800 ± 0.000 | "
-                      "1.00 ± 0.00 |", t)
+        self.assertIn("| hopper-medium-replay | seer | 2 | 0.900 ± 0.000 | 0.800 ± 0.000 | — | "
+                      "— | 1.00 ± 0.00 |", t)
+        # PT's epochs run and kept (4 and 5 over the seeds).
+        self.assertIn("| hopper-medium-replay | pt | 2 | 0.700 ± 0.000 | 0.500 ± 0.000 | "
+                      "10.0 ± 0.0 | 4.5 ± 0.7 | 1.00 ± 0.00 |", t)
         # IPL: the last logged held-out accuracy in updates.csv, no correlation.
-        self.assertIn("| hopper-medium-replay | ipl | 2 | 0.800 ± 0.000 | — | 1.00 ± 0.00 |", t)
+        self.assertIn("| hopper-medium-replay | ipl | 2 | 0.800 ± 0.000 | — | — | — | "
+                      "1.00 ± 0.00 |", t)
         # Value accuracy: the last 5 evaluations of each run, then over seeds (0.1 and 0.2).
         self.assertIn("| hopper-medium-replay | seer | 2 | 0.150 ± 0.071 | -0.200 ± 0.000 |", t)
         self.assertIn("| hopper-medium-replay | pt | 2 | 0.500 ± 0.000 | — |", t)

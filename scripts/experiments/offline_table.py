@@ -98,6 +98,16 @@ def heldout_accuracy(run):
     return acc, None
 
 
+def epochs_of(run):
+    """The reward model's epochs run and kept (reward_model.csv's epochs, best_epoch); None for
+    either where the file has no such column (IPL, older files)."""
+    rm = read_csv(os.path.join(run, "reward_model.csv"))
+    if not rm:
+        return None, None
+    get = lambda k: float(rm[-1][k]) if rm[-1].get(k) not in (None, "") else None
+    return get("epochs"), get("best_epoch")
+
+
 def cpu_hours(run):
     cpu, _, rows, _ = cpu_record(run)
     return cpu if rows else None
@@ -220,10 +230,12 @@ def main():
     # Reward models and CPU time, from every finished run.
     lines += ["", "## Reward models and CPU time", "",
               "Held-out preference accuracy and the correlation of r̂ with the true reward "
-              "(reward_model.csv, the last row); CPU hours per run (cputime.csv, all its "
-              "sessions). Mean ± std over seeds.", "",
-              "| dataset | method | runs | held-out accuracy | r̂–r correlation | CPU hours |",
-              "|---|---|---:|---:|---:|---:|"]
+              "(reward_model.csv, the last row); the reward model's epochs run and the epoch "
+              "kept (PT and LSTM: the best held-out loss; the ensemble: its last); CPU hours per "
+              "run (cputime.csv, all its sessions). Mean ± std over seeds.", "",
+              "| dataset | method | runs | held-out accuracy | r̂–r correlation | epochs run | "
+              "epoch kept | CPU hours |",
+              "|---|---|---:|---:|---:|---:|---:|---:|"]
     by_dataset = {}
     for ds in DATASETS:
         by = {}
@@ -234,18 +246,24 @@ def main():
             rs = by.get(m, [])
             if not rs:
                 continue
-            acc, cor, cpu = [], [], []
+            acc, cor, cpu, run_e, kept_e = [], [], [], [], []
             for run in rs:
                 a, c = heldout_accuracy(run)
                 if a is not None:
                     acc.append(a)
                 if c is not None:
                     cor.append(c)
+                e, k = epochs_of(run)
+                if e is not None:
+                    run_e.append(e)
+                if k is not None:
+                    kept_e.append(k)
                 h = cpu_hours(run)
                 if h is not None:
                     cpu.append(h)
             lines.append(f"| {ds} | {m} | {len(rs)} | {fmt(mean_std(acc), 3)} | "
-                         f"{fmt(mean_std(cor), 3)} | {fmt(mean_std(cpu), 2)} |")
+                         f"{fmt(mean_std(cor), 3)} | {fmt(mean_std(run_e), 1)} | "
+                         f"{fmt(mean_std(kept_e), 1)} | {fmt(mean_std(cpu), 2)} |")
     lines += ["", "IPL has no reward model: its held-out accuracy is that of its implied "
               "segment returns (updates.csv), and it has no r̂–r correlation."]
 
