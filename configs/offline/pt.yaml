@@ -6,8 +6,9 @@
 # every transition relabelled by PT's windowed inference (seq_len 25, the last output), then mr's
 # preparation and IQL (as configs/offline/mr.yaml). PT's README trains 10000 epochs; at 100-step
 # segments one epoch over 450 pairs costs about a minute of one core here (bench/README.md), so
-# the cap is 100 epochs with early stopping after 10 without a better held-out accuracy (a
-# deviation: docs/algorithms/pt.md).
+# the cap is 100 epochs with early stopping after 10 without a better held-out loss (a deviation:
+# docs/algorithms/pt.md); the epoch of the best held-out loss is kept (PT's best_model.pkl, its
+# EarlyStopping min_delta 1e-3). Flax's default initialisation, as PT's modules have it.
 data:
   normalize_reward: true
   reward_scale: 1000
@@ -32,6 +33,7 @@ pt:
   batch: 256
   epochs: 100
   patience: 10
+  min_delta: 1.0e-3
   seq_len: 25
 iql:
   expectile: 0.7

@@ -421,6 +421,11 @@ int Main(int argc, char** argv) {
       ->default_val(1);
   dataset_labels->add_option("--segment", labels_options.segment, "segment length H")
       ->default_val(100);
+  dataset_labels
+      ->add_option("--draw", labels_options.draw,
+                   "a segment's start: trajectory (one uniformly among those holding a "
+                   "segment, then a start in it: PT's) | start (uniform over all)")
+      ->default_val("trajectory");
   dataset_labels->add_option("--sampling", labels_options.sampling,
                              "uniform | disagreement (B-Pref's, in rounds; the first uniform)")
       ->default_val("uniform");

@@ -63,6 +63,7 @@ int DatasetLabelsCommand(const LabelsCommandOptions& o) {
     s.ties = o.ties;
     s.seed = o.seed;
     s.segment = o.segment;
+    s.draw = o.draw;
     s.sampling = o.sampling;
     s.rounds = o.rounds;
     s.multiplier = o.multiplier;

@@ -18,6 +18,7 @@ struct LabelsCommandOptions {
   int64_t pairs = 500;
   int64_t segment = 100;
   uint64_t seed = 1;
+  std::string draw = "trajectory";   // trajectory (PT's) | start: how a segment start is drawn
   std::string sampling = "uniform";  // uniform | disagreement
   int64_t rounds = 1;                // disagreement: rounds (the first uniform)
   int64_t multiplier = 10;           // disagreement: candidates per query

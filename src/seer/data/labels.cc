@@ -242,6 +242,23 @@ std::vector<int64_t> ValidSegmentStarts(const TransitionStore& view, int64_t H) 
   return starts;
 }
 
+std::vector<TrajectoryStarts> ValidStartsByTrajectory(const TransitionStore& view, int64_t H) {
+  std::vector<TrajectoryStarts> out;
+  if (H <= 0) return out;
+  // A trajectory: a maximal run of transitions, each joined to the next (no terminal between,
+  // consecutive raw rows). It holds length − H + 1 starts when that is positive.
+  int64_t begin = 0;
+  for (int64_t t = 0; t < view.size; ++t) {
+    const bool joined =
+        t + 1 < view.size && !view.done(t) && view.source_row[t + 1] == view.source_row[t] + 1;
+    if (joined) continue;
+    const int64_t length = t + 1 - begin;
+    if (length >= H) out.push_back({begin, length - H + 1});
+    begin = t + 1;
+  }
+  return out;
+}
+
 std::string DatasetChecksum(const D4rlDataset& d) {
   XXH64_state_t* state = XXH64_createState();
   SEER_CHECK(state != nullptr) << "XXH64_createState";
@@ -324,8 +341,13 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   if (options.equal_share > 0 && disagreement) {
     throw Error("--equal-share: needs --sampling uniform (every pair is drawn before labelling)");
   }
+  const bool by_trajectory = options.draw == "trajectory";
+  if (!by_trajectory && options.draw != "start") {
+    throw Error("--draw: '" + options.draw + "' (trajectory, start)");
+  }
   const int64_t H = options.segment;
   const std::vector<int64_t> starts = ValidSegmentStarts(view, H);
+  const std::vector<TrajectoryStarts> trajectories = ValidStartsByTrajectory(view, H);
   if (starts.empty()) {
     throw Error(dataset_name + ": no trajectory of the qlearning view holds a segment of " +
                 Str(H) + " transitions");
@@ -339,6 +361,7 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   out.teacher = options.teacher;
   out.ties = options.ties;
   out.seed = options.seed;
+  out.draw = options.draw;
   out.sampling = options.sampling;
   out.rounds = disagreement ? options.rounds : 1;
   out.multiplier = options.multiplier;
@@ -357,7 +380,12 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   // asked. Uniform draws the same sequence whatever the rounds.
   Rng root(options.seed);
   Rng draw = root.Derive("offline_pairs"), label_rng = root.Derive("offline_teacher");
-  const uint64_t n = starts.size();
+  const uint64_t n = starts.size(), m = trajectories.size();
+  const auto draw_start = [&]() {
+    if (!by_trajectory) return starts[draw.Below(n)];
+    const TrajectoryStarts& j = trajectories[draw.Below(m)];
+    return j.first + static_cast<int64_t>(draw.Below(static_cast<uint64_t>(j.count)));
+  };
   const auto ask = [&](const OfflinePair& c) {
     SegmentPair pair;
     pair.first = MakeSegment(view, c.start_1, H);
@@ -374,8 +402,8 @@ OfflineLabels MakeScriptedLabels(const D4rlDataset& dataset, const TransitionSto
   const auto draw_pairs = [&](int64_t count) {
     std::vector<OfflinePair> c(count);
     for (auto& p : c) {
-      p.start_1 = starts[draw.Below(n)];
-      p.start_2 = starts[draw.Below(n)];
+      p.start_1 = draw_start();
+      p.start_2 = draw_start();
     }
     return c;
   };
@@ -458,6 +486,7 @@ std::string FormatLabels(const OfflineLabels& l) {
   o << "teacher: " << l.teacher << "\n";
   o << "ties: " << l.ties << "\n";
   o << "seed: " << l.seed << "\n";
+  if (l.draw != "start") o << "draw: " << l.draw << "\n";
   if (l.sampling != "uniform") {
     o << "sampling: " << l.sampling << "\n";
     o << "rounds: " << l.rounds << "\n";
@@ -529,11 +558,34 @@ OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check
     }
     // Strict: a key seer does not write is a damaged or foreign file, and a repeated key would
     // make one of its values silently win.
-    static const std::set<std::string> kKeys = {
-        "format", "dataset", "dataset_xxh64", "transitions", "segment", "index", "source",
-        "teacher", "ties", "seed", "sampling", "rounds", "multiplier", "equal_share_target", "margin", "thres_skip", "thres_equal", "asked", "skipped",
-        "labels", "first", "second", "equal", "equal_share", "oracle_agreement",
-        "oracle_agreement_strict", kContentKey};
+    static const std::set<std::string> kKeys = {"format",
+                                                "dataset",
+                                                "dataset_xxh64",
+                                                "transitions",
+                                                "segment",
+                                                "index",
+                                                "source",
+                                                "teacher",
+                                                "ties",
+                                                "seed",
+                                                "draw",
+                                                "sampling",
+                                                "rounds",
+                                                "multiplier",
+                                                "equal_share_target",
+                                                "margin",
+                                                "thres_skip",
+                                                "thres_equal",
+                                                "asked",
+                                                "skipped",
+                                                "labels",
+                                                "first",
+                                                "second",
+                                                "equal",
+                                                "equal_share",
+                                                "oracle_agreement",
+                                                "oracle_agreement_strict",
+                                                kContentKey};
     if (!kKeys.count(key)) {
       throw Error(path + " line " + std::to_string(n) + ": unknown key '" + key + "'");
     }
@@ -592,6 +644,13 @@ OfflineLabels ParseLabelsUnverified(const std::string& path, ContentCheck* check
   } catch (const std::exception&) {
     throw Error(path + " line " + std::to_string(header["seed"].second) + ": key 'seed': '" +
                 seed_text + "' is out of range");
+  }
+  if (header.count("draw")) {
+    l.draw = get("draw");
+    if (l.draw != "trajectory") {
+      throw Error(path + " line " + std::to_string(header["draw"].second) + ": key 'draw': '" +
+                  l.draw + "' (trajectory; files drawn by start omit it)");
+    }
   }
   if (!header.count("sampling") && (header.count("rounds") || header.count("multiplier"))) {
     throw Error(path + ": keys 'rounds' and 'multiplier' belong to 'sampling: disagreement', "

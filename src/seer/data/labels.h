@@ -32,6 +32,13 @@ std::string CheckSegment(const TransitionStore& view, int64_t start, int64_t H);
 // Every valid start, increasing.
 std::vector<int64_t> ValidSegmentStarts(const TransitionStore& view, int64_t H);
 
+// The valid starts grouped by trajectory: each trajectory of the view that holds a segment, as
+// its first valid start and how many follow it (its length − H + 1), in view order.
+struct TrajectoryStarts {
+  int64_t first = 0, count = 0;
+};
+std::vector<TrajectoryStarts> ValidStartsByTrajectory(const TransitionStore& view, int64_t H);
+
 // XXH64 of the dataset's content (sizes, then the float32 observations, actions and rewards,
 // then terminals and timeouts) as 16 hex digits: the same for a float32 and a float64 file of
 // the same values and for any compression.
@@ -69,6 +76,8 @@ struct OfflineLabels {
   std::string teacher;           // teacher preset, or PT's label file for pt-human
   std::string ties = "equal";    // equal | first: the label of exactly equal returns
   uint64_t seed = 0;             // seed of the pair draws and the teacher (teacher)
+  std::string draw = "start";    // how a segment's start is drawn: trajectory | start (a
+                                 // file without the key: start, the only rule before it)
   std::string sampling = "uniform";  // uniform | disagreement (the file's keys only when not
   int64_t rounds = 1;                // uniform, so that uniform files read as before)
   int64_t multiplier = 10;
@@ -86,6 +95,11 @@ struct ScriptedLabelOptions {
   std::string ties = "equal";              // equal | first (B-Pref)
   uint64_t seed = 1;
   int64_t segment = kOfflineSegmentLength;
+  std::string draw = "trajectory";         // trajectory: a trajectory uniformly among those that
+                                           // hold a segment, then a start uniformly in it (PT's
+                                           // get_queries_from_multi); start: a start uniformly
+                                           // over every valid start (long trajectories weigh by
+                                           // their length)
   std::string sampling = "uniform";        // uniform | disagreement (B-Pref's, in rounds)
   int64_t rounds = 1;                      // disagreement: rounds of pairs / rounds queries each
   int64_t multiplier = 10;                 // disagreement: candidates per query (B-Pref: 10)
@@ -111,7 +125,7 @@ using CandidateScorer = std::function<std::vector<double>(
     const std::vector<OfflinePair>& labelled, const std::vector<OfflinePair>& candidates)>;
 
 // Draws `pairs` pairs of segments and labels them with the scripted teacher on the true reward.
-// uniform: each start uniform over the valid starts, drawn independently. disagreement: in
+// uniform: each segment's start drawn independently by `draw`. disagreement: in
 // `rounds` rounds (RoundSizes); the first is uniform, each later one draws multiplier × its
 // size candidates as uniform does, scores them with `scorer` on every label so far, and asks the
 // best (ties: the earlier candidate), best first; a round that finds no label yet (all skipped)

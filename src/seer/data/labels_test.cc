@@ -80,6 +80,72 @@ TEST(OfflineSegments, WindowsStayInOneTrajectory) {
   EXPECT_NE(CheckSegment(view, -1, 2), "");
 }
 
+TEST(OfflineSegments, StartsGroupedByTrajectory) {
+  // hopper_tiny's view: trajectories of 4, 3 and 3 transitions (0-3, 4-6, 7-9).
+  const D4rlDataset d = ReadD4rl(Fixture("hopper_tiny.hdf5"));
+  const TransitionStore view = QLearningView(d);
+  const auto as_pairs = [](const std::vector<TrajectoryStarts>& t) {
+    std::vector<std::pair<int64_t, int64_t>> out;
+    for (const auto& j : t) out.emplace_back(j.first, j.count);
+    return out;
+  };
+  using P = std::vector<std::pair<int64_t, int64_t>>;
+  EXPECT_EQ(as_pairs(ValidStartsByTrajectory(view, 1)), (P{{0, 4}, {4, 3}, {7, 3}}));
+  EXPECT_EQ(as_pairs(ValidStartsByTrajectory(view, 2)), (P{{0, 3}, {4, 2}, {7, 2}}));
+  EXPECT_EQ(as_pairs(ValidStartsByTrajectory(view, 3)), (P{{0, 2}, {4, 1}, {7, 1}}));
+  EXPECT_EQ(as_pairs(ValidStartsByTrajectory(view, 4)), (P{{0, 1}}));
+  EXPECT_TRUE(ValidStartsByTrajectory(view, 5).empty());
+  // The same starts as ValidSegmentStarts, grouped.
+  for (int64_t H = 1; H <= 4; ++H) {
+    std::vector<int64_t> flat;
+    for (const auto& j : ValidStartsByTrajectory(view, H)) {
+      for (int64_t k = 0; k < j.count; ++k) flat.push_back(j.first + k);
+    }
+    EXPECT_EQ(flat, ValidSegmentStarts(view, H)) << "H " << H;
+  }
+}
+
+TEST(OfflineLabels, TrajectoryDrawWeighsTrajectoriesEquallyStartDrawByLength) {
+  // HandMade's view with H = 10: trajectories holding 30, 21 and 20 starts. PT's draw picks each
+  // trajectory a third of the time; the start draw picks the first 30 / 71 of the time.
+  const D4rlDataset d = HandMade();
+  const TransitionStore view = QLearningView(d);
+  const auto t = ValidStartsByTrajectory(view, 10);
+  ASSERT_EQ(t.size(), 3u);
+  ASSERT_EQ(t[0].count, 30);
+  ASSERT_EQ(t[1].count, 21);
+  ASSERT_EQ(t[2].count, 20);
+  const auto share_of_first = [&](const std::string& draw, std::set<int64_t>* seen) {
+    ScriptedLabelOptions o;
+    o.pairs = 3000;
+    o.segment = 10;
+    o.seed = 5;
+    o.draw = draw;
+    const OfflineLabels l = MakeScriptedLabels(d, view, "hand.hdf5", o);
+    EXPECT_EQ(l.draw, draw);
+    int64_t in_first = 0;
+    for (const auto& p : l.pairs) {
+      for (const int64_t s : {p.start_1, p.start_2}) {
+        EXPECT_EQ(CheckSegment(view, s, 10), "");
+        in_first += s < t[0].first + t[0].count;
+        seen->insert(s);
+      }
+    }
+    return static_cast<double>(in_first) / (2.0 * l.pairs.size());
+  };
+  std::set<int64_t> seen_t, seen_s;
+  // 6000 draws: a share's standard deviation is below 0.007.
+  EXPECT_NEAR(share_of_first("trajectory", &seen_t), 1.0 / 3.0, 0.03);
+  EXPECT_NEAR(share_of_first("start", &seen_s), 30.0 / 71.0, 0.03);
+  // Every valid start is reachable under both.
+  EXPECT_EQ(seen_t.size(), 71u);
+  EXPECT_EQ(seen_s.size(), 71u);
+  ScriptedLabelOptions bad;
+  bad.draw = "episode";
+  EXPECT_NE(ErrorOf([&] { MakeScriptedLabels(d, view, "hand.hdf5", bad); }).find("--draw"),
+            std::string::npos);
+}
+
 TEST(OfflineLabels, OracleAgreesWithItself) {
   const D4rlDataset d = HandMade();
   const TransitionStore view = QLearningView(d);
@@ -328,6 +394,8 @@ TEST(OfflineLabels, FileRoundTrip) {
     EXPECT_EQ(r.pairs[i].label, l.pairs[i].label);
   }
   EXPECT_EQ(r.dataset_checksum, DatasetChecksum(d));
+  EXPECT_EQ(r.draw, "trajectory");
+  EXPECT_NE(FormatLabels(l).find("\ndraw: trajectory\n"), std::string::npos);
   EXPECT_EQ(r.thres_equal, l.thres_equal);  // doubles written to read back exactly
   EXPECT_EQ(r.margin, l.margin);
   EXPECT_EQ(WithoutContentLine(FormatLabels(r)).substr(0, 200),
@@ -439,6 +507,14 @@ TEST(OfflineLabels, BadInputNamesFileAndLine) {
   WriteText(path, std::string(text).replace(text.find("seed: 0"), 7, "seed: -3"));
   e = ErrorOf(read);
   EXPECT_NE(e.find("key 'seed': '-3' is not a non-negative integer"), std::string::npos) << e;
+  // A file without 'draw' was drawn by start (read as such); the key names only the other rule.
+  WriteText(path, text);
+  EXPECT_EQ(ParseLabels(path).draw, "start");
+  WriteText(path, std::string(text).insert(text.find("seed: "), "draw: start\n"));
+  e = ErrorOf(read);
+  EXPECT_NE(e.find("key 'draw': 'start' (trajectory; files drawn by start omit it)"),
+            std::string::npos)
+      << e;
 
   // Labels of another dataset.
   D4rlDataset other = d;

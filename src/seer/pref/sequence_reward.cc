@@ -87,6 +87,26 @@ torch::Tensor Dropout(const torch::Tensor& x, double p, bool training, at::Gener
   return x * keep / (1.0 - p);
 }
 
+// Flax's lecun_normal for a torch weight [out, in]: a normal truncated to ±2 standard deviations
+// (resampled outside), scaled so that the variance is 1 / in (jax's truncated_normal variance
+// scaling: stddev √(1/in) / 0.87962566103423978).
+void LecunNormal_(torch::Tensor w, at::Generator& gen) {
+  auto z = torch::empty_like(w).normal_(0.0, 1.0, gen);
+  for (auto bad = z.abs() > 2.0; bad.any().item<bool>(); bad = z.abs() > 2.0) {
+    z.masked_scatter_(bad, torch::empty({bad.sum().item<int64_t>()}).normal_(0.0, 1.0, gen));
+  }
+  const double stddev = std::sqrt(1.0 / static_cast<double>(w.size(1))) / 0.87962566103423978;
+  w.copy_(z * stddev);
+}
+
+// An orthogonal square matrix from `gen` (Flax's orthogonal(): the Q of a normal matrix's QR,
+// signs fixed by R's diagonal), written into the square view w.
+void Orthogonal_(torch::Tensor w, at::Generator& gen) {
+  const auto a = torch::empty({w.size(0), w.size(1)}).normal_(0.0, 1.0, gen);
+  auto [q, r] = torch::linalg_qr(a);
+  w.copy_(q * torch::sign(torch::diagonal(r)).unsqueeze(0));
+}
+
 struct Forward {
   torch::Tensor step, score, weight;        // [B, L], [B], [B, L]
   torch::Tensor attention, pref_attention;  // PT diagnostics (evaluation only)
@@ -190,15 +210,17 @@ struct PtNetImpl : torch::nn::Module {
     }
   }
 
-  // GPT-2's initialisation: weights (Linear, Embedding) N(0, 0.02²), biases 0; LayerNorm 1 / 0.
+  // Flax's defaults, which every module of PT's code keeps (no kernel_init is passed): Dense
+  // kernels LeCun normal (LecunNormal_), biases 0; the timestep table nn.Embed's default,
+  // N(0, 1/E); LayerNorm 1 / 0 (libtorch's own).
   void Init(at::Generator& gen) {
     torch::NoGradGuard ng;
     for (auto& m : modules(/*include_self=*/false)) {
       if (auto* l = m->as<torch::nn::Linear>()) {
-        l->weight.normal_(0.0, 0.02, gen);
+        LecunNormal_(l->weight, gen);
         l->bias.zero_();
       } else if (auto* e = m->as<torch::nn::Embedding>()) {
-        e->weight.normal_(0.0, 0.02, gen);
+        e->weight.normal_(0.0, 1.0 / std::sqrt(static_cast<double>(e->weight.size(1))), gen);
       }
     }
   }
@@ -246,9 +268,9 @@ struct PtNetImpl : torch::nn::Module {
       const auto p = pref->forward(xs);
       const auto q = p.narrow(2, 0, D), k = p.narrow(2, D, D), r = p.narrow(2, 2 * D, 1);
       // Not causal (PT's code: only padding is masked): every real step sees the whole segment.
-      const auto alpha =
-          MaskedSoftmax(torch::matmul(q, k.transpose(1, 2)) / std::sqrt(static_cast<double>(D)),
-                        AttentionMask(valid, /*causal=*/false));
+      // PT's attention op divides the scores by √(the value's width) = 1: not by √D.
+      const auto alpha = MaskedSoftmax(torch::matmul(q, k.transpose(1, 2)),
+                                       AttentionMask(valid, /*causal=*/false));
       const auto z = torch::matmul(alpha, r).squeeze(2) * v;  // z_i = Σ_t α_{i,t} r̂_t
       f.step = r.squeeze(2) * v;                              // PT relabels with the value r̂_t
       f.score = z.sum(1) / n;                                 // (1/H) Σ_i z_i over the real steps
@@ -314,19 +336,23 @@ struct LstmNetImpl : torch::nn::Module {
     out = register_module("out", torch::nn::Linear(in, 1));
   }
 
-  // PyTorch's defaults, drawn from `gen`: LSTM weights and biases U(±1/√hidden); Linear layers
-  // U(±1/√fan_in).
+  // Flax's defaults, as PT's LSTMRewardModel keeps them: Dense kernels LeCun normal, biases 0;
+  // the OptimizedLSTMCell's input kernels LeCun normal, its recurrent kernels orthogonal (one
+  // H × H matrix per gate), its biases 0 (libtorch's two bias vectors both 0: their sum is
+  // Flax's one).
   void Init(at::Generator& gen) {
     torch::NoGradGuard ng;
-    const double b = 1.0 / std::sqrt(static_cast<double>(c.embd / 2));
-    for (auto& p : cell->parameters()) p.uniform_(-b, b, gen);
     for (auto& m : modules(/*include_self=*/false)) {
       if (auto* l = m->as<torch::nn::Linear>()) {
-        const double bound = 1.0 / std::sqrt(static_cast<double>(l->weight.size(1)));
-        l->weight.uniform_(-bound, bound, gen);
-        l->bias.uniform_(-bound, bound, gen);
+        LecunNormal_(l->weight, gen);
+        l->bias.zero_();
       }
     }
+    const int64_t H = c.embd / 2;
+    LecunNormal_(cell->weight_ih, gen);  // [4H, in]: fan-in `in` for every gate's rows
+    for (int g = 0; g < 4; ++g) Orthogonal_(cell->weight_hh.narrow(0, g * H, H), gen);
+    cell->bias_ih.zero_();
+    cell->bias_hh.zero_();
   }
 
   torch::Tensor Mlp(std::vector<torch::nn::Linear>& layers, torch::Tensor x, bool training,
@@ -492,6 +518,23 @@ double SequenceRewardModel::Accuracy(const SequencePairs& pairs) const {
   return n > 0 ? static_cast<double>(correct) / n : NAN;
 }
 
+double SequenceRewardModel::Loss(const SequencePairs& pairs) const {
+  if (pairs.size() == 0) return NAN;
+  SEER_CHECK(pairs.segments.n == 2 * pairs.size()) << "sequence pairs: two segments per label";
+  std::vector<int64_t> labels(pairs.size());
+  for (int64_t i = 0; i < pairs.size(); ++i) {
+    const Label l = pairs.labels[i];
+    SEER_CHECK(l == Label::kFirst || l == Label::kSecond || l == Label::kEqual)
+        << "sequence reward model: a pair's label must be first, second or equal";
+    labels[i] = static_cast<int64_t>(l);
+  }
+  const auto s = impl_->Scores(pairs.segments);
+  torch::InferenceMode guard;
+  return PreferenceLoss(s.view({pairs.size(), 2}),
+                        torch::from_blob(labels.data(), {pairs.size()}, torch::kLong), 0.0)
+      .item<double>();
+}
+
 SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
                                               const SequencePairs& validation, Rng& rng) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -516,7 +559,7 @@ SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
   const int64_t per_epoch = (N + config_.batch - 1) / config_.batch;
   const int64_t total = per_epoch * config_.max_epochs;
   const bool has_val = validation.size() > 0;
-  double best = -1;
+  double best = std::numeric_limits<double>::infinity();
   std::vector<torch::Tensor> best_params;
   int since_best = 0;
   std::vector<int64_t> perm(N);
@@ -555,9 +598,10 @@ SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
     stats.epochs = epoch + 1;
     stats.loss = loss_sum / N;
     if (!has_val) continue;
-    const double acc = Accuracy(validation);
-    if (acc > best) {  // NaN (no decisive validation label) never improves
-      best = acc;
+    const double val_loss = Loss(validation);
+    stats.validation_losses.push_back(val_loss);
+    if (val_loss < best - config_.min_delta) {  // PT's EarlyStopping; a NaN never improves
+      best = val_loss;
       stats.best_epoch = epoch + 1;
       since_best = 0;
       torch::NoGradGuard ng;
@@ -577,6 +621,7 @@ SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
   impl_->net->eval();
   stats.train_accuracy = Accuracy(train);
   stats.validation_accuracy = has_val ? Accuracy(validation) : NAN;
+  stats.validation_loss = has_val ? Loss(validation) : NAN;
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   return stats;

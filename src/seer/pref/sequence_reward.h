@@ -9,13 +9,14 @@
 // transformer maps them to outputs, and step t's output x_t is its state token's. The
 // preference-attention layer (paper §4) projects x_t to a query q_t, a key k_t and a scalar
 // value r̂_t (the non-Markovian reward), and with weights over the segment's real steps
-//     α_{i,t} = softmax_t(⟨q_i, k_t⟩ / √D)       z_i = Σ_t α_{i,t} r̂_t
+//     α_{i,t} = softmax_t(⟨q_i, k_t⟩)            z_i = Σ_t α_{i,t} r̂_t
 // the segment score is S(σ) = (1/H) Σ_i z_i = Σ_t w_t r̂_t, w_t = (1/H) Σ_i α_{i,t} (weights that
 // sum to 1), and P[σ1 ≻ σ0] = exp S(σ1) / (exp S(σ0) + exp S(σ1)) (the paper's weighted-sum
 // preference predictor; the equations are written out here because the paper is not in
 // shared/reference and its equation numbers could not be checked). As in PT's code, this
-// attention is not causal (only padding is masked), and the reward a step is relabelled with is
-// its value r̂_t.
+// attention is not causal (only padding is masked), its scores are divided by the square root of
+// the value's width, 1 (PT's attention op scales by √(value width), not √D), and the reward a
+// step is relabelled with is its value r̂_t.
 // `weighted_sum = false` (PT's README run, use_weighted_sum False) drops the preference
 // attention: an MLP head (E → E/2 → ReLU → 1) gives y_t from x_t and S(σ) = (1/H) Σ_t y_t (PT's
 // train_type "mean").
@@ -30,8 +31,11 @@
 //
 // Training (both models): AdamW on PT's warm-up-cosine schedule (the LSTM's preset: Adam at a
 // constant rate, PT's NMR), the soft cross-entropy on the two scores (equal labels → (0.5, 0.5)),
-// minibatches of a seeded permutation per epoch, early stopping on a validation set's preference
-// accuracy (the best epoch's parameters are kept) and an epoch cap. Every random draw
+// minibatches of a seeded permutation per epoch, and an epoch cap. The parameters kept are those
+// of the epoch with the best validation loss (the soft cross-entropy over the held-out pairs,
+// equal ones included: PT's criterion, eval_trans_loss, where "better" is lower by more than
+// min_delta), and training stops after `patience` epochs without one. Initialisation is Flax's
+// defaults, as PT's modules have them (sequence_reward.cc). Every random draw
 // (initialisation, permutations, dropout) comes from seer::Rng streams or torch generators seeded
 // from them: the same seed gives the same bits.
 #pragma once
@@ -80,8 +84,11 @@ struct SequenceRewardConfig {
   double weight_decay = 1e-4;  // AdamW's decoupled decay (optax.adamw's default 1e-4, assumed)
   int64_t batch = 256;         // pairs per minibatch (PT README: batch 256)
   int max_epochs = 100;        // epoch cap; the schedule spans max_epochs epochs (PT: n_epochs)
-  int patience = 10;           // stop after this many epochs without a better validation
-                               // accuracy (seer's; PT keeps the best-evaluation checkpoint)
+  int patience = 10;           // stop after this many epochs without a better validation loss
+                               // (PT: early_stop off by default; its best_model.pkl is the
+                               // epoch of the best eval loss, which seer keeps too)
+  double min_delta = 1e-3;     // a better validation loss is lower by more than this (PT's
+                               // EarlyStopping min_delta 1e-3)
   // ---- Inference ----
   int64_t seq_len = 25;  // relabelling window (PT's IQL relabel: seq_len 25, "last")
 };
@@ -123,6 +130,8 @@ struct SequenceOutputs {
 struct SequenceTrainStats {
   int epochs = 0;                    // epochs run
   int best_epoch = 0;                // the epoch whose parameters were kept (1-based)
+  double validation_loss = NAN;      // of the kept parameters (NaN: no validation pairs)
+  std::vector<double> validation_losses;  // after each epoch run (empty: no validation pairs)
   int64_t steps = 0;                 // optimizer steps taken
   double loss = 0;                   // mean training loss of the last epoch
   double train_accuracy = NAN;       // of the kept parameters, equal labels excluded
@@ -168,13 +177,16 @@ class SequenceRewardModel {
   // Evaluation-mode forward pass of every sequence of `batch` (in blocks of rows).
   SequenceOutputs Evaluate(const SequenceBatch& batch) const;
 
-  // Trains on `train` (permutations and dropout from `rng`), early-stopping on the accuracy of
-  // `validation` (may be empty: then all max_epochs run and the last parameters are kept).
+  // Trains on `train` (permutations and dropout from `rng`), keeping the epoch of the best loss
+  // on `validation` and stopping after `patience` epochs without a better one (`validation` may
+  // be empty: then all max_epochs run and the last parameters are kept).
   SequenceTrainStats Train(const SequencePairs& train, const SequencePairs& validation, Rng& rng);
 
   // Preference accuracy (S(σ1) > S(σ2) against the labels; equal labels excluded); NaN when no
   // pair counts.
   double Accuracy(const SequencePairs& pairs) const;
+  // Mean soft cross-entropy of the pairs (equal labels → (0.5, 0.5)); NaN without pairs.
+  double Loss(const SequencePairs& pairs) const;
 
   // PT's windowed relabelling of one trajectory of T steps (obs [T, obs_dim], act [T, act_dim]):
   // r̂_t = the last step output of the window of seq_len steps ending at t (Window), zero-padded

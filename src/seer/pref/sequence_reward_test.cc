@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -101,7 +102,8 @@ SequenceRewardConfig SmallPt(bool weighted_sum) {
 SequenceRewardConfig SmallLstm() {
   SequenceRewardConfig c;
   c.net = SequenceNet::kLstm;
-  c.embd = 12;
+  c.embd =
+      32;  // head 16, 8, 8: at 12 (3 units) Flax's zero biases leave the last ReLUs often all off
   c.seq_len = 6;
   return c;
 }
@@ -540,6 +542,66 @@ TEST(SequenceRewardModel, SameSeedSameBytes) {
     EXPECT_EQ(a, b) << SequenceNetName(net);
     EXPECT_NE(a, TrainedBytes(net, task, 12)) << SequenceNetName(net);
   }
+}
+
+// PT's rule for the parameters kept: the epoch whose validation loss first beats the best so far
+// by more than min_delta; training stops `patience` epochs after the last such epoch.
+TEST(SequenceRewardModel, KeepsTheEpochOfTheBestValidationLoss) {
+  SetThreads(1);
+  const Task task = MakeTask(7);
+  for (SequenceNet net : {SequenceNet::kTransformer, SequenceNet::kLstm}) {
+    for (const double min_delta : {0.0, 1e-3, 0.05}) {
+      SequenceRewardConfig c = TinyTrainConfig(net);
+      c.max_epochs = 12;
+      c.patience = 3;
+      c.min_delta = min_delta;
+      Rng init(5), rng(6);
+      SequenceRewardModel model(kObs, kAct, c, init);
+      const SequenceTrainStats s = model.Train(task.validation, task.test, rng);
+      const std::vector<double>& v = s.validation_losses;
+      ASSERT_EQ(static_cast<int>(v.size()), s.epochs);
+      // The rule, by hand over the recorded curve.
+      int best = 0, since = 0, stop = 0;
+      double best_loss = INFINITY;
+      for (int e = 1; e <= static_cast<int>(v.size()); ++e) {
+        if (v[e - 1] < best_loss - min_delta) {
+          best_loss = v[e - 1];
+          best = e;
+          since = 0;
+        } else if (++since >= c.patience) {
+          stop = e;
+          break;
+        }
+      }
+      EXPECT_EQ(s.best_epoch, best) << SequenceNetName(net) << " min_delta " << min_delta;
+      EXPECT_EQ(s.epochs, stop > 0 ? stop : c.max_epochs) << SequenceNetName(net);
+      // The model holds the kept epoch's parameters: its loss is the recorded one.
+      EXPECT_NEAR(model.Loss(task.test), v[best - 1], 1e-6) << SequenceNetName(net);
+      EXPECT_NEAR(s.validation_loss, v[best - 1], 1e-6) << SequenceNetName(net);
+    }
+  }
+}
+
+// Loss on hand-set scores: a model whose scores are all equal has loss log 2 on every pair,
+// equal labels included.
+TEST(SequenceRewardModel, LossOfIndifferentScoresIsLogTwo) {
+  SetThreads(1);
+  SequenceRewardConfig c = TinyTrainConfig(SequenceNet::kLstm);
+  Rng init(3);
+  SequenceRewardModel model(kObs, kAct, c, init);
+  Task task = MakeTask(7);
+  SequencePairs p = task.test;
+  // σ1 and σ2 of every pair the same sequence: S(σ1) = S(σ2) whatever the parameters.
+  const int64_t per = p.segments.length * kObs, per_a = p.segments.length * kAct;
+  for (int64_t i = 0; i < p.size(); ++i) {
+    std::copy_n(p.segments.obs.begin() + 2 * i * per, per,
+                p.segments.obs.begin() + (2 * i + 1) * per);
+    std::copy_n(p.segments.act.begin() + 2 * i * per_a, per_a,
+                p.segments.act.begin() + (2 * i + 1) * per_a);
+  }
+  p.labels[0] = Label::kEqual;
+  EXPECT_NEAR(model.Loss(p), std::log(2.0), 1e-6);
+  EXPECT_TRUE(std::isnan(model.Loss(SequencePairs{})));
 }
 
 TEST(SequenceRewardModel, DropoutIsUsedInTraining) {

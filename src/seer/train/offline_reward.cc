@@ -110,6 +110,8 @@ std::vector<uint8_t> OfflineRewardReport::Serialize() const {
   w.Put(correlation);
   w.Put(rhat_mean);
   w.Put(rhat_std);
+  w.Put(best_epoch);
+  w.Put(heldout_loss);
   return w.Take();
 }
 
@@ -130,6 +132,10 @@ OfflineRewardReport OfflineRewardReport::Deserialize(std::span<const uint8_t> da
   o.correlation = r.Get<double>();
   o.rhat_mean = r.Get<double>();
   o.rhat_std = r.Get<double>();
+  if (!r.AtEnd()) {  // absent from checkpoints written before they were kept
+    o.best_epoch = r.Get<int>();
+    o.heldout_loss = r.Get<double>();
+  }
   r.ExpectEnd();
   return o;
 }
@@ -138,7 +144,7 @@ std::string OfflineRewardReport::Csv() const {
   std::string s =
       "pairs,train_pairs,heldout_pairs,heldout_decisive,equal_labels,epochs,loss,"
       "train_accuracy,train_accuracy_ensemble,heldout_accuracy,reward_correlation,rhat_mean,"
-      "rhat_std\n";
+      "rhat_std,best_epoch,heldout_loss\n";
   const std::vector<double> v = {static_cast<double>(pairs),
                                  static_cast<double>(train_pairs),
                                  static_cast<double>(heldout_pairs),
@@ -151,7 +157,9 @@ std::string OfflineRewardReport::Csv() const {
                                  heldout_accuracy,
                                  correlation,
                                  rhat_mean,
-                                 rhat_std};
+                                 rhat_std,
+                                 static_cast<double>(best_epoch),
+                                 heldout_loss};
   for (size_t i = 0; i < v.size(); ++i) {
     if (i > 0) s += ',';
     s += CsvNumber(v[i]);
@@ -166,12 +174,13 @@ std::string OfflineRewardReport::Line() const {
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "reward model: %ld pairs (%ld equal), %ld for training, %ld held out (%ld not "
-                "equal); %d epochs%s, loss %.4f, training accuracy %.3f (ensemble mean %.3f), "
+                "equal); %d epochs (kept %d)%s, loss %.4f, training accuracy %.3f (ensemble mean "
+                "%.3f), "
                 "held-out preference accuracy %.3f; r-hat over the dataset: mean %.4f, std %.4f, "
                 "Pearson correlation with the true reward %.4f",
-                pairs, equal_labels, train_pairs, heldout_pairs, heldout_decisive, epochs, time,
-                loss, train_accuracy, train_accuracy_mean, heldout_accuracy, rhat_mean, rhat_std,
-                correlation);
+                pairs, equal_labels, train_pairs, heldout_pairs, heldout_decisive, epochs,
+                best_epoch, time, loss, train_accuracy, train_accuracy_mean, heldout_accuracy,
+                rhat_mean, rhat_std, correlation);
   return buf;
 }
 
@@ -262,6 +271,8 @@ OfflineRewardReport OfflineRewardModel::Fit() {
     o.train_accuracy = s.train_accuracy;
     o.train_accuracy_mean = s.train_accuracy;
     o.heldout_accuracy = sequence_->Accuracy(seq_heldout_);
+    o.best_epoch = s.best_epoch;
+    o.heldout_loss = s.validation_loss;
   } else {
     const RewardTrainStats s = ensemble_->Train(*train_, rng);
     o.epochs = s.epochs;
@@ -269,6 +280,7 @@ OfflineRewardReport OfflineRewardModel::Fit() {
     o.train_accuracy = s.train_accuracy;
     o.train_accuracy_mean = ensemble_->Accuracy(train_pairs_, train_labels_);
     o.heldout_accuracy = ensemble_->Accuracy(heldout_pairs_, heldout_labels_);
+    o.best_epoch = s.epochs;
   }
   o.pairs = static_cast<int64_t>(train_pairs_.size() + heldout_pairs_.size());
   o.train_pairs = static_cast<int64_t>(train_pairs_.size());

@@ -57,7 +57,10 @@ struct OfflineRewardReport {
   double heldout_accuracy = NAN;       // the ensemble mean's accuracy on the held-out pairs
   double correlation = NAN;            // Pearson of r̂ with the true reward over the view
   double rhat_mean = 0, rhat_std = 0;  // of r̂ over the view (before normalisation)
-  double seconds = 0;                  // not saved: wall time differs between runs
+  int best_epoch = 0;                  // the epoch whose parameters were kept (PT, LSTM: the best
+                                       // held-out loss; the ensemble keeps its last)
+  double heldout_loss = NAN;  // PT, LSTM: the kept parameters' held-out loss (NaN: ensemble)
+  double seconds = 0;         // not saved: wall time differs between runs
 
   std::vector<uint8_t> Serialize() const;
   static OfflineRewardReport Deserialize(std::span<const uint8_t> data, const std::string& what);

@@ -141,8 +141,11 @@ void BindSequence(ConfigBinder& b, const std::string& prefix, SequenceRewardConf
   b.Add(prefix + ".batch", &c.batch, m + "pairs per minibatch").Range(1, 1e6);
   b.Add(prefix + ".epochs", &c.max_epochs, m + "epoch cap (the schedule's length)").Range(1, 1e7);
   b.Add(prefix + ".patience", &c.patience,
-        m + "epochs without a better held-out accuracy before stopping")
+        m + "epochs without a better held-out loss before stopping")
       .Range(1, 1e7);
+  b.Add(prefix + ".min_delta", &c.min_delta,
+        m + "a better held-out loss is lower by more than this (PT: 1e-3)")
+      .Range(0, 1e6);
   b.Add(prefix + ".seq_len", &c.seq_len, m + "relabelling window (steps)").Range(1, 1e6);
 }
 
@@ -577,7 +580,7 @@ void OfflineTrainer::TrainRewardModel() {
   if (const SequenceRewardConfig* sc = SequenceConfigOf(config_)) {
     Say("training the reward model on " + config_.labels + " (" + config_.method + ", at most " +
         std::to_string(sc->max_epochs) + " epochs, early stopping after " +
-        std::to_string(sc->patience) + " without a better held-out accuracy)");
+        std::to_string(sc->patience) + " without a better held-out loss; the best one kept)");
   } else {
     Say("training the reward model on " + config_.labels + " (" +
         std::to_string(config_.reward.members) + " members, at most " +
