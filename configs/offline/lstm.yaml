@@ -5,8 +5,8 @@
 # with no decay and a flat schedule), minibatches of 256 pairs, 10 % of the pairs held out for
 # early stopping and the reported accuracy; every transition relabelled by PT's windowed
 # inference (seq_len 25, the last output), then mr's preparation and IQL (as
-# configs/offline/mr.yaml). At most 300 epochs, early stopping after 10 without a better held-out
-# loss, the best one kept (PT's criterion, min_delta 1e-3); Flax's default initialisation.
+# configs/offline/mr.yaml). 300 epochs, the last one kept (keep: last, as for PT; best_loss
+# would stop after 10 without a better held-out loss); Flax's default initialisation.
 data:
   normalize_reward: true
   reward_scale: 1000
@@ -27,6 +27,7 @@ lstm:
   epochs: 300
   patience: 10
   min_delta: 1.0e-3
+  keep: last
   seq_len: 25
 iql:
   expectile: 0.7

@@ -7,8 +7,10 @@
 # preparation and IQL (as configs/offline/mr.yaml). PT's README trains 10000 epochs; at 100-step
 # segments one epoch over 450 pairs costs about a minute of one core here (bench/README.md), so
 # the cap is 100 epochs with early stopping after 10 without a better held-out loss (a deviation:
-# docs/algorithms/pt.md); the epoch of the best held-out loss is kept (PT's best_model.pkl, its
-# EarlyStopping min_delta 1e-3). Flax's default initialisation, as PT's modules have it.
+# docs/algorithms/pt.md). keep: last: the last epoch's parameters, which is what PT's run keeps
+# in effect (its best_model.pkl is the best evaluation loss on pairs it also trains on, so it
+# comes late); keep: best_loss selects on the held-out loss instead (min_delta, patience). Flax's
+# default initialisation, as PT's modules have it.
 data:
   normalize_reward: true
   reward_scale: 1000
@@ -34,6 +36,7 @@ pt:
   epochs: 100
   patience: 10
   min_delta: 1.0e-3
+  keep: last
   seq_len: 25
 iql:
   expectile: 0.7

@@ -452,6 +452,8 @@ SequenceRewardModel::SequenceRewardModel(int64_t obs_dim, int64_t act_dim,
   SEER_CHECK(obs_dim >= 1 && act_dim >= 1) << "sequence reward model: empty observation or action";
   SEER_CHECK(config.seq_len >= 1 && config.batch >= 1 && config.max_epochs >= 1)
       << "sequence reward model: seq_len, batch and max_epochs must be positive";
+  SEER_CHECK(config.keep == "best_loss" || config.keep == "last")
+      << "sequence reward model: keep '" << config.keep << "' (best_loss, last)";
   auto gen = at::detail::createCPUGenerator(init_rng.Next());
   if (config.net == SequenceNet::kTransformer) {
     impl_->pt = PtNet(obs_dim, act_dim, config);
@@ -559,6 +561,7 @@ SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
   const int64_t per_epoch = (N + config_.batch - 1) / config_.batch;
   const int64_t total = per_epoch * config_.max_epochs;
   const bool has_val = validation.size() > 0;
+  const bool keep_last = config_.keep == "last";
   double best = std::numeric_limits<double>::infinity();
   std::vector<torch::Tensor> best_params;
   int since_best = 0;
@@ -600,6 +603,7 @@ SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
     if (!has_val) continue;
     const double val_loss = Loss(validation);
     stats.validation_losses.push_back(val_loss);
+    if (keep_last) continue;                    // every epoch runs; the last parameters stay
     if (val_loss < best - config_.min_delta) {  // PT's EarlyStopping; a NaN never improves
       best = val_loss;
       stats.best_epoch = epoch + 1;

@@ -31,11 +31,14 @@
 //
 // Training (both models): AdamW on PT's warm-up-cosine schedule (the LSTM's preset: Adam at a
 // constant rate, PT's NMR), the soft cross-entropy on the two scores (equal labels → (0.5, 0.5)),
-// minibatches of a seeded permutation per epoch, and an epoch cap. The parameters kept are those
-// of the epoch with the best validation loss (the soft cross-entropy over the held-out pairs,
-// equal ones included: PT's criterion, eval_trans_loss, where "better" is lower by more than
-// min_delta), and training stops after `patience` epochs without one. Initialisation is Flax's
-// defaults, as PT's modules have them (sequence_reward.cc). Every random draw
+// minibatches of a seeded permutation per epoch, and an epoch cap. `keep` says which parameters
+// are kept: "best_loss", those of the epoch with the best validation loss (the soft cross-entropy
+// over the held-out pairs, equal ones included: PT's criterion, eval_trans_loss, where "better"
+// is lower by more than min_delta), training stopping after `patience` epochs without one; or
+// "last", every epoch run and the last one's parameters kept (what PT's run does in effect: its
+// evaluation pairs are among its training pairs and early_stop is off, so its best evaluation
+// loss comes late). Initialisation is Flax's defaults, as PT's modules have them
+// (sequence_reward.cc). Every random draw
 // (initialisation, permutations, dropout) comes from seer::Rng streams or torch generators seeded
 // from them: the same seed gives the same bits.
 #pragma once
@@ -89,6 +92,8 @@ struct SequenceRewardConfig {
                                // epoch of the best eval loss, which seer keeps too)
   double min_delta = 1e-3;     // a better validation loss is lower by more than this (PT's
                                // EarlyStopping min_delta 1e-3)
+  std::string keep = "best_loss";  // best_loss: the best validation loss's epoch (patience and
+                                   // min_delta apply); last: every epoch, the last one kept
   // ---- Inference ----
   int64_t seq_len = 25;  // relabelling window (PT's IQL relabel: seq_len 25, "last")
 };

@@ -582,6 +582,31 @@ TEST(SequenceRewardModel, KeepsTheEpochOfTheBestValidationLoss) {
   }
 }
 
+// keep = last: every epoch runs whatever the validation loss does, and the last parameters stay.
+TEST(SequenceRewardModel, KeepLastRunsEveryEpochAndKeepsTheLast) {
+  SetThreads(1);
+  const Task task = MakeTask(7);
+  SequenceRewardConfig c = TinyTrainConfig(SequenceNet::kLstm);
+  c.max_epochs = 8;
+  c.patience = 1;  // would stop at the first epoch without a better loss under best_loss
+  c.keep = "last";
+  Rng init(5), rng(6);
+  SequenceRewardModel model(kObs, kAct, c, init);
+  const SequenceTrainStats s = model.Train(task.validation, task.test, rng);
+  EXPECT_EQ(s.epochs, 8);
+  EXPECT_EQ(s.best_epoch, 8);
+  ASSERT_EQ(s.validation_losses.size(), 8u);
+  EXPECT_NEAR(model.Loss(task.test), s.validation_losses.back(), 1e-6);
+  // The same training without validation pairs keeps the same (last) parameters.
+  Rng init2(5), rng2(6);
+  SequenceRewardModel no_val(kObs, kAct, c, init2);
+  no_val.Train(task.validation, SequencePairs{}, rng2);
+  EXPECT_EQ(no_val.Save(), model.Save());
+  c.keep = "first";
+  Rng init3(5);
+  EXPECT_THROW(SequenceRewardModel(kObs, kAct, c, init3), Error);
+}
+
 // Loss on hand-set scores: a model whose scores are all equal has loss log 2 on every pair,
 // equal labels included.
 TEST(SequenceRewardModel, LossOfIndifferentScoresIsLogTwo) {

@@ -143,6 +143,9 @@ void BindSequence(ConfigBinder& b, const std::string& prefix, SequenceRewardConf
   b.Add(prefix + ".patience", &c.patience,
         m + "epochs without a better held-out loss before stopping")
       .Range(1, 1e7);
+  b.Add(prefix + ".keep", &c.keep,
+        m + "parameters kept: best_loss (the best held-out loss's epoch) or last (every epoch)")
+      .Choices({"best_loss", "last"});
   b.Add(prefix + ".min_delta", &c.min_delta,
         m + "a better held-out loss is lower by more than this (PT: 1e-3)")
       .Range(0, 1e6);
@@ -578,9 +581,13 @@ void OfflineTrainer::PrepareIpl(const data::OfflineLabels& labels) {
 void OfflineTrainer::TrainRewardModel() {
   Parts& p = *parts_;
   if (const SequenceRewardConfig* sc = SequenceConfigOf(config_)) {
-    Say("training the reward model on " + config_.labels + " (" + config_.method + ", at most " +
-        std::to_string(sc->max_epochs) + " epochs, early stopping after " +
-        std::to_string(sc->patience) + " without a better held-out loss; the best one kept)");
+    const std::string rule =
+        sc->keep == "last" ? std::to_string(sc->max_epochs) + " epochs, the last one kept"
+                           : "at most " + std::to_string(sc->max_epochs) +
+                                 " epochs, early stopping after " + std::to_string(sc->patience) +
+                                 " without a better held-out loss; the best one kept";
+    Say("training the reward model on " + config_.labels + " (" + config_.method + ", " + rule +
+        ")");
   } else {
     Say("training the reward model on " + config_.labels + " (" +
         std::to_string(config_.reward.members) + " members, at most " +
