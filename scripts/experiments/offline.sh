@@ -5,7 +5,8 @@
 # noisy-label arm (mr, pt, seer with B-Pref's mistake teacher and an equal-share oracle on the two
 # medium-replay datasets, seed 1).
 #
-# A program pinned at the commit that added the value accuracy (values.csv), nice 10, 1 thread,
+# A program pinned at 870c354 (PLAN.md change 6: 2096370, which added the value accuracy, with
+# the label draw and the sequence-model fixes cherry-picked), nice 10, 1 thread,
 # resumable (a stopped run continues from its checkpoint, bit-identically); each finished run's
 # raw outputs, with its CPU time (cputime.csv), are committed at once. One label file per
 # (dataset, seed, teacher) under results/offline/labels/, shared by every label-using method and
@@ -19,7 +20,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source scripts/experiments/lib_env.sh
-PIN_COMMIT=2096370565b271965d0cb9db3a97d7ce530aa298
+PIN_COMMIT=870c35434e43c1955be07ba4cfc1de13cb0aec8a
 out=results/offline
 data=$out/data
 mkdir -p "$out/labels" "$out/runs" "$out/runs-noisy"
@@ -81,12 +82,12 @@ method_args() {  # METHOD LABELS DATASET
   case "$1" in
     iql | td3bc) ;;
     mr | ipl) echo "labels=$2" ;;
-    lstm) echo "labels=$2 lstm.epochs=100 lstm.patience=10" ;;
-    # PLAN change 4: minibatches of 16 pairs and 4500 pair-passes a model (10 epochs of 450
-    # training pairs, 50 of medium-expert's 90, there without early stopping).
-    pt) case "$3" in
-          *-medium-expert) echo "labels=$2 pt.batch=16 pt.epochs=50 pt.patience=50" ;;
-          *) echo "labels=$2 pt.batch=16 pt.epochs=10 pt.patience=5" ;;
+    # PLAN changes 4 and 6: minibatches of 16 pairs and 4500 pair-passes a model (10 epochs of
+    # 450 training pairs, 50 of medium-expert's 90, there without early stopping), PT and LSTM
+    # alike.
+    pt | lstm) case "$3" in
+          *-medium-expert) echo "labels=$2 $1.batch=16 $1.epochs=50 $1.patience=50" ;;
+          *) echo "labels=$2 $1.batch=16 $1.epochs=10 $1.patience=5" ;;
         esac ;;
     seer) echo "labels=$2 $seer_args" ;;
   esac
