@@ -26,17 +26,19 @@ plot \
   'results/sokoban-1m/interim/curves.dat' index 6 using 1:3:4 with filledcurves lc 3 notitle, \
   'results/sokoban-1m/interim/curves.dat' index 6 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'sac', \
   'results/sokoban-1m/interim/curves.dat' index 7 using 1:3:4 with filledcurves lc 4 notitle, \
-  'results/sokoban-1m/interim/curves.dat' index 7 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer'
+  'results/sokoban-1m/interim/curves.dat' index 7 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer', \
+  'results/sokoban-1m/interim/curves.dat' index 8 using 1:3:4 with filledcurves lc 5 notitle, \
+  'results/sokoban-1m/interim/curves.dat' index 8 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer-no-reg'
 set title 'sokoban-push-7x7-2' noenhanced
 plot \
-  'results/sokoban-1m/interim/curves.dat' index 8 using 1:3:4 with filledcurves lc 1 notitle, \
-  'results/sokoban-1m/interim/curves.dat' index 8 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
-  'results/sokoban-1m/interim/curves.dat' index 9 using 1:3:4 with filledcurves lc 2 notitle, \
-  'results/sokoban-1m/interim/curves.dat' index 9 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'pebble-dqn', \
-  'results/sokoban-1m/interim/curves.dat' index 10 using 1:3:4 with filledcurves lc 3 notitle, \
-  'results/sokoban-1m/interim/curves.dat' index 10 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'sac', \
-  'results/sokoban-1m/interim/curves.dat' index 11 using 1:3:4 with filledcurves lc 4 notitle, \
-  'results/sokoban-1m/interim/curves.dat' index 11 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer', \
-  'results/sokoban-1m/interim/curves.dat' index 12 using 1:3:4 with filledcurves lc 5 notitle, \
-  'results/sokoban-1m/interim/curves.dat' index 12 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer-no-reg'
+  'results/sokoban-1m/interim/curves.dat' index 9 using 1:3:4 with filledcurves lc 1 notitle, \
+  'results/sokoban-1m/interim/curves.dat' index 9 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 1 title 'pebble', \
+  'results/sokoban-1m/interim/curves.dat' index 10 using 1:3:4 with filledcurves lc 2 notitle, \
+  'results/sokoban-1m/interim/curves.dat' index 10 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 2 title 'pebble-dqn', \
+  'results/sokoban-1m/interim/curves.dat' index 11 using 1:3:4 with filledcurves lc 3 notitle, \
+  'results/sokoban-1m/interim/curves.dat' index 11 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 3 title 'sac', \
+  'results/sokoban-1m/interim/curves.dat' index 12 using 1:3:4 with filledcurves lc 4 notitle, \
+  'results/sokoban-1m/interim/curves.dat' index 12 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 4 title 'seer', \
+  'results/sokoban-1m/interim/curves.dat' index 13 using 1:3:4 with filledcurves lc 5 notitle, \
+  'results/sokoban-1m/interim/curves.dat' index 13 using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc 5 title 'seer-no-reg'
 unset multiplot
