@@ -42,6 +42,7 @@ if [ "${HANG:-0}" = 1 ]; then
   touch "$dir/checkpoints/LATEST"
   sleep 600
 fi
+mkdir -p "$dir/checkpoints" && echo ckpt > "$dir/checkpoints/step_final.ckpt"
 printf 'step,return\n%s,1\n' "$(cat "$dir/steps")" > "$dir/eval.csv"
 EOF
 chmod +x fake_seer
@@ -59,6 +60,7 @@ rows=$(tail -n +2 runs/task/m/seed1/cputime.csv)
 at_least "$rows" 1.5 || fail "about 2 CPU-s expected: $rows"
 [ ! -e runs/task/m/seed1/cputime.live ] || fail "cputime.live left behind"
 git log --oneline | grep -q "test: finished task m seed1" || fail "the finished run was not committed"
+[ ! -e runs/task/m/seed1/checkpoints ] || fail "a committed run's checkpoints were kept"
 
 # 2. A process killed with its session: its last sample stays in cputime.live ...
 setsid env BURN=2 HANG=1 bash -c "source '$src/scripts/experiments/lib_runs.sh'; run_one task m 2" &

@@ -97,5 +97,8 @@ run_one() {
   echo "$(date -u +%FT%TZ) exit $rc $task $method $seed" >> "$ROOT/driver.log"
   if [ "$rc" = 0 ] && tail -n 1 "$dir/eval.csv" | grep -q "^$STEPS,"; then
     commit_paths "$ROOT/driver.log" "$TAG: finished $task $method seed$seed" "$dir"
+    # A committed run needs no checkpoints (ignored by git, up to 2 GB each with a 1M replay:
+    # session 24 filled the disk with 72 finished runs' pairs of them).
+    if git ls-files --error-unmatch "$dir/eval.csv" > /dev/null 2>&1; then rm -rf "$dir/checkpoints"; fi
   fi
 }
