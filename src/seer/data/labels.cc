@@ -222,6 +222,13 @@ std::string CheckSegment(const TransitionStore& view, int64_t start, int64_t H) 
   return "";
 }
 
+namespace {
+// Transition t continues into t + 1 within one trajectory: no terminal at t, consecutive raw rows.
+bool JoinedToNext(const TransitionStore& view, int64_t t) {
+  return t + 1 < view.size && !view.done(t) && view.source_row[t + 1] == view.source_row[t] + 1;
+}
+}  // namespace
+
 std::vector<int64_t> ValidSegmentStarts(const TransitionStore& view, int64_t H) {
   // A run of transitions joined to their successors; every start with H − 1 joins after it.
   std::vector<int64_t> starts;
@@ -231,9 +238,7 @@ std::vector<int64_t> ValidSegmentStarts(const TransitionStore& view, int64_t H) 
   int64_t run = 0;
   std::vector<int64_t> reach(view.size, 0);
   for (int64_t t = view.size - 1; t >= 0; --t) {
-    const bool joined = t + 1 < view.size && !view.done(t) &&
-                        view.source_row[t + 1] == view.source_row[t] + 1;
-    run = joined ? run + 1 : 1;
+    run = JoinedToNext(view, t) ? run + 1 : 1;
     reach[t] = run;
   }
   for (int64_t t = 0; t < view.size; ++t) {
@@ -249,9 +254,7 @@ std::vector<TrajectoryStarts> ValidStartsByTrajectory(const TransitionStore& vie
   // consecutive raw rows). It holds length − H + 1 starts when that is positive.
   int64_t begin = 0;
   for (int64_t t = 0; t < view.size; ++t) {
-    const bool joined =
-        t + 1 < view.size && !view.done(t) && view.source_row[t + 1] == view.source_row[t] + 1;
-    if (joined) continue;
+    if (JoinedToNext(view, t)) continue;
     const int64_t length = t + 1 - begin;
     if (length >= H) out.push_back({begin, length - H + 1});
     begin = t + 1;

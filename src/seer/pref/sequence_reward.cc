@@ -520,9 +520,9 @@ double SequenceRewardModel::Accuracy(const SequencePairs& pairs) const {
   return n > 0 ? static_cast<double>(correct) / n : NAN;
 }
 
-double SequenceRewardModel::Loss(const SequencePairs& pairs) const {
-  if (pairs.size() == 0) return NAN;
-  SEER_CHECK(pairs.segments.n == 2 * pairs.size()) << "sequence pairs: two segments per label";
+namespace {
+// The pairs' labels as PreferenceLoss's integers; each must be first, second or equal.
+std::vector<int64_t> LossLabels(const SequencePairs& pairs) {
   std::vector<int64_t> labels(pairs.size());
   for (int64_t i = 0; i < pairs.size(); ++i) {
     const Label l = pairs.labels[i];
@@ -530,6 +530,14 @@ double SequenceRewardModel::Loss(const SequencePairs& pairs) const {
         << "sequence reward model: a pair's label must be first, second or equal";
     labels[i] = static_cast<int64_t>(l);
   }
+  return labels;
+}
+}  // namespace
+
+double SequenceRewardModel::Loss(const SequencePairs& pairs) const {
+  if (pairs.size() == 0) return NAN;
+  SEER_CHECK(pairs.segments.n == 2 * pairs.size()) << "sequence pairs: two segments per label";
+  std::vector<int64_t> labels = LossLabels(pairs);
   const auto s = impl_->Scores(pairs.segments);
   torch::InferenceMode guard;
   return PreferenceLoss(s.view({pairs.size(), 2}),
@@ -548,13 +556,7 @@ SequenceTrainStats SequenceRewardModel::Train(const SequencePairs& train,
       << "sequence reward model: training pairs do not match the model";
   if (N == 0) return stats;
   const Impl::Rows rows = Impl::View(seg);
-  std::vector<int64_t> labels_v(N);
-  for (int64_t i = 0; i < N; ++i) {
-    const Label l = train.labels[i];
-    SEER_CHECK(l == Label::kFirst || l == Label::kSecond || l == Label::kEqual)
-        << "sequence reward model: training label must be first, second or equal";
-    labels_v[i] = static_cast<int64_t>(l);
-  }
+  std::vector<int64_t> labels_v = LossLabels(train);
   const auto labels_all = torch::from_blob(labels_v.data(), {N}, torch::kLong);
   impl_->gen = at::detail::createCPUGenerator(rng.Next());  // dropout's stream for this training
 
