@@ -85,4 +85,24 @@ first=$(head -n 1 <<< "$rows")
 at_least "$first" 1.5 || fail "the killed row should hold about 2 CPU-s: $first"
 [ "$(tail -n 1 <<< "$rows" | cut -d, -f4)" = 0 ] || fail "the resumed process's row: $rows"
 [ ! -e runs/task/m/seed2/cputime.live ] || fail "cputime.live left behind after the resume"
+# 3. START_BEFORE in the past: a new run is not started (nothing written, exit 1, logged) ...
+past=$(($(date +%s) - 1))
+rc=0
+START_BEFORE=$past BURN=1 bash -c "source '$src/scripts/experiments/lib_runs.sh'; run_one task m 3" || rc=$?
+[ "$rc" = 1 ] || fail "a run past START_BEFORE should return 1, got $rc"
+[ ! -e runs/task/m/seed3 ] || fail "a run past START_BEFORE was started"
+grep -q "not started (START_BEFORE) task m 3" runs/driver.log || fail "the skip was not logged"
+# ... but one with a checkpoint resumes, and one before the cutoff starts.
+setsid env BURN=1 HANG=1 bash -c "source '$src/scripts/experiments/lib_runs.sh'; run_one task m 4" &
+leader=$!
+for _ in $(seq 1 300); do [ -f runs/task/m/seed4/checkpoints/LATEST ] && break; sleep 0.2; done
+kill -KILL -- "-$leader"
+wait "$leader" 2> /dev/null || true
+START_BEFORE=$past BURN=1 bash -c "source '$src/scripts/experiments/lib_runs.sh'; run_one task m 4" ||
+  fail "a checkpointed run should resume past START_BEFORE"
+tail -n 1 runs/task/m/seed4/eval.csv | grep -q "^100," || fail "the resumed run did not finish"
+START_BEFORE=$(($(date +%s) + 3600)) BURN=1 \
+  bash -c "source '$src/scripts/experiments/lib_runs.sh'; run_one task m 5" ||
+  fail "a run before START_BEFORE should start"
+tail -n 1 runs/task/m/seed5/eval.csv | grep -q "^100," || fail "the run before the cutoff did not finish"
 echo "lib_runs_test: ok"

@@ -10,6 +10,11 @@
 # next run_one of that run appends that last sample as a row with exit `killed`. A driver may
 # define run_train DIR ARGS... before sourcing this file to run the training process its own
 # way (results/human's trainer, server and stand-in labeller).
+#
+# START_BEFORE (seconds since the epoch, optional): a run with no checkpoint is not started at or
+# after that time (run_one returns 1 and logs it); resumes still go ahead. A session that may not
+# keep its machine sets it to its end minus a run's length, so no run is started that would be
+# lost half-way.
 if ! declare -F run_train > /dev/null; then
   run_train() {
     shift
@@ -63,6 +68,10 @@ run_one() {
   if [ -f "$dir/checkpoints/LATEST" ]; then
     args=(--resume "$dir")
   else
+    if [ -n "${START_BEFORE:-}" ] && [ "$(date +%s)" -ge "$START_BEFORE" ]; then
+      echo "$(date -u +%FT%TZ) not started (START_BEFORE) $task $method $seed" >> "$ROOT/driver.log"
+      return 1
+    fi
     rm -rf "$dir"
     args=(task="$task" method="$method" seed="$seed" threads=1 train.steps="$STEPS"
           train.checkpoint_keep=2 runs_dir="$ROOT" name="seed$seed" train.progress_seconds=600 "$@")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The full-size offline datasets of issue 19 (results/offline/data/README.md): for gym-hopper and
-# gym-walker2d, one 1M-step SAC run on the true reward with an actor save every 10k steps, then
-# D4RL's five kinds from it with `seer dataset make` (docs/data.md, "Making datasets"):
+# gym-walker2d, one SAC run on the true reward (1M steps for hopper, 500k for walker2d: README,
+# change 1) with an actor save every 10k steps, then D4RL's five kinds from it with
+# `seer dataset make` (docs/data.md, "Making datasets"):
 # random, medium, expert (1M rows each), medium-expert (2M) and medium-replay (every training
 # transition up to the medium step, from a deterministic rerun).
 #
@@ -11,7 +12,8 @@
 # Resumable and idempotent: `seer train --resume` continues a stopped run, `seer dataset make`
 # continues the run or the medium-replay rerun from their checkpoints and skips the saves it has
 # evaluated (actors/returns.csv); a dataset whose file exists with its checksum recorded is
-# skipped. What is committed when a task is done (never the hundreds of MB): the run's
+# skipped. A fresh checkout rebuilds a finished task from its committed artefacts and checks
+# each file against the recorded checksum (a mismatch is removed and stops the task). What is committed when a task is done (never the hundreds of MB): the run's
 # config.yaml, eval.csv, actors/returns.csv, the actor saves of step 0, of the medium step and
 # of the last step, the commands, and each dataset's content checksum (CHECKSUMS.txt). The
 # .hdf5 files stay in results/offline/data/ (ignored by git) for the offline experiment.
@@ -34,14 +36,31 @@ run_task() {
   local short=${task#gym-}
   local run=$root/runs/$task/sac/d4rl
   local log=$root/driver.log
-  local t0 rc=0
+  local keep=$root/artefacts/$task
+  local t0 rc=0 rebuilt=""
   t0=$(date +%s)
-  if [ ! -f "$run/checkpoints/LATEST" ]; then
+  # The SAC run's steps (README, change 1): gym-hopper's run of session 23 took 1M; gym-walker2d's
+  # takes 500k, so that its training, medium-replay rerun and rollouts fit in one session on a
+  # machine that the next session may not keep.
+  local steps=1000000
+  [ "$task" = gym-walker2d ] && steps=500000
+  if [ -f "$keep/config.yaml" ] && [ ! -f "$run/config.yaml" ]; then
+    # A fresh checkout: the committed artefacts make the run directory (docs/data.md,
+    # "Rebuilding from committed artefacts"); make trains nothing, reruns SAC to the medium step
+    # for medium-replay, and the checksums below must come out as recorded.
+    mkdir -p "$run/actors"
+    cp "$keep/config.yaml" "$keep/eval.csv" "$run/"
+    cp "$keep/actors/"* "$run/actors/"
+    rebuilt=1
+    echo "$(date -u +%FT%TZ) rebuild $task from $keep" >> "$log"
+  elif [ -f "$keep/config.yaml" ]; then
+    rebuilt=1
+  elif [ ! -f "$run/checkpoints/LATEST" ]; then
     rm -rf "$run"
     # The SAC settings of docs/data.md: 256 × 2, batch 256, lr 3e-4, 1000 seed steps, no
-    # unsupervised phase, 1M steps, threads 1.
-    echo "$(date -u +%FT%TZ) start $task" >> "$log"
-    nice -n 10 "$seer" train task="$task" method=sac seed=1 threads=1 train.steps=1000000 \
+    # unsupervised phase, threads 1.
+    echo "$(date -u +%FT%TZ) start $task ($steps steps)" >> "$log"
+    nice -n 10 "$seer" train task="$task" method=sac seed=1 threads=1 train.steps=$steps \
       train.actor_every=10000 train.eval_every=10000 agent.sac_lr=3e-4 train.value_states=0 \
       train.progress_seconds=600 runs_dir="$root/runs" name=d4rl >> "$log" 2>&1 || rc=$?
   fi
@@ -59,17 +78,28 @@ run_task() {
       --seed 0 --out "$out" > "$mlog" 2>&1 || rc=$?
     cat "$mlog" >> "$log"
     if [ "$rc" = 0 ]; then
-      local sum
+      local sum want
       sum=$(sed -n 's/^content checksum (XXH64, labels.* dataset_xxh64): //p' "$mlog" | tail -n 1)
-      echo "$short-$kind-seer.hdf5 $sum seer dataset make --run $run --task $task --kind $kind --rows 1000000 --seed 0" \
-        >> "$root/CHECKSUMS.txt"
+      want=$(awk -v f="$short-$kind-seer.hdf5" '$1 == f { print $2 }' "$root/CHECKSUMS.txt" 2> /dev/null)
+      if [ -z "$want" ]; then
+        echo "$short-$kind-seer.hdf5 $sum seer dataset make --run $run --task $task --kind $kind --rows 1000000 --seed 0" \
+          >> "$root/CHECKSUMS.txt"
+      elif [ "$want" != "$sum" ]; then
+        # A rebuild that differs from the recorded file: the committed label files name the
+        # recorded checksum, so this file must not be used.
+        echo "$(date -u +%FT%TZ) $out: checksum $sum, recorded $want: removed" >> "$log"
+        rm -f "$out"
+        rc=3
+      else
+        echo "$(date -u +%FT%TZ) $out: checksum $sum as recorded" >> "$log"
+      fi
     fi
     rm -f "$mlog"
   done
   echo "$(date -u +%FT%TZ) exit $rc $task ($(( $(date +%s) - t0 )) s wall this session)" >> "$log"
   [ "$rc" = 0 ] || return 0
+  [ -z "$rebuilt" ] || return 0
   # The committed artefacts: enough to rebuild every dataset (docs/data.md).
-  local keep=$root/artefacts/$task
   mkdir -p "$keep/actors"
   cp "$run/config.yaml" "$run/eval.csv" "$keep/"
   cp "$run/actors/returns.csv" "$keep/actors/"
