@@ -93,7 +93,17 @@ run_task() {
   done
   echo "$(date -u +%FT%TZ) exit $rc $task ($(( $(date +%s) - t0 )) s wall this session)" >> "$log"
   [ "$rc" = 0 ] || return 0
-  [ -z "$rebuilt" ] || return 0
+  if [ -n "$rebuilt" ]; then
+    # The artefacts are committed already; a checksum recorded by this pass is committed here.
+    if ! git diff --quiet -- "$root/CHECKSUMS.txt"; then
+      for _ in 1 2 3 4 5 6 7 8 9 10; do
+        git commit -q -m "offline data: $task datasets made from the committed artefacts" \
+          -- "$root/CHECKSUMS.txt" >> "$log" 2>&1 && break
+        sleep 5
+      done
+    fi
+    return 0
+  fi
   # The committed artefacts: enough to rebuild every dataset (docs/data.md).
   mkdir -p "$keep/actors"
   cp "$run/config.yaml" "$run/eval.csv" "$keep/"
