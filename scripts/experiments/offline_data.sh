@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The full-size offline datasets of issue 19 (results/offline/data/README.md): for gym-hopper and
-# gym-walker2d, one 1M-step SAC run on the true reward with an actor save every 10k steps, then
-# D4RL's five kinds from it with `seer dataset make` (docs/data.md, "Making datasets"):
+# gym-walker2d, one SAC run on the true reward (1M steps for hopper, 500k for walker2d: README,
+# change 1) with an actor save every 10k steps, then D4RL's five kinds from it with
+# `seer dataset make` (docs/data.md, "Making datasets"):
 # random, medium, expert (1M rows each), medium-expert (2M) and medium-replay (every training
 # transition up to the medium step, from a deterministic rerun).
 #
@@ -38,7 +39,11 @@ run_task() {
   local keep=$root/artefacts/$task
   local t0 rc=0 rebuilt=""
   t0=$(date +%s)
+  # The SAC run's steps: gym-hopper's run (session 23) took 1M; gym-walker2d's takes 500k, so
+  # that its training, the medium-replay rerun and the rollouts fit in one session on a machine
+  # the next session may not keep (README, change 1).
   local steps=1000000
+  [ "$task" = gym-walker2d ] && steps=500000
   if [ -f "$keep/config.yaml" ] && [ ! -f "$run/config.yaml" ]; then
     # A fresh checkout: the committed artefacts make the run directory (docs/data.md,
     # "Rebuilding from committed artefacts"); make trains nothing, reruns SAC to the medium step
