@@ -65,51 +65,60 @@ run_task() {
       train.progress_seconds=600 runs_dir="$root/runs" name=d4rl >> "$log" 2>&1 || rc=$?
   fi
   # make resumes the run first when it has not finished (SIGINT: checkpoint and stop).
-  local kind out
-  for kind in random medium expert medium-expert medium-replay; do
-    out=$root/$short-$kind-seer.hdf5
-    if [ -f "$out" ] && grep -q "^$short-$kind-seer.hdf5 " "$root/CHECKSUMS.txt" 2>/dev/null; then
-      continue
-    fi
-    [ "$rc" = 0 ] || break
-    local mlog
-    mlog=$(mktemp)
-    nice -n 10 "$seer" dataset make --run "$run" --task "$task" --kind "$kind" --rows 1000000 \
-      --seed 0 --out "$out" > "$mlog" 2>&1 || rc=$?
-    cat "$mlog" >> "$log"
-    if [ "$rc" = 0 ]; then
-      local sum want
-      sum=$(sed -n 's/^content checksum (XXH64, labels.* dataset_xxh64): //p' "$mlog" | tail -n 1)
-      want=$(awk -v f="$short-$kind-seer.hdf5" '$1 == f { print $2 }' "$root/CHECKSUMS.txt" 2> /dev/null)
-      if [ -z "$want" ]; then
-        echo "$short-$kind-seer.hdf5 $sum seer dataset make --run $run --task $task --kind $kind --rows 1000000 --seed 0" \
-          >> "$root/CHECKSUMS.txt"
-      elif [ "$want" != "$sum" ]; then
-        # A rebuild that differs from the recorded file: the committed label files name the
-        # recorded checksum, so this file must not be used.
-        echo "$(date -u +%FT%TZ) $out: checksum $sum, recorded $want: removed" >> "$log"
-        rm -f "$out"
-        rc=3
-      else
-        echo "$(date -u +%FT%TZ) $out: checksum $sum as recorded" >> "$log"
-      fi
-    fi
-    rm -f "$mlog"
-  done
-  echo "$(date -u +%FT%TZ) exit $rc $task ($(( $(date +%s) - t0 )) s wall this session)" >> "$log"
-  [ "$rc" = 0 ] || return 0
-  if [ -n "$rebuilt" ]; then
-    # The artefacts are committed already; a checksum recorded by this pass is committed here.
-    if ! git diff --quiet -- "$root/CHECKSUMS.txt"; then
-      for _ in 1 2 3 4 5 6 7 8 9 10; do
-        git commit -q -m "offline data: $task datasets made from the committed artefacts" \
-          -- "$root/CHECKSUMS.txt" >> "$log" 2>&1 && break
-        sleep 5
-      done
-    fi
+  # medium first: it evaluates every save (actors/returns.csv), after which the artefacts are
+  # committed at once, so a session cut off later loses no more than the files, which a later
+  # session rebuilds from them. Then the medium-replay rerun runs beside the other rollouts.
+  [ "$rc" = 0 ] || { end_task; return 0; }
+  make_kind medium || rc=$?
+  if [ "$rc" = 0 ] && [ -z "$rebuilt" ]; then commit_artefacts; fi
+  if [ "$rc" = 0 ]; then
+    local bg=0 bg_pid
+    make_kind medium-replay &
+    bg_pid=$!
+    for kind in random expert medium-expert; do
+      make_kind "$kind" || { rc=$?; break; }
+    done
+    wait "$bg_pid" || bg=$?
+    [ "$rc" != 0 ] || rc=$bg
+  fi
+  end_task
+}
+# make_kind KIND: one dataset (skipped when its file exists with its checksum recorded); a new
+# checksum is recorded, a rebuilt file must match the recorded one (else it is removed, exit 3).
+make_kind() {
+  local kind=$1 short=${task#gym-}
+  local out=$root/$short-$kind-seer.hdf5
+  if [ -f "$out" ] && grep -q "^$short-$kind-seer.hdf5 " "$root/CHECKSUMS.txt" 2>/dev/null; then
     return 0
   fi
-  # The committed artefacts: enough to rebuild every dataset (docs/data.md).
+  local mlog rc=0
+  mlog=$(mktemp)
+  nice -n 10 "$seer" dataset make --run "$run" --task "$task" --kind "$kind" --rows 1000000 \
+    --seed 0 --out "$out" > "$mlog" 2>&1 || rc=$?
+  cat "$mlog" >> "$log"
+  if [ "$rc" = 0 ]; then
+    local sum want
+    sum=$(sed -n 's/^content checksum (XXH64, labels.* dataset_xxh64): //p' "$mlog" | tail -n 1)
+    want=$(awk -v f="$short-$kind-seer.hdf5" '$1 == f { print $2 }' "$root/CHECKSUMS.txt" 2> /dev/null)
+    if [ -z "$want" ]; then
+      echo "$short-$kind-seer.hdf5 $sum seer dataset make --run $run --task $task --kind $kind --rows 1000000 --seed 0" \
+        >> "$root/CHECKSUMS.txt"
+    elif [ "$want" != "$sum" ]; then
+      # A rebuild that differs from the recorded file: the committed label files name the
+      # recorded checksum, so this file must not be used.
+      echo "$(date -u +%FT%TZ) $out: checksum $sum, recorded $want: removed" >> "$log"
+      rm -f "$out"
+      rc=3
+    else
+      echo "$(date -u +%FT%TZ) $out: checksum $sum as recorded" >> "$log"
+    fi
+  fi
+  rm -f "$mlog"
+  return "$rc"
+}
+# The committed artefacts: enough to rebuild every dataset (docs/data.md). Needs every save
+# evaluated (actors/returns.csv, which make's medium pass writes).
+commit_artefacts() {
   mkdir -p "$keep/actors"
   cp "$run/config.yaml" "$run/eval.csv" "$keep/"
   cp "$run/actors/returns.csv" "$keep/actors/"
@@ -121,16 +130,25 @@ run_task() {
     END { for (i = 0; i < n; ++i) if (o[i] > 0 && r[o[i]] >= r[f] / 3) { print o[i]; exit } }' \
     "$run/actors/returns.csv")
   for s in 0 "$medium" "$final"; do cp "$run/actors/step_$s.ckpt" "$keep/actors/"; done
+  commit_retried "offline data: $task artefacts (medium step $medium of $final)" "$keep" \
+    "$root/CHECKSUMS.txt"
+}
+# end_task: the log line, and the checksums recorded this pass committed.
+end_task() {
+  echo "$(date -u +%FT%TZ) exit $rc $task ($(( $(date +%s) - t0 )) s wall this session)" >> "$log"
+  if [ "$rc" = 0 ] && ! git diff --quiet -- "$root/CHECKSUMS.txt"; then
+    commit_retried "offline data: $task datasets made" "$root/CHECKSUMS.txt"
+  fi
+}
+commit_retried() {  # MESSAGE PATH...: git's index lock may be held by another driver
+  local msg=$1
+  shift
   for _ in 1 2 3 4 5 6 7 8 9 10; do
-    if { git add -- "$keep" "$root/CHECKSUMS.txt" &&
-         git commit -q -m "offline data: $task datasets made (medium step $medium of $final)" \
-           -- "$keep" "$root/CHECKSUMS.txt"; } >> "$log" 2>&1; then
-      break
-    fi
+    { git add -- "$@" && git commit -q -m "$msg" -- "$@"; } >> "$log" 2>&1 && return 0
     sleep 5
   done
 }
-export -f run_task
+export -f run_task make_kind commit_artefacts end_task commit_retried
 export root pin COMMIT seer
 tasks=${TASKS:-"gym-hopper gym-walker2d"}
 printf '%s\n' $tasks | xargs -r -P "${JOBS:-1}" -L 1 bash -c 'run_task $0'
