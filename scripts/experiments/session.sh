@@ -59,6 +59,15 @@ stop() {
     pgrep -f "build-[a-z0-9-]*/build/seer (train|dataset|offline)" > /dev/null || break
     sleep 2
   done
+  # A driver's helpers that outlive it (lib_runs.sh's CPU sampler sleeping) still hold its lock
+  # on fd 9, and the next start of that driver would refuse to run.
+  local fd
+  for fd in /proc/[0-9]*/fd/9; do
+    if [[ "$(readlink "$fd" 2> /dev/null)" == */.driver.lock ]]; then
+      p=${fd#/proc/}
+      kill "${p%%/*}" 2> /dev/null || true
+    fi
+  done
   pkill -f "keeper.sh watch" || true
   (setsid nohup bash scripts/experiments/keeper.sh watch > /tmp/keeper.out 2>&1 &)
   bash scripts/experiments/status.sh | sed -n '/in flight/,$p'
