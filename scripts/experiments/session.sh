@@ -19,7 +19,7 @@ cd "$(dirname "$0")/../.."
 
 # driver, nice, minutes before the end after which it starts no run (its longest run's wall
 # time with the machine shared, measured in sessions 16-25, plus 15 minutes to stop).
-drivers="sokoban_1m:9:165 craftenv:9:75 baselines:9:105 offline_sweep:9:60 offline:9:60"
+drivers="sokoban_1m:9:165 craftenv:9:75 baselines:9:105 offline_sweep:9:35 offline:9:40"
 
 start() {
   local end
