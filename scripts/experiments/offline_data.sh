@@ -139,10 +139,11 @@ end_task() {
   if [ "$rc" = 0 ] && ! git diff --quiet -- "$root/CHECKSUMS.txt"; then
     commit_retried "offline data: $task datasets made" "$root/CHECKSUMS.txt"
   fi
-  # Every file made and its checksum committed: the run's and the rerun's checkpoints (a replay
-  # buffer each, 100 MB and more) are needed no more, and keeper.sh would mirror them forever.
+  # Every file made and its checksum committed: the run's checkpoints and the medium-replay
+  # rerun (a replay buffer each, 100 MB and more) are needed no more (a later rebuild reruns),
+  # and keeper.sh would mirror them forever.
   if [ "$rc" = 0 ] && git diff --quiet -- "$root/CHECKSUMS.txt"; then
-    find "$run" -type d -name checkpoints -prune -exec rm -rf {} +
+    rm -rf "$run/checkpoints" "$run/rerun"
   fi
 }
 commit_retried() {  # MESSAGE PATH...: git's index lock may be held by another driver
