@@ -46,7 +46,6 @@ start() {
 }
 
 stop() {
-  pkill -f "scripts/experiments/session.sh" -o 2> /dev/null || true
   local p
   for p in $(pgrep -f "^xargs -r -P" || true); do kill "$p" 2> /dev/null || true; done
   pkill -f "scripts/experiments/(sokoban_1m|offline_data|baselines|craftenv|offline|offline_sweep).sh" || true
