@@ -57,6 +57,13 @@ sample_cpu() {
     sleep "${CPU_SAMPLE_SECONDS:-60}"
   done
 }
+# may_start LOG WHAT: false (and logged) once START_BEFORE has passed.
+may_start() {
+  if [ -n "${START_BEFORE:-}" ] && [ "$(date +%s)" -ge "$START_BEFORE" ]; then
+    echo "$(date -u +%FT%TZ) not started (START_BEFORE) $2" >> "$1"
+    return 1
+  fi
+}
 run_one() {
   local task=$1 method=$2 seed=$3
   shift 3
@@ -68,10 +75,7 @@ run_one() {
   if [ -f "$dir/checkpoints/LATEST" ]; then
     args=(--resume "$dir")
   else
-    if [ -n "${START_BEFORE:-}" ] && [ "$(date +%s)" -ge "$START_BEFORE" ]; then
-      echo "$(date -u +%FT%TZ) not started (START_BEFORE) $task $method $seed" >> "$ROOT/driver.log"
-      return 1
-    fi
+    may_start "$ROOT/driver.log" "$task $method $seed" || return 1
     rm -rf "$dir"
     args=(task="$task" method="$method" seed="$seed" threads=1 train.steps="$STEPS"
           train.checkpoint_keep=2 runs_dir="$ROOT" name="seed$seed" train.progress_seconds=600 "$@")

@@ -136,7 +136,7 @@ for s in "hopper-medium-replay gym-hopper 500 0.382" "walker2d-medium-replay gym
   done
 done
 [ "${#jobs[@]}" -gt 0 ] || exit 0
-export -f run_one run_train commit_paths sample_cpu cpu_of_tree ticks_of_tree
+export -f run_one run_train commit_paths sample_cpu cpu_of_tree ticks_of_tree may_start
 export BIN STEPS TAG PIN_COMMIT SEER_CONFIG_DIR
 printf '%s\n' "${jobs[@]}" | xargs -r -P "${JOBS:-1}" -L 1 \
   bash -c 'ROOT=$0; mkdir -p "$ROOT"; export ROOT; run_one "$@"'

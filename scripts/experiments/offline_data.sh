@@ -27,6 +27,7 @@ pin=build-offline-data
 mkdir -p "$root"
 start_driver "$root/.driver.lock"
 seer=$(bash scripts/experiments/pin_build.sh "$COMMIT" "$pin")
+source scripts/experiments/lib_runs.sh  # commit_paths
 # The pinned commit's presets, wherever the program was built (a copy of another pinned folder of
 # the same commit keeps its compiled-in path).
 export SEER_CONFIG_DIR=$PWD/$pin/src/configs
@@ -130,14 +131,14 @@ commit_artefacts() {
     END { for (i = 0; i < n; ++i) if (o[i] > 0 && r[o[i]] >= r[f] / 3) { print o[i]; exit } }' \
     "$run/actors/returns.csv")
   for s in 0 "$medium" "$final"; do cp "$run/actors/step_$s.ckpt" "$keep/actors/"; done
-  commit_retried "offline data: $task artefacts (medium step $medium of $final)" "$keep" \
+  commit_paths "$log" "offline data: $task artefacts (medium step $medium of $final)" "$keep" \
     "$root/CHECKSUMS.txt"
 }
 # end_task: the log line, and the checksums recorded this pass committed.
 end_task() {
   echo "$(date -u +%FT%TZ) exit $rc $task ($(( $(date +%s) - t0 )) s wall this session)" >> "$log"
   if [ "$rc" = 0 ] && ! git diff --quiet -- "$root/CHECKSUMS.txt"; then
-    commit_retried "offline data: $task datasets made" "$root/CHECKSUMS.txt"
+    commit_paths "$log" "offline data: $task datasets made" "$root/CHECKSUMS.txt"
   fi
   # Every file made and its checksum committed: the run's checkpoints and the medium-replay
   # rerun (a replay buffer each, 100 MB and more) are needed no more (a later rebuild reruns),
@@ -146,15 +147,7 @@ end_task() {
     rm -rf "$run/checkpoints" "$run/rerun"
   fi
 }
-commit_retried() {  # MESSAGE PATH...: git's index lock may be held by another driver
-  local msg=$1
-  shift
-  for _ in 1 2 3 4 5 6 7 8 9 10; do
-    { git add -- "$@" && git commit -q -m "$msg" -- "$@"; } >> "$log" 2>&1 && return 0
-    sleep 5
-  done
-}
-export -f run_task make_kind commit_artefacts end_task commit_retried
+export -f run_task make_kind commit_artefacts end_task commit_paths
 export root pin COMMIT seer
 tasks=${TASKS:-"gym-hopper gym-walker2d"}
 printf '%s\n' $tasks | xargs -r -P "${JOBS:-1}" -L 1 bash -c 'run_task $0'

@@ -47,10 +47,7 @@ run() {  # name eta beta_awr beta
     args=(--resume "$dir")
   else
     # lib_runs.sh's START_BEFORE: no run is started that the session's end would cut off.
-    if [ -n "${START_BEFORE:-}" ] && [ "$(date +%s)" -ge "$START_BEFORE" ]; then
-      echo "$(date -u +%FT%TZ) not started (START_BEFORE) $name" >> "$log"
-      exit 0
-    fi
+    may_start "$log" "$name" || exit 0
     rm -rf "$dir"
     args=(preset=hopper-medium-replay method=seer dataset="$data" labels="$labels" seed=$seed
           threads=1 train.steps=$steps train.eval_every=4000 train.checkpoint_keep=2
