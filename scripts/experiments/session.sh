@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
 # One session's experiments, started and stopped the same way every time.
 #
-#   session.sh start END [DRIVER...]  END is when the session ends (anything `date -d` reads,
+#   session.sh start END [DRIVER[:JOBS[:MINUTES]]...]
+#                                     END is when the session ends (anything `date -d` reads,
 #                                     e.g. "09:43"). Sets up the machine, starts the keeper,
 #                                     then each DRIVER (default: all of them, in the order
 #                                     below) in the background, niced, with START_BEFORE = END
 #                                     minus that driver's longest run under load plus a margin,
 #                                     so no run is started that the end would cut off: a new
 #                                     machine for the next session keeps only what is committed.
+#                                     JOBS sets the driver's runs side by side (its own default
+#                                     when left out); MINUTES replaces the default margin, e.g.
+#                                     when only two runs share the two cores and each goes at
+#                                     full speed (sokoban_1m:1:75: a 1M-step run alone takes
+#                                     at most 51 minutes).
 #   session.sh stop                   Stops every driver and run gracefully (runs write a
 #                                     checkpoint: a machine kept for the next session resumes
 #                                     them) and restarts the keeper so the checkpoints are kept.
@@ -30,17 +36,29 @@ start() {
   bash scripts/setup.sh > /tmp/session-setup.out 2>&1
   pgrep -f "keeper.sh watch" > /dev/null ||
     (setsid nohup bash scripts/experiments/keeper.sh watch > /tmp/keeper.out 2>&1 &)
-  local d name nice before
+  local d name nice before w wname wjobs wbefore jobs
   for d in $drivers; do
     IFS=: read -r name nice before <<< "$d"
-    if [ ${#want[@]} -gt 0 ] && [[ " ${want[*]} " != *" $name "* ]]; then continue; fi
+    jobs=
+    if [ ${#want[@]} -gt 0 ]; then
+      local found=0
+      for w in "${want[@]}"; do
+        IFS=: read -r wname wjobs wbefore <<< "$w"
+        if [ "$wname" = "$name" ]; then
+          found=1
+          jobs=$wjobs
+          before=${wbefore:-$before}
+        fi
+      done
+      [ "$found" = 1 ] || continue
+    fi
     local cutoff=$((end - before * 60))
     if [ "$(date +%s)" -ge "$cutoff" ]; then
       echo "session.sh: $name not started: its runs would end after $(date -u -d @"$end" +%R)"
       continue
     fi
-    (START_BEFORE=$cutoff setsid nohup nice -n "$nice" bash "scripts/experiments/$name.sh" \
-      > "/tmp/session-$name.out" 2>&1 &)
+    (env START_BEFORE=$cutoff ${jobs:+JOBS=$jobs} setsid nohup nice -n "$nice" \
+      bash "scripts/experiments/$name.sh" > "/tmp/session-$name.out" 2>&1 &)
     echo "session.sh: $name started; it starts no run after $(date -u -d @"$cutoff" +%R) UTC"
   done
 }
@@ -73,8 +91,8 @@ stop() {
 }
 
 case ${1:-} in
-  start) [ $# -ge 2 ] || { echo "usage: session.sh start END [DRIVER...]" >&2; exit 2; }
+  start) [ $# -ge 2 ] || { echo "usage: session.sh start END [DRIVER[:JOBS[:MINUTES]]...]" >&2; exit 2; }
          shift; start "$@" ;;
   stop) stop ;;
-  *) echo "usage: session.sh start END [DRIVER...] | session.sh stop" >&2; exit 2 ;;
+  *) echo "usage: session.sh start END [DRIVER[:JOBS[:MINUTES]]...] | session.sh stop" >&2; exit 2 ;;
 esac
