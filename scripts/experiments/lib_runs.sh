@@ -54,7 +54,8 @@ sample_cpu() {
       echo "$started,$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'),$(cpu_of_tree "$pid")" \
         > "$dir/cputime.live.tmp" && mv "$dir/cputime.live.tmp" "$dir/cputime.live"
     fi
-    sleep "${CPU_SAMPLE_SECONDS:-60}"
+    # Without the driver's lock (fd 9): a sleep that outlives a killed sampler would hold it.
+    sleep "${CPU_SAMPLE_SECONDS:-60}" 9>&-
   done
 }
 # may_start LOG WHAT: false (and logged) once START_BEFORE has passed.
