@@ -5,9 +5,10 @@
 # actions clipped to ±(1 − 1e-5); then per update the conservative estimate Q_ξ, V_ξ with T^β
 # (β = 6, decisions.md item 6), in-sample, and the IQL backbone (expectile 0.7, AWR β 3, weights
 # clipped at 100, cosine actor schedule) with η · L_reg in its actor loss, π̂ ∝ exp(Q_ξ / τ_reg):
-# η = 0.1 (the continuous online preset's), τ_reg = 1 (printed), L_reg estimated in-sample as
-# the forward KL on dataset actions (reg: awr; reverse_kl is the printed direction, on actions
-# sampled from π). η, β and τ_reg are not given by the paper for offline and not yet swept.
+# η = 0.3 and β = 6, chosen by results/offline/sweep/ (hopper-medium-replay-seer, seed 6, 40k
+# updates; the paper gives neither for offline) and frozen since; τ_reg = 1 (printed), L_reg
+# estimated in-sample as the forward KL on dataset actions (reg: awr; reverse_kl is the printed
+# direction, on actions sampled from π).
 data:
   normalize_reward: true
   reward_scale: 1000
@@ -31,7 +32,7 @@ iql:
   max_weight: 100
   cosine_schedule: true
 offline_seer:
-  eta: 0.1
+  eta: 0.3
   tau_reg: 1.0
   reg: awr
   reg_max_weight: 100

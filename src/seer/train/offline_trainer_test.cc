@@ -375,15 +375,15 @@ TEST(OfflineConfig, PresetsAndOverrides) {
   EXPECT_DOUBLE_EQ(lstm.lstm.peak_factor, 1.0);
   EXPECT_DOUBLE_EQ(lstm.lstm.weight_decay, 0.0);
   EXPECT_DOUBLE_EQ(lstm.reward.heldout, 0.1);
-  // seer: mr's model with SEER's λ = 0.05, the IQL backbone, Q_ξ with β = 6, η = 0.1, τ_reg = 1,
-  // the in-sample regularizer.
+  // seer: mr's model with SEER's λ = 0.05, the IQL backbone, Q_ξ with β = 6, η = 0.3 (the
+  // sweep's, results/offline/sweep), τ_reg = 1, the in-sample regularizer.
   const auto seer =
       ComposeOfflineConfig(ConfigDir(), {"dataset=x.hdf5", "method=seer", "labels=l"});
   EXPECT_DOUBLE_EQ(seer.reward.label_smoothing, 0.05);
   EXPECT_DOUBLE_EQ(seer.data.reward_shift, 0.5);
   EXPECT_DOUBLE_EQ(seer.iql.expectile, 0.7);
   EXPECT_DOUBLE_EQ(seer.iql.temperature, 3.0);
-  EXPECT_DOUBLE_EQ(seer.offline_seer.eta, 0.1);
+  EXPECT_DOUBLE_EQ(seer.offline_seer.eta, 0.3);
   EXPECT_DOUBLE_EQ(seer.offline_seer.beta, 6.0);
   EXPECT_DOUBLE_EQ(seer.offline_seer.tau_reg, 1.0);
   EXPECT_EQ(seer.offline_seer.reg, "awr");
