@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One session's experiments, started and stopped the same way every time.
 #
-#   session.sh start END [DRIVER[:JOBS[:MINUTES]]...]
+#   session.sh start END [DRIVER[:JOBS[:MINUTES[:idle]]]...]
 #                                     END is when the session ends (anything `date -d` reads,
 #                                     e.g. "09:43"). Sets up the machine, starts the keeper,
 #                                     then each DRIVER (default: all of them, in the order
@@ -13,7 +13,10 @@
 #                                     when left out); MINUTES replaces the default margin, e.g.
 #                                     when only two runs share the two cores and each goes at
 #                                     full speed (sokoban_1m:1:75: a 1M-step run alone takes
-#                                     at most 51 minutes).
+#                                     at most 51 minutes). `idle` runs the driver under
+#                                     SCHED_IDLE (chrt -i 0): its runs take only CPU time the
+#                                     others leave, a filler beside two runs that hold the cores
+#                                     (craftenv:1:40:idle).
 #   session.sh stop                   Stops every driver and run gracefully (runs write a
 #                                     checkpoint: a machine kept for the next session resumes
 #                                     them) and restarts the keeper so the checkpoints are kept.
@@ -36,18 +39,19 @@ start() {
   bash scripts/setup.sh > /tmp/session-setup.out 2>&1
   pgrep -f "keeper.sh watch" > /dev/null ||
     (setsid nohup bash scripts/experiments/keeper.sh watch > /tmp/keeper.out 2>&1 &)
-  local d name nice before w wname wjobs wbefore jobs
+  local d name nice before w wname wjobs wbefore widle jobs idle
   for d in $drivers; do
     IFS=: read -r name nice before <<< "$d"
-    jobs=
+    jobs= idle=
     if [ ${#want[@]} -gt 0 ]; then
       local found=0
       for w in "${want[@]}"; do
-        IFS=: read -r wname wjobs wbefore <<< "$w"
+        IFS=: read -r wname wjobs wbefore widle <<< "$w"
         if [ "$wname" = "$name" ]; then
           found=1
           jobs=$wjobs
           before=${wbefore:-$before}
+          [ "$widle" = idle ] && idle=1
         fi
       done
       [ "$found" = 1 ] || continue
@@ -57,8 +61,8 @@ start() {
       echo "session.sh: $name not started: its runs would end after $(date -u -d @"$end" +%R)"
       continue
     fi
-    (env START_BEFORE=$cutoff ${jobs:+JOBS=$jobs} setsid nohup nice -n "$nice" \
-      bash "scripts/experiments/$name.sh" > "/tmp/session-$name.out" 2>&1 &)
+    (env START_BEFORE=$cutoff ${jobs:+JOBS=$jobs} setsid nohup ${idle:+chrt -i 0} \
+      nice -n "$nice" bash "scripts/experiments/$name.sh" > "/tmp/session-$name.out" 2>&1 &)
     echo "session.sh: $name started; it starts no run after $(date -u -d @"$cutoff" +%R) UTC"
   done
 }
@@ -91,8 +95,8 @@ stop() {
 }
 
 case ${1:-} in
-  start) [ $# -ge 2 ] || { echo "usage: session.sh start END [DRIVER[:JOBS[:MINUTES]]...]" >&2; exit 2; }
+  start) [ $# -ge 2 ] || { echo "usage: session.sh start END [DRIVER[:JOBS[:MINUTES[:idle]]]...]" >&2; exit 2; }
          shift; start "$@" ;;
   stop) stop ;;
-  *) echo "usage: session.sh start END [DRIVER[:JOBS[:MINUTES]]...] | session.sh stop" >&2; exit 2 ;;
+  *) echo "usage: session.sh start END [DRIVER[:JOBS[:MINUTES[:idle]]]...] | session.sh stop" >&2; exit 2 ;;
 esac
