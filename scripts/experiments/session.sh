@@ -35,27 +35,28 @@ start() {
   end=$(date -d "$1" +%s)
   shift
   local want=("$@")
+  # The drivers asked for, each with its JOBS, MINUTES and idle fields (empty: the defaults).
+  local -A spec=()
+  local w
+  for w in "${want[@]}"; do
+    [[ " $drivers " == *" ${w%%:*}:"* ]] ||
+      { echo "session.sh: no driver '${w%%:*}' (drivers: $drivers)" >&2; exit 2; }
+    if [[ "$w" == *:* ]]; then spec[${w%%:*}]=${w#*:}; else spec[$w]=; fi
+  done
   echo 0 > /proc/sys/kernel/sched_autogroup_enabled 2> /dev/null || true
   bash scripts/setup.sh > /tmp/session-setup.out 2>&1
   pgrep -f "keeper.sh watch" > /dev/null ||
     (setsid nohup bash scripts/experiments/keeper.sh watch > /tmp/keeper.out 2>&1 &)
-  local d name nice before w wname wjobs wbefore widle jobs idle
+  local d name nice before jobs minutes idle
   for d in $drivers; do
     IFS=: read -r name nice before <<< "$d"
-    jobs= idle=
+    jobs= minutes= idle=
     if [ ${#want[@]} -gt 0 ]; then
-      local found=0
-      for w in "${want[@]}"; do
-        IFS=: read -r wname wjobs wbefore widle <<< "$w"
-        if [ "$wname" = "$name" ]; then
-          found=1
-          jobs=$wjobs
-          before=${wbefore:-$before}
-          [ "$widle" = idle ] && idle=1
-        fi
-      done
-      [ "$found" = 1 ] || continue
+      [ -n "${spec[$name]+set}" ] || continue
+      IFS=: read -r jobs minutes idle <<< "${spec[$name]}"
     fi
+    before=${minutes:-$before}
+    [ "$idle" = idle ] || idle=
     local cutoff=$((end - before * 60))
     if [ "$(date +%s)" -ge "$cutoff" ]; then
       echo "session.sh: $name not started: its runs would end after $(date -u -d @"$end" +%R)"
