@@ -1,0 +1,61 @@
+task: "sokoban-push-7x7-1"
+method: "pebble-dqn"
+seed: 2
+threads: 1
+name: "seed2"
+runs_dir: "results/sokoban-1m/runs"
+train:
+  steps: 1000000
+  seed_steps: 1000
+  unsup_steps: 0
+  eval_every: 10000
+  eval_episodes: 50
+  checkpoint_keep: 2
+  progress_seconds: 600.0
+  replay_capacity: 1000000
+  value_states: 10000
+  value_tail: 500
+agent:
+  kind: "dqn"
+  lr: 1e-04
+  gamma: 0.99
+  batch: 256
+  update_every: 4
+  target_update_every: 8000
+  eps_start: 1.0
+  eps_end: 0.01
+  eps_fraction: 0.5
+  td_loss: "squared"
+  init_temperature: 0.2
+  target_entropy_scale: 0.98
+  preset: "cpu"
+  hidden: 0
+  sac_lr: 0.0
+pref:
+  enabled: true
+  budget: 300
+  sessions: 10
+  feedback_every: 2000
+  segment: 50
+  sampling: "disagreement"
+  first_uniform: true
+  label_smoothing: 0.0
+  reward_epochs: 200
+  members: 3
+  reward_lr: 3e-04
+  teacher: "oracle"
+  ties: "equal"
+  reset_critic: true
+  reset_updates: 100
+  heldout_pairs: 200
+  shuffle_labels: false
+seer:
+  graph: false
+  eta: 6.0
+  temperature: 1.0
+  reverse_kl: false
+  update_batch: 32
+  q_xi: false
+  beta: 6.0
+  tau_reg: 1.0
+  tau_reg_alpha: false
