@@ -35,13 +35,13 @@ start() {
   end=$(date -d "$1" +%s)
   shift
   local want=("$@")
-  # The drivers asked for, each with its JOBS, MINUTES and idle fields (empty: the defaults).
+  # The drivers asked for, each by name, as given (NAME[:JOBS[:MINUTES[:idle]]]).
   local -A spec=()
   local w
   for w in "${want[@]}"; do
     [[ " $drivers " == *" ${w%%:*}:"* ]] ||
       { echo "session.sh: no driver '${w%%:*}' (drivers: $drivers)" >&2; exit 2; }
-    if [[ "$w" == *:* ]]; then spec[${w%%:*}]=${w#*:}; else spec[$w]=; fi
+    spec[${w%%:*}]=$w
   done
   echo 0 > /proc/sys/kernel/sched_autogroup_enabled 2> /dev/null || true
   bash scripts/setup.sh > /tmp/session-setup.out 2>&1
@@ -50,10 +50,10 @@ start() {
   local d name nice before jobs minutes idle
   for d in $drivers; do
     IFS=: read -r name nice before <<< "$d"
-    jobs= minutes= idle=
+    jobs='' minutes='' idle=''
     if [ ${#want[@]} -gt 0 ]; then
       [ -n "${spec[$name]+set}" ] || continue
-      IFS=: read -r jobs minutes idle <<< "${spec[$name]}"
+      IFS=: read -r _ jobs minutes idle <<< "${spec[$name]}"
     fi
     before=${minutes:-$before}
     [ "$idle" = idle ] || idle=
